@@ -14,7 +14,7 @@ import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT
-from aebcheck.files import write_atomic
+from aebcheck.files import write_file
 
 if TYPE_CHECKING:
     import concurrent.futures as cf
@@ -105,14 +105,15 @@ def prepare_or_exit(prepare: Callable[[], T], err: Console) -> T:
 
 
 def write_output(target: str, text: str, err: Console) -> None:
-    """``text`` to stdout (``target`` ``-``) or atomically into the file ``target``;
-    a file that cannot be written exits 2."""
+    """``text`` to stdout (``target`` ``-``) or into the file ``target``
+    (:func:`aebcheck.files.write_file`: atomically, or streamed into a FIFO or
+    device); a file that cannot be written exits 2."""
     if target == "-":
         sys.stdout.write(text)
         sys.stdout.flush()
         return
     try:
-        write_atomic(Path(target), text)
+        write_file(Path(target), text)
     except OSError as exc:
         err.print(f"error: cannot write {target}: {exc.strerror or exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None

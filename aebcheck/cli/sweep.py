@@ -20,7 +20,7 @@ from rich.console import Console
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK
 from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell)
-from aebcheck.files import write_atomic
+from aebcheck.files import write_file
 
 if TYPE_CHECKING:
     from aebcheck.levers.sweep import ConfigurationResult
@@ -129,7 +129,7 @@ def write_outputs(doc: dict, text: str, out: Path, json_out: str | None, err: Co
             sys.stdout.write(text)
             sys.stdout.flush()
         else:
-            write_atomic(Path(json_out) if json_out else out / "sweep.json", text)
+            write_file(Path(json_out) if json_out else out / "sweep.json", text)
         dossier.write(doc, out)
     except OSError as exc:
         err.print(f"error: cannot write the sweep outputs: {exc.strerror or exc}", markup=False)
