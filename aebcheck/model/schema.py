@@ -84,7 +84,7 @@ def _message(err: ValidationError, where: str) -> str:
         return f"{where} must be {value!r}" + (" (the format version)" if where == "aebcheck" else "")
     if v == "pattern":
         if hint:
-            return f"{where} {hint}{did_you_mean(inst, ['triggered'])}"
+            return f"{where} {hint}" + (did_you_mean(inst, ["triggered"]) if "triggered" in hint else "")
         return f"{where}: {inst!r} does not match the pattern {value}"
     bounds = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
               "exclusiveMaximum": "less than"}
@@ -130,6 +130,9 @@ def validate(tree: Tree) -> list[Problem]:
                 allowed = [k for k in err.validator_value if k != err.instance]
                 msg = f"unknown key {err.instance!r} in {scope}{did_you_mean(err.instance, allowed)}"
                 msg += f" (allowed here: {', '.join(allowed)})"
+            elif err.validator == "maxLength":
+                msg = f"id {err.instance[:24]!r}... in {scope} has {len(err.instance)} characters, more than " \
+                      f"the {err.validator_value} allowed (the dossier names files after ids)"
             else:
                 msg = f"invalid id {err.instance!r} in {scope}: an id starts with a letter or digit " \
                       "and has only letters, digits, '_', '-', '.' and spaces"

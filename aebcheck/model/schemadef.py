@@ -16,6 +16,7 @@ import json
 from pathlib import Path
 
 from aebcheck.model.behaviors import BEHAVIORS, SCENARIO_EVENTS
+from aebcheck.model.names import ID_MAX
 from aebcheck.model.types import LEVELS, QUANTITIES, QUANTITY_DIMENSIONS
 from aebcheck.model.units import SI_UNIT
 
@@ -33,7 +34,7 @@ def obj(desc: str, props: dict, required: tuple[str, ...] = (), **extra) -> dict
 
 def idmap(desc: str, item: dict) -> dict:
     """A mapping keyed by id (the key is the element's id)."""
-    return {"type": "object", "description": desc, "propertyNames": {"pattern": ID_PATTERN},
+    return {"type": "object", "description": desc, "propertyNames": {"pattern": ID_PATTERN, "maxLength": ID_MAX},
             "additionalProperties": item}
 
 
@@ -224,7 +225,10 @@ def _document() -> dict:
         "properties": {
             "aebcheck": {"description": "format version", "const": 1},
             "extends": text("a model file this one extends (relative path); mappings merge, the rest is replaced"),
-            "name": {"type": "string", "description": "identifier of the model", "pattern": r"^[A-Za-z0-9_.-]+$"},
+            "name": {"type": "string", "description": "identifier of the model (the default dossier directory "
+                     "reports/<name>)", "pattern": r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", "maxLength": ID_MAX,
+                     "x-message": f"must start with a letter or digit and have only letters, digits, '_', '-' "
+                                  f"and '.', at most {ID_MAX} characters (it names the dossier's directory)"},
             "title": text("display name"),
             "description": text("free text"),
             "regulations": idmap("regulations by id", obj("a regulation", {

@@ -1,7 +1,8 @@
 """Semantic checks the schema cannot express, each with its own message and the
 position of the offending node: references resolve, no cycles, one start step
 per chain, refinements cover the black-box chain, the ontology's levels and
-traceability, constraint steps, value ranges, and the budget sums.
+traceability, constraint steps, value ranges, ids distinct in the dossier's
+names (:mod:`aebcheck.model.names`), and the budget sums.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from typing import Iterable, Mapping
 from aebcheck.model import types as t
 from aebcheck.model.behaviors import BEHAVIORS, GENERIC_EVENTS, SCENARIO_EVENT_SOURCES
 from aebcheck.model.budgets import BudgetPath, Segment, budget_paths
+from aebcheck.model.names import slug_collisions
 from aebcheck.model.problems import Problem, did_you_mean, pointer
 from aebcheck.model.semantics_arch import check_architecture
 from aebcheck.model.yamlsafe import Tree
@@ -64,6 +66,8 @@ def check(model: t.Model, tree: Tree) -> list[Problem]:
     acyclic = _chains(model, r)
     _requirements(model, r)
     check_architecture(model, r)
+    for ptr, message in slug_collisions(tree.data):
+        r.error(ptr, message, key=True)
     if acyclic and not r.problems:
         for path in budget_paths(model):
             ptr = pointer("requirements", path.requirement, "constraint", "max")

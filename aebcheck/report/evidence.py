@@ -13,7 +13,7 @@ from typing import Any, Mapping
 from aebcheck.model.units import format_ns
 from aebcheck.report import figures
 from aebcheck.report.commands import replay_command
-from aebcheck.report.ids import anchor
+from aebcheck.report.ids import anchor, figure_file
 from aebcheck.report.timeline import chain_steps, counterexample_figure, time_origin
 
 SUMMARY_KEYS = (("min", "min"), ("p1", "1st percentile"), ("p50", "median"), ("p99", "99th percentile"),
@@ -49,8 +49,9 @@ def _root_causes(rid: str, data: Mapping[str, Any]) -> list[dict[str, Any]]:
 
 
 def _figure(name: str, title: str, svg: str) -> dict[str, str]:
-    """A figure: its SVG, the file it is written to beside dossier.md, its anchor."""
-    return {"file": f"figures/{name}.svg", "title": title, "svg": svg, "anchor": anchor("fig", name)}
+    """A figure: its SVG, the file it is written to beside dossier.md (``name`` made
+    safe: it comes from ids), its anchor."""
+    return {"file": figure_file(name), "title": title, "svg": svg, "anchor": anchor("fig", name)}
 
 
 def histogram_figure(entry: Mapping[str, Any]) -> dict[str, str] | None:

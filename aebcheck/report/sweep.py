@@ -17,7 +17,7 @@ from typing import Any, Mapping, Sequence
 
 from aebcheck.files import write_atomic
 from aebcheck.report.figures import fmt_value, legend
-from aebcheck.report.ids import anchor
+from aebcheck.report.ids import anchor, figure_file
 from aebcheck.report.render import environment
 from aebcheck.report.svg import (ACCENT, BAD_FILL, GRID, INK, MUTED, OK_FILL, el, line, nice_ticks,
                                  polygon, svg, text_el, text_width, tick_label)
@@ -137,7 +137,7 @@ def figures(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
                            "points": pts})
         title = f"{req['id']}: violation rate against {xl['path']}"
         out.append({"id": req["id"], "level": req["level"], "title": title, "anchor": anchor("req", req["id"]),
-                    "file": f"figures/sweep-{anchor('req', req['id'])}.svg",
+                    "file": figure_file(f"sweep-{anchor('req', req['id'])}"),
                     "svg": lever_chart(series, title=title, axis=xl["path"] + unit, max_rate=req["max_violation_rate"],
                                        categories=None if numeric else [v["text"] for v in xl["values"]])})
     return out
