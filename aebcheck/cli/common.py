@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Callable, NoReturn, TypeVar
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT
+from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 from aebcheck.files import write_file
 
 if TYPE_CHECKING:
@@ -119,14 +119,33 @@ def write_output(target: str, text: str, err: Console) -> None:
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
+def dossier_dir_or_exit(out: str, err: Console) -> None:
+    """Exit 2 unless ``out`` can take a dossier (checked before any work):
+    a directory of its own (not ``""``, ``.``, ``..``), new or holding only a dossier."""
+    from aebcheck.report import ReportError
+    from aebcheck.report.write import check_dossier_dir
+
+    try:
+        check_dossier_dir(out)
+    except ReportError as exc:
+        err.print(f"error: --out: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
 def write_dossier_or_exit(results: "Results", out: str, formats: "tuple[str, ...] | None", err: Console) -> list:
-    """The dossier into ``out`` (every file rendered first, each written atomically);
-    its Reproduce section names ``out`` as typed. Returns the paths written; an
-    unusable directory exits 2."""
+    """The dossier as the directory ``out`` (every file rendered first, the whole
+    directory swapped in at once); its Reproduce section names ``out`` as typed.
+    Returns the paths written; an unusable or busy directory exits 2."""
+    from aebcheck.outdir import InterruptedAfterSwap
     from aebcheck.report import FORMATS, ReportError, write_dossier
 
     try:
         return write_dossier(results, out, formats or FORMATS, shown_out=out)
+    except KeyboardInterrupt as exc:
+        done = (f"the new dossier in {out} is complete (Ctrl-C came as it was swapped in)"
+                if isinstance(exc, InterruptedAfterSwap) else f"no file written, {out} is as it was")
+        err.print(f"interrupted while writing the dossier: {done}", markup=False)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     except ReportError as exc:
         err.print(f"error: {exc}", markup=False)
     except OSError as exc:

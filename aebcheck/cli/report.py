@@ -19,14 +19,15 @@ FORMAT_HELP = "Comma-separated outputs: html, md, json, junit (default: all)."
 
 def report(
     results: Path = typer.Argument(..., metavar="RESULTS.json", help="A results.json written by 'aebcheck run'."),
-    out: Path = typer.Option(..., "--out", metavar="DIR", help="Directory to write the dossier into."),
+    out: Path = typer.Option(..., "--out", metavar="DIR", help="Directory of the dossier (replaced whole: new, empty or a previous dossier)."),
     formats: str = typer.Option("html,md,json,junit", "--format", metavar="LIST", help=FORMAT_HELP),
 ) -> None:
     """Render the homologation dossier from results.json (no simulation)."""
     from aebcheck.analysis.results import Results, ResultsError
-    from aebcheck.cli.common import stderr_console, write_dossier_or_exit
+    from aebcheck.cli.common import dossier_dir_or_exit, stderr_console, write_dossier_or_exit
     from aebcheck.report import ReportError, parse_formats
 
+    dossier_dir_or_exit(str(out), stderr_console())
     try:
         chosen = parse_formats(formats)
         text = results.read_text(encoding="utf-8")

@@ -18,8 +18,8 @@ import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
-from aebcheck.cli.common import (console, created_or_exit, fmt_rate, load_or_exit, parse_sets, show_progress,
-                                 stderr_console, verdict_cell, write_dossier_or_exit, write_output)
+from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, load_or_exit, parse_sets,
+                                 show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
 
 if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --help
     from aebcheck.analysis import Results
@@ -116,13 +116,13 @@ def run(
     if chosen is not None and out is None:
         err.print("error: --format needs --out DIR", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
-    if out is not None and Path(out).exists() and not Path(out).is_dir():
-        err.print(f"error: {out} exists and is not a directory", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT)
+    if out is not None:
+        dossier_dir_or_exit(out, err)
     overrides = parse_sets(sets)
     loaded = load_or_exit(model, overrides, err)
     if out is None and json_out is None:  # the CI job: `aebcheck run model.yaml` writes the dossier
-        out = str(Path("reports") / loaded.name)
+        out = str(Path("reports") / loaded.name)  # the name's pattern keeps it inside reports/
+        dossier_dir_or_exit(out, err)
     n = runs if runs is not None else loaded.simulation.runs
     s = seed if seed is not None else loaded.simulation.seed
     results = execute(loaded, runs=n, seed=s, jobs=jobs, progress=show_progress(quiet), err=err,

@@ -4,8 +4,9 @@ For every ``models/*.yaml`` of the repository: the model's own runs and seed,
 simulated and analysed exactly as ``aebcheck run MODEL --out reports/<name>``
 does (the same pipeline: simulation, analysis, analytic evaluation and
 cross-check), written into ``reports/<name>/`` (dossier.html, dossier.md with
-figures/, results.json, junit.xml). Files of an earlier regeneration that are
-no longer produced are removed from those directories.
+figures/, results.json, junit.xml), each directory replaced whole
+(:func:`aebcheck.report.write.write_dossier`), so files of an earlier
+regeneration that are no longer produced are gone.
 
 ``created`` is pinned by ``--timestamp YYYY-MM-DDTHH:MM:SSZ`` or by
 ``SOURCE_DATE_EPOCH``; with the committed dossiers' date the output is byte for
@@ -42,7 +43,7 @@ def regenerate_one(model_path: Path, target: Path, created: str, shown_out: str)
     from aebcheck.analysis import analyse
     from aebcheck.analysis.assemble import analytic_data
     from aebcheck.model import ModelError, load_model
-    from aebcheck.report.write import write_dossier
+    from aebcheck.report.write import ReportError, write_dossier
     from aebcheck.sim import simulate
 
     with contextlib.chdir(ROOT):  # the model path recorded in the results is relative to the root
@@ -55,7 +56,10 @@ def regenerate_one(model_path: Path, target: Path, created: str, shown_out: str)
         batch = simulate(model, runs, seed)
         results = analyse(model, batch, seed=seed, runs_requested=runs, created=created,
                           analytic=analytic_data(model))
-        return write_dossier(results, target, shown_out=shown_out)
+        try:
+            return write_dossier(results, target, shown_out=shown_out)
+        except ReportError as exc:  # e.g. the directory holds other files, or another run writes it
+            raise SystemExit(f"error: {exc}") from None
 
 
 def regenerate(models: Path, reports: Path, created: str, shown_reports: str | None = None) -> list[Path]:
@@ -64,12 +68,7 @@ def regenerate(models: Path, reports: Path, created: str, shown_reports: str | N
     out = []
     for model in sorted(models.glob("*.yaml")):
         target = reports / model.stem
-        written = {p.resolve() for p in regenerate_one(model, target, created, f"{shown_reports}/{model.stem}")}
-        for stale in sorted(target.rglob("*"), reverse=True):  # files first, then emptied folders
-            if stale.is_file() and stale.resolve() not in written:
-                stale.unlink()
-            elif stale.is_dir() and not any(stale.iterdir()):
-                stale.rmdir()
+        regenerate_one(model, target, created, f"{shown_reports}/{model.stem}")
         out.append(target)
     return out
 

@@ -1,16 +1,19 @@
-"""Writing the dossier: every output rendered in memory first, then each file
-written atomically (temporary file in the same directory + :func:`os.replace`),
-so a failed render leaves no half-written dossier and a reader never sees a
-partial file.
+"""Writing the dossier: every output rendered in memory first, then the whole
+set written as one directory (:func:`aebcheck.outdir.replace_directory`: a
+temporary sibling directory swapped in, the output directory locked against a
+concurrent run), so that a reader never sees a partial or mixed dossier and a
+failed render or a Ctrl-C before the swap leaves the previous one untouched.
 """
 
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 from typing import Any, Iterable
 
-from aebcheck.files import write_atomic
+from aebcheck.model.names import slug_collisions
+from aebcheck.outdir import OutDirError, check_target, replace_directory
 from aebcheck.report.context import build_context
 from aebcheck.report.junit import junit_xml
 from aebcheck.report.render import render
@@ -32,6 +35,25 @@ def parse_formats(text: str) -> tuple[str, ...]:
     return tuple(f for f in FORMATS if f in wanted)
 
 
+#: what a dossier directory may hold, so that it can be replaced whole: its files, its
+#: figures, and the temporary files that a killed per-file write of earlier versions left
+_OWNED = re.compile("|".join(map(re.escape, FILES.values())) + r"|figures/|figures/[^/]+\.svg|(figures/)?\.[^/]+\.tmp")
+
+
+def owned(rel: str) -> bool:
+    """Whether ``rel`` (``/``-terminated for a directory) is something a dossier holds."""
+    return _OWNED.fullmatch(rel) is not None
+
+
+def check_dossier_dir(out: str | os.PathLike[str]) -> None:
+    """Raise ReportError unless ``out`` can take a dossier: it names a directory of
+    its own, and an existing one holds only a dossier (it is replaced whole)."""
+    try:
+        check_target(out, owned)
+    except OutDirError as exc:
+        raise ReportError(str(exc)) from None
+
+
 def _docs_base(out_dir: Path) -> str:
     """Relative link from ``out_dir`` (relative to the working directory) to the
     project's docs/ (``docs/`` if not found)."""
@@ -50,6 +72,9 @@ def render_dossier(results: Any, out_dir: Path, formats: Iterable[str] = FORMATS
     typed on the command line; default ``out_dir``); the link to the docs is
     relative to it, so the bytes do not depend on where they are written."""
     data = results.to_dict() if hasattr(results, "to_dict") else results
+    collisions = slug_collisions(data["model"].get("document") or {})
+    if collisions:
+        raise ReportError(f"cannot name the dossier's figures and anchors: {collisions[0][1]} (at {collisions[0][0]})")
     formats = tuple(formats)
     shown = str(out_dir) if shown_out is None else str(shown_out)
     out: dict[str, bytes] = {}
@@ -61,6 +86,9 @@ def render_dossier(results: Any, out_dir: Path, formats: Iterable[str] = FORMATS
                 out[FILES[fmt]] = render(fmt, ctx).encode("utf-8")
         if "md" in formats:
             for fig in _figures(ctx):
+                if fig["file"] in out:
+                    raise ReportError(f"two figures would be written to {fig['file']}: ids that differ only in "
+                                      "case or punctuation")
                 out[fig["file"]] = fig["svg"].encode("utf-8")
     if "json" in formats:
         text = results.to_json() if hasattr(results, "to_json") else None
@@ -86,15 +114,15 @@ def _figures(ctx: dict[str, Any]) -> list[dict[str, str]]:
 
 def write_dossier(results: Any, out_dir: str | os.PathLike[str], formats: Iterable[str] = FORMATS,
                   shown_out: str | None = None) -> list[Path]:
-    """Render and write the chosen outputs into ``out_dir``; returns the paths written.
-    ``shown_out``: see :func:`render_dossier`."""
+    """Render the chosen outputs and write them as the directory ``out_dir``, which
+    then holds exactly these files (a previous dossier there is replaced whole);
+    returns the paths written. ReportError for an unusable directory (not a
+    dossier, in use by another process); ``shown_out``: see :func:`render_dossier`."""
     out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise ReportError(f"{out} exists and is not a directory")
+    check_dossier_dir(out)  # before rendering: a directory that cannot take it fails fast
     files = render_dossier(results, out, formats, shown_out)
-    written = []
-    for rel, data in files.items():
-        (out / rel).parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(out / rel, data)
-        written.append(out / rel)
-    return written
+    try:
+        replace_directory(out, files, owned)
+    except OutDirError as exc:
+        raise ReportError(str(exc)) from None
+    return [out / rel for rel in files]
