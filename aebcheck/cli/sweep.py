@@ -83,6 +83,7 @@ def sweep(
     except LeverError as exc:
         err.print(f"error: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
+    out_dir_or_exit(out, err)
     plan = prepare_or_exit(lambda: prepare_sweep(str(model), levers, parse_sets(sets)), err)
     n = runs if runs is not None else plan.base.simulation.runs
     s = seed if seed is not None else plan.base.simulation.seed
@@ -120,19 +121,35 @@ def sweep(
 
 
 def write_outputs(doc: dict, text: str, out: Path, json_out: str | None, err: Console) -> None:
-    """sweep.json (to OUT, FILE or stdout) and the dossier into OUT; OSError -> exit 2."""
+    """sweep.json (to FILE or stdout, else into OUT) and the dossier as the directory OUT,
+    replaced whole; an unusable directory or file exits 2."""
+    from aebcheck.outdir import OutDirError
     from aebcheck.report import sweep as dossier
 
     try:
-        out.mkdir(parents=True, exist_ok=True)
         if json_out == "-":
             sys.stdout.write(text)
             sys.stdout.flush()
-        else:
-            write_file(Path(json_out) if json_out else out / "sweep.json", text)
-        dossier.write(doc, out)
+        elif json_out:
+            write_file(Path(json_out), text)
+        dossier.write(doc, out, None if json_out else text)
+    except OutDirError as exc:
+        err.print(f"error: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
     except OSError as exc:
         err.print(f"error: cannot write the sweep outputs: {exc.strerror or exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
+def out_dir_or_exit(out: Path, err: Console) -> None:
+    """Exit 2 before the sweep unless OUT can take the sweep dossier (new, or holding only one)."""
+    from aebcheck.outdir import OutDirError, check_target
+    from aebcheck.report.sweep import owned
+
+    try:
+        check_target(out, owned)
+    except OutDirError as exc:
+        err.print(f"error: --out: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 

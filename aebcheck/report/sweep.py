@@ -15,10 +15,11 @@ import re
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from aebcheck.files import write_atomic
+from aebcheck.outdir import replace_directory
 from aebcheck.report.figures import fmt_value, legend
 from aebcheck.report.ids import anchor, figure_file
 from aebcheck.report.render import environment
+from aebcheck.report.write import owned_by
 from aebcheck.report.svg import (ACCENT, BAD_FILL, GRID, INK, MUTED, OK_FILL, el, line, nice_ticks,
                                  polygon, svg, text_el, text_width, tick_label)
 
@@ -169,12 +170,18 @@ def render(fmt: str, doc: Mapping[str, Any]) -> str:
     return re.sub(r"\n{3,}", "\n\n", text) if fmt == "md" else text
 
 
-def write(doc: Mapping[str, Any], out_dir: Path) -> list[Path]:
-    """Write ``sweep.html``, ``sweep.md`` and the Markdown's SVG files under ``out_dir``,
-    everything rendered first, then each file atomically."""
-    outputs = {out_dir / fig["file"]: fig["svg"] for fig in figures(doc)}
-    outputs.update({out_dir / f"sweep.{fmt}": render(fmt, doc) for fmt in ("html", "md")})
-    for path, text in outputs.items():
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, text)
-    return list(outputs)
+#: what a sweep directory may hold (it is replaced whole)
+owned = owned_by(("sweep.json", "sweep.html", "sweep.md"))
+
+
+def write(doc: Mapping[str, Any], out_dir: Path, document_text: str | None = None) -> list[Path]:
+    """Write ``sweep.html``, ``sweep.md``, the Markdown's SVG files and, when given,
+    ``document_text`` as ``sweep.json``: everything rendered first, then written as
+    the directory ``out_dir``, replaced whole (:func:`aebcheck.outdir.replace_directory`;
+    OutDirError for a directory that holds other files or is in use)."""
+    outputs = {fig["file"]: fig["svg"] for fig in figures(doc)}
+    outputs.update({f"sweep.{fmt}": render(fmt, doc) for fmt in ("html", "md")})
+    if document_text is not None:
+        outputs["sweep.json"] = document_text
+    replace_directory(out_dir, {rel: text.encode("utf-8") for rel, text in outputs.items()}, owned)
+    return [Path(out_dir) / rel for rel in outputs]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 import re
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 from aebcheck.model.names import slug_collisions
 from aebcheck.outdir import OutDirError, check_target, replace_directory
@@ -35,14 +35,16 @@ def parse_formats(text: str) -> tuple[str, ...]:
     return tuple(f for f in FORMATS if f in wanted)
 
 
-#: what a dossier directory may hold, so that it can be replaced whole: its files, its
-#: figures, and the temporary files that a killed per-file write of earlier versions left
-_OWNED = re.compile("|".join(map(re.escape, FILES.values())) + r"|figures/|figures/[^/]+\.svg|(figures/)?\.[^/]+\.tmp")
+def owned_by(names: Iterable[str]) -> Callable[[str], bool]:
+    """Whether a relative path (``/``-terminated for a directory) is something a
+    dossier of the files ``names`` holds, so that its directory may be replaced
+    whole: those files, ``figures/*.svg``, and the ``.*.tmp`` files that a killed
+    per-file write of earlier versions left."""
+    pattern = re.compile("|".join(map(re.escape, names)) + r"|figures/|figures/[^/]+\.svg|(figures/)?\.[^/]+\.tmp")
+    return lambda rel: pattern.fullmatch(rel) is not None
 
 
-def owned(rel: str) -> bool:
-    """Whether ``rel`` (``/``-terminated for a directory) is something a dossier holds."""
-    return _OWNED.fullmatch(rel) is not None
+owned = owned_by(FILES.values())
 
 
 def check_dossier_dir(out: str | os.PathLike[str]) -> None:

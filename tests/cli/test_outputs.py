@@ -137,6 +137,14 @@ def test_a_directory_of_other_files_is_refused_before_simulating(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
 
 
+def test_a_sweep_into_a_directory_of_other_files_is_refused_before_sweeping(tmp_path):
+    (tmp_path / "notes.txt").write_text("mine", encoding="utf-8")
+    res = cli("sweep", HZ20, "--vary", "functions.data_acquisition.activation.periodic.frequency=10Hz",
+              "--runs", "10", "--out", str(tmp_path))
+    assert res.exit_code == 2 and "holds files that aebcheck did not write (notes.txt)" in res.stderr
+    assert "[1/1]" not in res.stderr and sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+
+
 def test_ids_with_one_slug_in_results_are_refused_by_report(tmp_path):
     def twin(data):
         reqs = data["model"]["document"]["requirements"]

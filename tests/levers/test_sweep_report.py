@@ -83,3 +83,18 @@ def test_write_puts_both_formats_and_the_figures_in_the_directory(tmp_path):
     written = dossier.write(document(), tmp_path)
     names = sorted(p.relative_to(tmp_path).as_posix() for p in written)
     assert names == ["figures/sweep-req-acq-budget.svg", "figures/sweep-req-ecreq-2.svg", "sweep.html", "sweep.md"]
+
+
+def test_write_replaces_the_directory_whole_and_keeps_other_files(tmp_path):
+    from aebcheck.outdir import OutDirError
+
+    out = tmp_path / "sweep"
+    dossier.write(document(), out, '{"kind": "sweep"}\n')
+    (out / "figures" / "sweep-req-gone.svg").write_text("<svg/>")  # of an earlier sweep
+    dossier.write(document(), out)
+    assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*.*")) == [
+        "figures/sweep-req-acq-budget.svg", "figures/sweep-req-ecreq-2.svg", "sweep.html", "sweep.md"]
+    (out / "notes.txt").write_text("mine")
+    with pytest.raises(OutDirError, match=r"holds files that aebcheck did not write \(notes.txt\)"):
+        dossier.write(document(), out)
+    assert (out / "notes.txt").read_text() == "mine"
