@@ -96,7 +96,7 @@ def _stream(path: Path, data: bytes | str, seen: os.stat_result) -> None:
     """Open ``path`` (never created: it exists, and is not replaced) and write into
     it; ``seen`` is what :func:`os.stat` found there, which the opened file must be."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    fd = os.open(path, os.O_WRONLY | os.O_NOCTTY | getattr(os, "O_CLOEXEC", 0))
+    fd = os.open(path, os.O_WRONLY | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0))
     with os.fdopen(fd, "wb") as fh:
         st = os.fstat(fh.fileno())
         if not (_same(seen, st) or (_streamed(st) and _streamed(seen))):

@@ -109,6 +109,18 @@ def test_a_chain_id_with_a_path_writes_nothing_outside_out(tmp_path):
     assert "figures/chain-x-tmp-PWNED.svg" in (out / "dossier.md").read_text(encoding="utf-8")
 
 
+def test_a_chain_id_too_long_for_a_file_name_gives_a_cut_unique_name(tmp_path):
+    def long(data):
+        chains = data["model"]["document"]["chains"]
+        chains["W" * 1000] = chains.pop("ec_white_box")
+
+    out = tmp_path / "o"
+    res = cli("report", str(results_with(tmp_path, long)), "--out", str(out))
+    assert res.exit_code == 0, res.output
+    chain = [p.name for p in (out / "figures").iterdir() if p.name.startswith("chain-")]
+    assert len(chain) == 1 and len(chain[0]) <= 255 and chain[0].startswith("chain-WWWW")
+
+
 @pytest.mark.parametrize("out", ["", ".", "..", "sub/.."])
 def test_an_out_that_names_no_directory_of_its_own_exits_2(tmp_path, monkeypatch, out):
     monkeypatch.chdir(tmp_path)
