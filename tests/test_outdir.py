@@ -52,14 +52,16 @@ def test_both_swaps_replace_and_leave_nothing_beside(tmp_path, monkeypatch, exch
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d"]
 
 
-def test_exchange_is_one_system_call_here(tmp_path):
-    if outdir._renameat2() is None:
-        pytest.skip("no renameat2 on this system")
+def test_exchange_swaps_two_directories_or_touches_neither(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
     a.mkdir()
     b.mkdir()
-    (a / "x").write_text("a")
-    assert outdir._exchange(a, b) in (True, False)  # False: the file system cannot exchange
+    (a / "x").write_text("from a")
+    (b / "y").write_text("from b")
+    if outdir._exchange(a, b):  # one renameat2 call
+        assert contents(a) == {"y": b"from b"} and contents(b) == {"x": b"from a"}
+    else:  # no renameat2, or a file system that cannot exchange: nothing moved
+        assert contents(a) == {"x": b"from a"} and contents(b) == {"y": b"from b"}
 
 
 def test_a_directory_with_other_files_is_refused_and_kept(tmp_path):

@@ -119,15 +119,16 @@ def write_output(target: str, text: str, err: Console) -> None:
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
-def dossier_dir_or_exit(out: str, err: Console) -> None:
-    """Exit 2 unless ``out`` can take a dossier (checked before any work):
-    a directory of its own (not ``""``, ``.``, ``..``), new or holding only a dossier."""
-    from aebcheck.report import ReportError
-    from aebcheck.report.write import check_dossier_dir
+def dossier_dir_or_exit(out: str, err: Console, owned: Callable[[str], bool] | None = None) -> None:
+    """Exit 2 unless ``out`` can take a dossier (checked before any work): a
+    directory of its own (not ``""``, ``.``, ``..``), new or holding only what
+    ``owned`` accepts (default: the files of the main dossier)."""
+    from aebcheck.outdir import OutDirError, check_target
+    from aebcheck.report.write import owned as dossier_files
 
     try:
-        check_dossier_dir(out)
-    except ReportError as exc:
+        check_target(out, owned or dossier_files)
+    except OutDirError as exc:
         err.print(f"error: --out: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
 

@@ -18,8 +18,8 @@ import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK
-from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
-                                 prepare_or_exit, stderr_console, verdict_cell)
+from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, open_executor,
+                                 parse_sets, prepare_or_exit, stderr_console, verdict_cell)
 from aebcheck.files import write_file
 
 if TYPE_CHECKING:
@@ -74,6 +74,7 @@ def sweep(
     from aebcheck.levers.document import dumps, sweep_document
     from aebcheck.levers.grid import LeverError, parse_lever
     from aebcheck.levers.sweep import SweepInterrupted, execute_sweep, make_sweep, prepare_sweep
+    from aebcheck.report.sweep import owned as sweep_files
     from aebcheck.sim.montecarlo import shutdown_pool
 
     err = stderr_console()
@@ -83,7 +84,7 @@ def sweep(
     except LeverError as exc:
         err.print(f"error: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    out_dir_or_exit(out, err)
+    dossier_dir_or_exit(str(out), err, sweep_files)
     plan = prepare_or_exit(lambda: prepare_sweep(str(model), levers, parse_sets(sets)), err)
     n = runs if runs is not None else plan.base.simulation.runs
     s = seed if seed is not None else plan.base.simulation.seed
@@ -138,18 +139,6 @@ def write_outputs(doc: dict, text: str, out: Path, json_out: str | None, err: Co
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except OSError as exc:
         err.print(f"error: cannot write the sweep outputs: {exc.strerror or exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-
-
-def out_dir_or_exit(out: Path, err: Console) -> None:
-    """Exit 2 before the sweep unless OUT can take the sweep dossier (new, or holding only one)."""
-    from aebcheck.outdir import OutDirError, check_target
-    from aebcheck.report.sweep import owned
-
-    try:
-        check_target(out, owned)
-    except OutDirError as exc:
-        err.print(f"error: --out: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 

@@ -47,15 +47,6 @@ def owned_by(names: Iterable[str]) -> Callable[[str], bool]:
 owned = owned_by(FILES.values())
 
 
-def check_dossier_dir(out: str | os.PathLike[str]) -> None:
-    """Raise ReportError unless ``out`` can take a dossier: it names a directory of
-    its own, and an existing one holds only a dossier (it is replaced whole)."""
-    try:
-        check_target(out, owned)
-    except OutDirError as exc:
-        raise ReportError(str(exc)) from None
-
-
 def _docs_base(out_dir: Path) -> str:
     """Relative link from ``out_dir`` (relative to the working directory) to the
     project's docs/ (``docs/`` if not found)."""
@@ -121,9 +112,9 @@ def write_dossier(results: Any, out_dir: str | os.PathLike[str], formats: Iterab
     returns the paths written. ReportError for an unusable directory (not a
     dossier, in use by another process); ``shown_out``: see :func:`render_dossier`."""
     out = Path(out_dir)
-    check_dossier_dir(out)  # before rendering: a directory that cannot take it fails fast
-    files = render_dossier(results, out, formats, shown_out)
     try:
+        check_target(out, owned)  # before rendering: a directory that cannot take it fails fast
+        files = render_dossier(results, out, formats, shown_out)
         replace_directory(out, files, owned)
     except OutDirError as exc:
         raise ReportError(str(exc)) from None
