@@ -9,7 +9,7 @@ from typing import Any, Iterable, Mapping
 
 from aebcheck import __version__
 from aebcheck.analysis.counterexample import counterexample
-from aebcheck.analysis.evaluate import Evaluation, evaluate_model, formal, limits, quantity_of
+from aebcheck.analysis.evaluate import Evaluation, evaluate_model
 from aebcheck.analysis.results import (
     FORMAT,
     ConstraintInfo,
@@ -25,14 +25,8 @@ from aebcheck.analysis.rootcause import root_causes
 from aebcheck.analysis.stats import clopper_pearson
 from aebcheck.analysis.summary import histogram, summarize
 from aebcheck.analysis.verdicts import Decision, decide, decides, roll_up
-from aebcheck.model.types import (
-    Constraint,
-    DecelerationConstraint,
-    DetectionConstraint,
-    LatencyConstraint,
-    Model,
-    Requirement,
-)
+from aebcheck.model.constraints import Constraint, kind_of
+from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import Batch
 
 
@@ -55,15 +49,9 @@ def created_timestamp(environ: Mapping[str, str] | None = None) -> str:
 
 
 def constraint_info(c: Constraint) -> ConstraintInfo:
-    """The constraint with its limits in the display unit of its quantity."""
-    unit, (lo, hi) = quantity_of(c).unit, limits(c)
-    if isinstance(c, LatencyConstraint):
-        return ConstraintInfo("latency", formal(c), unit, c.from_step, c.to_step, min=lo, max=hi)
-    if isinstance(c, DetectionConstraint):
-        return ConstraintInfo("detection", formal(c), unit, c.from_step, c.to_step, within=hi)
-    if isinstance(c, DecelerationConstraint):
-        return ConstraintInfo("deceleration", formal(c), unit, c.from_step, c.to_step, min=lo)
-    return ConstraintInfo("quantity", formal(c), unit, step=c.step, quantity=c.quantity, min=lo, max=hi)
+    """The constraint as its kind shows it, limits in the display unit of its quantity."""
+    kind = kind_of(c)
+    return ConstraintInfo(kind.name, kind.formal(c), kind.quantity(c).unit, **kind.shown(c))
 
 
 def requirement_result(req: Requirement, ev: Evaluation, d: Decision) -> RequirementResult:

@@ -27,6 +27,7 @@ from typing import Mapping
 import numpy as np
 
 from aebcheck.analysis.evaluate import Evaluation
+from aebcheck.model.constraints import kind_of
 from aebcheck.model.types import Model
 from aebcheck.sim.timeline import replay
 from aebcheck.sim.trace import NEVER, Batch
@@ -89,7 +90,7 @@ def counterexample(model: Model, batch: Batch, requirement: str, ev: Evaluation,
         return None  # not this seed's run (a batch that simulate did not make, e.g. a synthetic one)
     occurred = [t for t in timeline.steps.values() if t != NEVER]
     first = min(occurred) if occurred else 0
-    named = [timeline.steps.get(getattr(constraint, a, None) or "", NEVER) for a in ("from_step", "to_step", "step")]
+    named = [timeline.steps.get(sid, NEVER) for sid in kind_of(constraint).steps(constraint)]
     named = [t for t in named if t != NEVER] or occurred or [first]
     last = min(max(named), first + MAX_SPAN_NS)
     # the run ends once every step is known (later ones are closed forms): draw no empty stretch

@@ -15,7 +15,8 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-from aebcheck.model.types import LatencyConstraint, Model, Requirement
+from aebcheck.model.constraints import Span, latency_span
+from aebcheck.model.types import Model, Requirement
 from aebcheck.model.units import format_ns
 
 
@@ -68,9 +69,9 @@ class BudgetPath:
         return text
 
 
-def _latency_max(req: Requirement) -> LatencyConstraint | None:
-    c = req.constraint
-    return c if isinstance(c, LatencyConstraint) and c.max_ns is not None else None
+def _latency_max(req: Requirement) -> Span | None:
+    span = latency_span(req.constraint)
+    return span if span is not None and span.max_ns is not None else None
 
 
 def budget_paths(model: Model) -> tuple[BudgetPath, ...]:
@@ -90,7 +91,7 @@ def budget_paths(model: Model) -> tuple[BudgetPath, ...]:
     return tuple(out)
 
 
-def _walk(model: Model, req: Requirement, limit: LatencyConstraint, kids: list[Requirement]) -> BudgetPath | None:
+def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) -> BudgetPath | None:
     a, b = model.realization(limit.from_step), model.realization(limit.to_step)
     chain = next((c for c in model.chains if any(s.id == a for s in c.steps)), None)
     if chain is None or not any(s.id == b for s in chain.steps):
@@ -114,8 +115,8 @@ def _walk(model: Model, req: Requirement, limit: LatencyConstraint, kids: list[R
 
     starting: dict[str, tuple[Requirement, str]] = {}
     for k in kids:
-        c = k.constraint
-        assert isinstance(c, LatencyConstraint)
+        c = _latency_max(k)
+        assert c is not None  # kids have one
         to = model.realization(c.to_step)
         if reaches(to, b):
             starting.setdefault(model.realization(c.from_step), (k, to))

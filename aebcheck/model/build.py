@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from aebcheck.model import constraints
 from aebcheck.model import types as t
 from aebcheck.model.behaviors import BEHAVIORS
 from aebcheck.model.units import UnitError, period_ns, si, time_ns
@@ -99,18 +100,28 @@ def _params(behavior: str, raw: dict, pointer: str) -> dict[str, object]:
     return out
 
 
+class _Fields:
+    """A constraint's fields for its kind's ``build`` (:class:`constraints.base.Reader`):
+    quantities normalised, errors raised with the field's pointer."""
+
+    def __init__(self, raw: dict, pointer: str):
+        self.raw, self.pointer = raw, pointer
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.raw
+
+    def word(self, name: str) -> str:
+        return self.raw[name]
+
+    def time_ns(self, name: str) -> int:
+        return _q(time_ns, self.raw[name], f"{self.pointer}/{name}")
+
+    def si(self, name: str, dimension: str) -> float:
+        return _q(si, self.raw[name], f"{self.pointer}/{name}", dimension)
+
+
 def _constraint(raw: dict, pointer: str) -> t.Constraint:
-    kind = raw["kind"]
-    if kind == "latency":
-        bounds = {f"{k}_ns": _q(time_ns, raw[k], f"{pointer}/{k}") for k in ("min", "max") if k in raw}
-        return t.LatencyConstraint(raw["from"], raw["to"], **bounds)
-    if kind == "deceleration":
-        return t.DecelerationConstraint(raw["from"], raw["to"], _q(si, raw["min"], pointer + "/min", "acceleration"))
-    if kind == "detection":
-        return t.DetectionConstraint(raw["from"], raw["to"], _q(time_ns, raw["within"], pointer + "/within"))
-    dimension = t.QUANTITY_DIMENSIONS[raw["quantity"]]
-    bounds = {k: _q(si, raw[k], f"{pointer}/{k}", dimension) for k in ("min", "max") if k in raw}
-    return t.QuantityConstraint(raw["step"], raw["quantity"], **bounds)
+    return constraints.kind(raw["kind"]).build(_Fields(raw, pointer))
 
 
 def _chain(cid: str, raw: dict) -> t.EventChain:

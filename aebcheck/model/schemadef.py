@@ -15,9 +15,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from aebcheck.model import constraints
 from aebcheck.model.behaviors import BEHAVIORS, SCENARIO_EVENTS
-from aebcheck.model.types import LEVELS, QUANTITIES, QUANTITY_DIMENSIONS
-from aebcheck.model.units import SI_UNIT
+from aebcheck.model.constraints.base import Field, Value
+from aebcheck.model.types import LEVELS
 
 SCHEMA_ID = "urn:aebcheck:schema:model:1"
 ID_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_. -]*$"
@@ -100,40 +101,56 @@ def _params(spec) -> dict:
     return obj(f"parameters of behavior {spec.name}", props, tuple(required))
 
 
+def _value(v: Value) -> dict:
+    return text(v.description) if v.dimension is None else qty(v.description, v.dimension, example=v.example)
+
+
+def _either(items: list[str], serial: bool = False) -> str:
+    """``"a, b or c"`` (``"a, b, or c"`` when ``serial``)."""
+    if len(items) < 3:
+        return " or ".join(items)
+    return ", ".join(items[:-1]) + ("," if serial else "") + " or " + items[-1]
+
+
+def _listed(users: list[tuple[str, Field]]) -> dict:
+    """A field at the top of the constraint schema, for editors: its phrase, with the
+    kinds' details when several share it, or prefixed by the kind that owns it."""
+    first = users[0][1]
+    if any(f.phrase != first.phrase for _, f in users):
+        raise ValueError(f"constraint kinds describe field {first.name!r} differently: {[k for k, _ in users]}")
+    details = [f.detail for _, f in users if f.detail]
+    desc = first.phrase + (f" ({_either(details, serial=True)})" if details else "")
+    out = text(desc if len(users) > 1 else f"{users[0][0]}: {desc}")
+    return out | ({"enum": list(first.choices)} if first.choices else {})
+
+
 def _constraint() -> dict:
-    t = lambda d: qty(d, "time", example="800 ms")  # noqa: E731
-    kinds = {
-        "latency": ({"from": text("step"), "to": text("step"), "min": t("lower bound of t(to) - t(from)"),
-                     "max": t("upper bound of t(to) - t(from)")}, ("from", "to")),
-        "deceleration": ({"from": text("step"), "to": text("step"),
-                          "min": qty("least mean deceleration", "acceleration", example="4 m/s^2")},
-                         ("from", "to", "min")),
-        "detection": ({"from": text("step"), "to": text("step"),
-                       "within": t("to must occur no later than this after from")}, ("from", "to", "within")),
-        "quantity": ({"step": text("step"), "quantity": text("quantity")}, ("step", "quantity")),
-    }
-    branches = []
-    for kind, (props, required) in kinds.items():
-        then = {"required": list(required), "propertyNames": {"enum": ["kind", *props] + (
-            ["min", "max"] if kind == "quantity" else [])}, "properties": props}
-        branches.append({"if": {"properties": {"kind": {"const": kind}}}, "then": then})
-    for quantity, dim in QUANTITY_DIMENSIONS.items():
-        ex = f"0 {SI_UNIT[dim]}"
-        branches.append({"if": {"properties": {"kind": {"const": "quantity"}, "quantity": {"const": quantity}}},
-                         "then": {"properties": {"min": qty("lower bound", dim, example=ex),
-                                                 "max": qty("upper bound", dim, example=ex)}}})
+    """One ``if kind == ...`` branch per registered kind (its fields, what it
+    requires and allows), the branches of fields that a selector refines, and every
+    kind's fields listed at the top (steps, then selectors, then bounds)."""
+    kinds = constraints.kinds()
+    branches: list[dict] = []
+    refined: list[dict] = []
+    for k in kinds:
+        then = {"required": [f.name for f in k.fields if f.required],
+                "propertyNames": {"enum": ["kind", *(f.name for f in k.fields)]},
+                "properties": {f.name: _value(f.value) for f in k.fields if f.value is not None}}
+        cases = [{"if": {"properties": {"kind": {"const": k.name}, r.selector: {"const": r.equals}}},
+                  "then": {"properties": {name: _value(v) for name, v in r.values}}} for r in k.refinements]
+        # a kind with refined fields comes after the others, followed by its refinements
+        (refined if cases else branches).extend([{"if": {"properties": {"kind": {"const": k.name}}}, "then": then},
+                                                 *cases])
+    users: dict[str, list[tuple[str, Field]]] = {}
+    for role in ("step", "selector", "bound"):
+        for k in kinds:
+            for f in k.fields:
+                if f.role == role:
+                    users.setdefault(f.name, []).append((k.name, f))
+    names = [k.name for k in kinds]
     return obj("the timing (or physical) constraint on event-chain steps", {
-        "kind": {"type": "string", "description": "latency, deceleration, quantity or detection",
-                 "enum": ["latency", "deceleration", "quantity", "detection"]},
-        "from": text("the step where the measured interval starts"),
-        "to": text("the step where the measured interval ends"),
-        "step": text("quantity: the step at which the quantity is recorded"),
-        "quantity": {"type": "string", "description": "quantity: what is recorded (gap in m, speed in m/s)",
-                     "enum": list(QUANTITIES)},
-        "min": text("lower bound (a time, an acceleration, or the quantity's unit)"),
-        "max": text("upper bound (a time or the quantity's unit)"),
-        "within": text("detection: the time within which 'to' must follow 'from'"),
-    }, ("kind",), allOf=branches)
+        "kind": {"type": "string", "description": _either(names), "enum": names},
+        **{name: _listed(u) for name, u in users.items()},
+    }, ("kind",), allOf=branches + refined)
 
 
 def _observes() -> dict:

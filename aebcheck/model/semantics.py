@@ -11,6 +11,7 @@ from typing import Iterable, Mapping
 from aebcheck.model import types as t
 from aebcheck.model.behaviors import BEHAVIORS, GENERIC_EVENTS, SCENARIO_EVENT_SOURCES
 from aebcheck.model.budgets import BudgetPath, Segment, budget_paths
+from aebcheck.model.constraints import kind_of
 from aebcheck.model.problems import Problem, did_you_mean, pointer
 from aebcheck.model.semantics_arch import check_architecture
 from aebcheck.model.yamlsafe import Tree
@@ -241,21 +242,21 @@ def _traces(rid: str, graph: dict[str, list[str]], paragraphs: set[str], model: 
 
 
 def _constraint(model: t.Model, q: t.Requirement, ptr: str, r: Report) -> None:
+    """The steps a constraint names exist, are white-box for a budget and are
+    distinct; then its kind's own checks (:meth:`ConstraintKind.check`)."""
     c = q.constraint
+    k = kind_of(c)
     view = {s.id: ch.view for ch in model.chains for s in ch.steps}
-    names = [("step", c.step)] if isinstance(c, t.QuantityConstraint) else [("from", c.from_step), ("to", c.to_step)]
+    names = list(zip(k.step_fields, k.steps(c)))
     for key, sid in names:
         if sid not in view:
             r.error(f"{ptr}/{key}", f"{q.id} constrains unknown step {sid!r}{did_you_mean(sid, view)}")
         elif q.level == "budget" and view[sid] != "white-box":
             r.error(f"{ptr}/{key}", f"budget {q.id} constrains {sid!r}, a black-box step; a budget constrains "
                     f"white-box steps (use the step that realizes it)")
-    if len(names) == 2 and names[0][1] == names[1][1]:
-        r.error(ptr + "/to", f"{q.id}: 'from' and 'to' are the same step {names[0][1]!r}")
-    lo, hi = (c.min_ns, c.max_ns) if isinstance(c, t.LatencyConstraint) else \
-        (c.min, c.max) if isinstance(c, t.QuantityConstraint) else (0, 0)
-    if isinstance(c, (t.LatencyConstraint, t.QuantityConstraint)):
-        if lo is None and hi is None:
-            r.error(ptr, f"{q.id}: a {c.kind} constraint needs 'min', 'max' or both")
-        elif lo is not None and hi is not None and lo > hi:
-            r.error(ptr + "/min", f"{q.id}: min is greater than max")
+    for i, (first, sid) in enumerate(names):
+        for key, other in names[i + 1:]:
+            if other == sid:
+                r.error(f"{ptr}/{key}", f"{q.id}: '{first}' and '{key}' are the same step {sid!r}")
+    for key, message in k.check(c):
+        r.error(f"{ptr}/{key}" if key else ptr, f"{q.id}: {message}")

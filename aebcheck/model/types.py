@@ -10,6 +10,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal, Mapping, Union
 
+from aebcheck.model.constraints import (  # noqa: F401 (re-exported)
+    QUANTITIES,
+    QUANTITY_DIMENSIONS,
+    Constraint,
+    DecelerationConstraint,
+    DetectionConstraint,
+    LatencyConstraint,
+    QuantityConstraint,
+)
+
 # --- ontology -----------------------------------------------------------------
 
 #: Requirement levels, from the paper's ontology (section III-B): legal language,
@@ -54,63 +64,10 @@ class Acceptance:
 
 
 # --- constraints (times in ns, other values SI) --------------------------------
-
-
-@dataclass(frozen=True)
-class LatencyConstraint:
-    """``min_ns <= t(to_step) - t(from_step) <= max_ns`` (either bound optional)."""
-
-    from_step: str
-    to_step: str
-    min_ns: int | None = None
-    max_ns: int | None = None
-    kind: Literal["latency"] = "latency"
-
-
-@dataclass(frozen=True)
-class DecelerationConstraint:
-    """Mean deceleration ``(v(from) - v(to)) / (t(to) - t(from)) >= min`` [m/s^2]."""
-
-    from_step: str
-    to_step: str
-    min: float
-    kind: Literal["deceleration"] = "deceleration"
-
-
-@dataclass(frozen=True)
-class QuantityConstraint:
-    """A quantity recorded at a step within ``[min, max]``.
-
-    ``quantity`` is one of :data:`QUANTITIES` (``gap`` to the object in m,
-    ego ``speed`` in m/s).
-    """
-
-    step: str
-    quantity: str
-    min: float | None = None
-    max: float | None = None
-    kind: Literal["quantity"] = "quantity"
-
-
-@dataclass(frozen=True)
-class DetectionConstraint:
-    """``to_step`` must occur no later than ``within_ns`` after ``from_step``.
-
-    Its violation rate is the probability of *no* detection within the time,
-    the paper's DET ERROR RATE. Differs from a latency constraint in intent
-    (a probabilistic quality target) and in formal notation.
-    """
-
-    from_step: str
-    to_step: str
-    within_ns: int
-    kind: Literal["detection"] = "detection"
-
-
-Constraint = Union[LatencyConstraint, DecelerationConstraint, QuantityConstraint, DetectionConstraint]
-#: quantity constraint -> the unit dimension of its limits (``units.UNITS``)
-QUANTITY_DIMENSIONS: dict[str, str] = {"gap": "length", "speed": "speed"}
-QUANTITIES: tuple[str, ...] = tuple(QUANTITY_DIMENSIONS)
+# One module per kind in aebcheck.model.constraints (imported above, re-exported
+# here for the requirement that carries one): LatencyConstraint,
+# DecelerationConstraint, QuantityConstraint, DetectionConstraint; Constraint is
+# their closed union.
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from typing import Any, Iterable, Mapping
 
+from aebcheck.model import constraints
 from aebcheck.report import diagrams, figures
 from aebcheck.report.analytic import analytic_section, entries_by_id
 from aebcheck.report.commands import reproduce
@@ -102,8 +103,9 @@ def flatten(roots: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def _constraint_steps(spec: Mapping[str, Any]) -> list[str]:
+    """The steps the requirement's constraint names (its kind's step fields)."""
     c = (spec or {}).get("constraint") or {}
-    return [str(c[k]) for k in ("from", "to", "step") if k in c]
+    return [str(c[k]) for k in constraints.kind(c["kind"]).step_fields if k in c] if c else []
 
 
 def matrices(doc: Mapping[str, Any]) -> dict[str, Any]:

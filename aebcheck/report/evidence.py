@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
+from aebcheck.model import constraints
 from aebcheck.model.units import format_ns
 from aebcheck.report import figures
 from aebcheck.report.commands import replay_command
@@ -21,24 +22,16 @@ SUMMARY_KEYS = (("min", "min"), ("p1", "1st percentile"), ("p50", "median"), ("p
 
 
 def limits(entry: Mapping[str, Any]) -> tuple[float | None, float | None]:
-    """``(lower, upper)`` allowed bounds of the measured quantity, in its unit
-    (a detection's ``within`` bounds the latency to the detection from above)."""
+    """``(lower, upper)`` allowed bounds of the measured quantity, in its unit, as
+    the entry's constraint kind reads them (a detection's ``within`` is an upper bound)."""
     c = entry["constraint"]
-    upper = c.get("max") if c.get("max") is not None else c.get("within")
-    return c.get("min"), upper
+    return constraints.kind(c["kind"]).allowed(c)
 
 
 def measured_term(entry: Mapping[str, Any]) -> str:
     """What the x axis shows, in the paper's notation: ``"latency t2 - t1"``."""
     c = entry["constraint"]
-    name = entry["quantity"]["name"]
-    if c["kind"] in ("latency", "detection"):
-        return f"{name} {c.get('to')} \u2212 {c.get('from')}"
-    if c["kind"] == "deceleration":
-        return f"mean deceleration from {c.get('from')} to {c.get('to')}"
-    if c["kind"] == "quantity":
-        return f"{name} at {c.get('step')}"
-    return str(name)
+    return constraints.kind(c["kind"]).term(c, entry["quantity"]["name"])
 
 
 def _root_causes(rid: str, data: Mapping[str, Any]) -> list[dict[str, Any]]:

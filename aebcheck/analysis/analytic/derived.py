@@ -18,7 +18,8 @@ from dataclasses import dataclass
 from aebcheck import physics
 from aebcheck.analysis.analytic.bounds import duerr_bound
 from aebcheck.analysis.analytic.paths import ChainPath, Stage, _stage, data_paths
-from aebcheck.model.types import Choice, FixedValue, LatencyConstraint, Model, Normal, Uniform
+from aebcheck.model.constraints import latency_span
+from aebcheck.model.types import Choice, FixedValue, Model, Normal, Uniform
 
 NS = 1e-9
 
@@ -65,8 +66,8 @@ def processing_budgets(model: Model, step_id: str) -> tuple[list[str], int]:
     path = _ancestors_path(model, step_id)
     spans = []
     for req in model.requirements:
-        c = req.constraint
-        if req.level == "budget" and isinstance(c, LatencyConstraint) and c.max_ns is not None:
+        c = latency_span(req.constraint)
+        if req.level == "budget" and c is not None and c.max_ns is not None:
             a, b = model.realization(c.from_step), model.realization(c.to_step)
             if a in path and b in path and path.index(a) < path.index(b):
                 spans.append((path.index(a), path.index(b), req.id, c.max_ns))

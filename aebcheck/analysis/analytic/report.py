@@ -20,7 +20,8 @@ from aebcheck.analysis.analytic import exact
 from aebcheck.analysis.analytic.bounds import chain_bounds, classify
 from aebcheck.analysis.analytic.derived import Quantity, derive
 from aebcheck.analysis.analytic.paths import resolve
-from aebcheck.model.types import DetectionConstraint, LatencyConstraint, Model, Requirement
+from aebcheck.model.constraints import Span, timing_span
+from aebcheck.model.types import Model, Requirement
 
 FORMAT = 1
 
@@ -70,9 +71,10 @@ def _ns(seconds: float) -> int:
     return int(round(seconds * 1e9))
 
 
-def _limits(req: Requirement) -> tuple[int | None, int | None]:
-    c = req.constraint
-    return (None, c.within_ns) if isinstance(c, DetectionConstraint) else (c.min_ns, c.max_ns)
+def _span(req: Requirement) -> Span:
+    span = timing_span(req.constraint)
+    assert span is not None  # analyze() takes only these
+    return span
 
 
 def _prob_class(best: int, worst: int, lo, hi, p: exact.ExactProbability | None) -> str:
@@ -81,8 +83,8 @@ def _prob_class(best: int, worst: int, lo, hi, p: exact.ExactProbability | None)
 
 
 def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, why_not: str) -> ConstraintAnalysis:
-    c = req.constraint
-    lo, hi = _limits(req)
+    c = _span(req)
+    lo, hi = c.min_ns, c.max_ns
     pair = resolve(model, c.from_step, c.to_step)
     base = dict(requirement=req.id, level=req.level, from_step=c.from_step, to_step=c.to_step, min_ns=lo, max_ns=hi,
                 pair=pair.kind, max_violation_rate=req.acceptance.max_violation_rate)
@@ -137,7 +139,7 @@ def analyze(model: Model) -> AnalyticReport:
     except exact.NotExact as exc:
         ref, why_not = None, str(exc)
     rows = tuple(_analyse(model, r, ref, why_not) for r in model.constrained
-                 if isinstance(r.constraint, (LatencyConstraint, DetectionConstraint)))
+                 if timing_span(r.constraint) is not None)
     return AnalyticReport(FORMAT, model.name, rows, derive(model), why_not)
 
 

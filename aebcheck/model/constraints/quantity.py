@@ -1,0 +1,116 @@
+"""``quantity``: a quantity recorded at a step within ``[min, max]``.
+
+The quantities are what a simulation records at every step: the ``gap`` to the
+object (m) and the ego ``speed`` (m/s). Compared with the tolerance band of
+:func:`~aebcheck.model.constraints.base.tolerance_band`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal, Mapping, Sequence
+
+from aebcheck.model.constraints.base import (
+    ConstraintKind,
+    Field,
+    Measured,
+    Quantity,
+    Reader,
+    Refinement,
+    Shown,
+    StepColumns,
+    Value,
+    bounded,
+    min_max_problems,
+)
+from aebcheck.model.units import SI_UNIT
+
+#: quantity -> the unit dimension of its limits (``units.UNITS``)
+QUANTITY_DIMENSIONS: dict[str, str] = {"gap": "length", "speed": "speed"}
+QUANTITIES: tuple[str, ...] = tuple(QUANTITY_DIMENSIONS)
+_UNITS = {q: SI_UNIT[d] for q, d in QUANTITY_DIMENSIONS.items()}  # gap: m, speed: m/s
+
+
+@dataclass(frozen=True)
+class QuantityConstraint:
+    """A quantity recorded at a step within ``[min, max]``.
+
+    ``quantity`` is one of :data:`QUANTITIES` (``gap`` to the object in m,
+    ego ``speed`` in m/s).
+    """
+
+    step: str
+    quantity: str
+    min: float | None = None
+    max: float | None = None
+    kind: Literal["quantity"] = "quantity"
+
+
+def _bound(limit: float, unit: str) -> str:
+    return f"{limit:g} {unit}"
+
+
+class QuantityKind(ConstraintKind[QuantityConstraint]):
+    name = "quantity"
+    type = QuantityConstraint
+    fields = (
+        Field("step", "step", "the step at which the quantity is recorded", Value("step"), required=True),
+        Field("quantity", "selector",
+              "what is recorded (" + ", ".join(f"{q} in {u}" for q, u in _UNITS.items()) + ")",
+              Value("quantity"), required=True, choices=QUANTITIES),
+        Field("min", "bound", "lower bound", None, detail="the quantity's unit"),
+        Field("max", "bound", "upper bound", None, detail="the quantity's unit"),
+    )
+    refinements = tuple(
+        Refinement("quantity", q, (("min", Value("lower bound", d, f"0 {SI_UNIT[d]}")),
+                                   ("max", Value("upper bound", d, f"0 {SI_UNIT[d]}"))))
+        for q, d in QUANTITY_DIMENSIONS.items())
+
+    def build(self, fields: Reader) -> QuantityConstraint:
+        quantity = fields.word("quantity")
+        dimension = QUANTITY_DIMENSIONS[quantity]
+        return QuantityConstraint(fields.word("step"), quantity,
+                                  min=fields.si("min", dimension) if "min" in fields else None,
+                                  max=fields.si("max", dimension) if "max" in fields else None)
+
+    def steps(self, c: QuantityConstraint) -> tuple[str, ...]:
+        return (c.step,)
+
+    def check(self, c: QuantityConstraint) -> tuple[tuple[str, str], ...]:
+        return min_max_problems(self.name, c.min, c.max)
+
+    def quantity(self, c: QuantityConstraint) -> Quantity:
+        return Quantity(c.quantity, _UNITS[c.quantity])
+
+    def formal(self, c: QuantityConstraint) -> str:
+        term, unit = f"{c.quantity}({c.step})", _UNITS[c.quantity]
+        if c.min is not None and c.max is not None:
+            return f"{_bound(c.min, unit)} <= {term} <= {_bound(c.max, unit)}"
+        if c.min is not None:
+            return f"{term} >= {_bound(c.min, unit)}"
+        assert c.max is not None  # semantics: min, max or both
+        return f"{term} <= {_bound(c.max, unit)}"
+
+    def limits(self, c: QuantityConstraint) -> tuple[float | None, float | None]:
+        return c.min, c.max
+
+    def measure(self, c: QuantityConstraint, steps: Sequence[StepColumns]) -> Measured:
+        import numpy as np
+
+        (at,) = steps
+        values = np.array({"gap": at.gap, "speed": at.speed}[c.quantity], dtype=np.float64)
+        missing = ~at.occurred | np.isnan(values)
+        values[missing] = np.nan
+        return Measured(values, missing | bounded(values, c.min, c.max), missing, exact=False)
+
+    def shown(self, c: QuantityConstraint) -> Shown:
+        return Shown(step=c.step, quantity=c.quantity, min=c.min, max=c.max)
+
+    def term(self, shown: Mapping[str, Any], quantity: str) -> str:
+        return f"{quantity} at {shown.get('step')}"
+
+    def allowed(self, shown: Mapping[str, Any]) -> tuple[float | None, float | None]:
+        return shown.get("min"), shown.get("max")
+
+
+KIND = QuantityKind()
