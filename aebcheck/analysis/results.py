@@ -18,6 +18,7 @@ from aebcheck.analysis.evaluate import Quantity
 from aebcheck.analysis.rootcause import RootCause
 from aebcheck.analysis.summary import Histogram, Summary
 from aebcheck.analysis.verdicts import compliant
+from aebcheck.model import constraints
 
 FORMAT = 1
 
@@ -240,6 +241,7 @@ def _build(cls: type, data: Mapping[str, Any], **nested: Any) -> Any:
 
 
 def _requirement(d: Mapping[str, Any]) -> RequirementResult:
+    constraints.kind(d["constraint"]["kind"])  # the dossier shows it through its kind: unknown is malformed
     return _build(RequirementResult, d, constraint=_build(ConstraintInfo, d["constraint"]),
                   quantity=_build(Quantity, d["quantity"]), summary=_build(Summary, d["summary"]),
                   histogram=_build(Histogram, d["histogram"]), interval=tuple(d["interval"]))

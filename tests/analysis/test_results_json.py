@@ -104,6 +104,13 @@ def test_from_json_rejects_other_documents(results):
         Results.from_dict(data)
 
 
+def test_from_json_rejects_a_constraint_kind_it_cannot_show(results):
+    data = json.loads(results.to_json())
+    data["requirements"][0]["constraint"]["kind"] = "latncy"
+    with pytest.raises(ResultsError, match=r"malformed.*unknown constraint kind 'latncy'.*'latency'"):
+        Results.from_dict(data)
+
+
 def test_created_timestamp():
     assert created_timestamp({"SOURCE_DATE_EPOCH": "0"}) == "1970-01-01T00:00:00Z"
     assert created_timestamp({"SOURCE_DATE_EPOCH": "1759276800"}) == "2025-10-01T00:00:00Z"
