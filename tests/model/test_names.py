@@ -8,7 +8,10 @@ import pytest
 
 from aebcheck.model.names import ID_MAX, slug, slug_collisions
 from aebcheck.report.ids import figure_file
-from conftest import line_of
+
+def line_of(text: str, needle: str) -> int:
+    return text[: text.index(needle)].count("\n") + 1
+
 
 ACQ = "  ACQ-BUDGET:\n    level: budget\n"
 
