@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import re
 from typing import Any, Mapping
+from urllib.parse import quote
 
 import jinja2
 from markupsafe import Markup, escape
@@ -24,19 +25,46 @@ from markupsafe import Markup, escape
 from aebcheck.report.figures import fmt_value
 from aebcheck.report.ids import anchor
 
-_MD_SPECIAL = re.compile(r"([\\`*_\[\]|~])")
+#: characters that Markdown interprets anywhere in a line (CommonMark 2.4: each is
+#: ASCII punctuation, so a backslash makes it literal); ``$`` opens GitHub's math,
+#: ``!`` an image when a link follows
+_MD_SPECIAL = re.compile(r"([\\`*_\[\]|~$!])")
+#: what opens a block when it starts a line: an ATX heading, a bullet list item, a
+#: thematic break or setext underline, an ordered list item (its ``.``/``)`` is
+#: escaped). ``>`` and ``<`` are HTML-escaped, ``*``, ``_`` and fences above.
+_MD_LEADING = re.compile(r"#{1,6}(?= |$)|[-+](?= |$)|(?:[-=] *)+$|\d{1,9}(?=[.)](?: |$))")
 
 
 def md_escape(value: Any) -> Markup:
-    """Text for Markdown: HTML-escaped, then Markdown's own syntax characters
-    backslash-escaped, newlines folded (table cells are single lines)."""
+    """Text for Markdown, shown as the same text wherever it stands (a paragraph,
+    a heading, a table cell, a link label): HTML-escaped (``<``, ``>``, ``&``,
+    quotes), then Markdown's own syntax characters backslash-escaped, a leading
+    block marker (``# ``, ``- ``, ``1. ``, ``---``) made literal, and whitespace
+    (newlines too) folded to single spaces, so a table cell stays one line."""
     if isinstance(value, Markup):
         return value
-    text = " ".join(str(value).split())
-    html = str(escape(text))
-    # escape Markdown syntax, but not the '#' of numeric entities like &#39;
-    return Markup(re.sub(r"&#(\d+);|" + _MD_SPECIAL.pattern,
-                         lambda m: m.group(0) if m.group(1) else "\\" + m.group(2), html))
+    text = str(escape(" ".join(str(value).split())))
+    text = _MD_SPECIAL.sub(r"\\\1", text)  # the entities' '&', '#' and ';' are not special
+    lead = _MD_LEADING.match(text)
+    if lead:  # a digit cannot be escaped: an ordered list marker's '.' or ')' after it can
+        text = text[:lead.end()] + "\\" + text[lead.end():] if text[0].isdigit() else "\\" + text
+    return Markup(text)
+
+
+def md_code_block(text: Any, info: str = "") -> Markup:
+    """``text`` verbatim as a fenced code block: the fence is one backtick longer than
+    the longest run of backticks in ``text`` (at least three), so no line of the
+    text can close it (CommonMark 4.5); nothing inside a code block is interpreted."""
+    body = str(text)
+    fence = "`" * max(3, 1 + max((len(run) for run in re.findall(r"`+", body)), default=0))
+    return Markup(f"{fence}{info}\n{body}\n{fence}")
+
+
+def md_url(href: Any) -> Markup:
+    """A link destination (a relative file or ``#anchor``) for Markdown:
+    percent-encoded except ``/`` and ``#``, so spaces, parentheses, ``<`` or a
+    scheme's ``:`` in a file name cannot end the link or make it another one."""
+    return Markup(quote(str(href), safe="/#"))
 
 
 def pretty_formal(text: Any) -> str:
@@ -75,7 +103,7 @@ def environment(fmt: str) -> jinja2.Environment:
         autoescape=True, undefined=jinja2.StrictUndefined,
         trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
     )
-    env.filters.update(md=md_escape, formal=pretty_formal, percent=percent, number=number, interval=interval)
+    env.filters.update(md=md_escape, md_code_block=md_code_block, md_url=md_url, formal=pretty_formal, percent=percent, number=number, interval=interval)
     env.globals.update(format=fmt, anchor=anchor)
     return env
 
