@@ -23,7 +23,7 @@ MAX_CONFIGURATIONS = 10_000
 #: a range expanding to more values than this is surely a typo in its step
 MAX_RANGE_VALUES = 1_000
 
-_PATH = re.compile(r"^[A-Za-z_][\w\-]*(\.[\w\-]+)*$")
+_PATH = re.compile(r"[A-Za-z_][\w\-]*(\.[\w\-]+)*")  # fullmatch: "$" would let a final newline pass
 _PLAIN = re.compile(r"^\s*[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d{1,3})?\s*$")
 _UNIT_SPLIT = re.compile(r"^\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(\S*)\s*$")
 
@@ -184,7 +184,7 @@ def parse_lever(spec: str) -> Lever:
     path = path.strip()
     if not sep or not path:
         raise LeverError(f"cannot read --vary {spec!r}: write PATH=V1,V2,... or PATH=LO..HI:STEP")
-    if not _PATH.match(path):
+    if not _PATH.fullmatch(path):
         raise LeverError(f"--vary {spec!r}: {path!r} is not a dotted model path such as "
                          "functions.data_acquisition.activation.periodic.frequency")
     values = parse_values(rest)

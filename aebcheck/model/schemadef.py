@@ -20,7 +20,17 @@ from aebcheck.model.types import LEVELS, QUANTITIES, QUANTITY_DIMENSIONS
 from aebcheck.model.units import SI_UNIT
 
 SCHEMA_ID = "urn:aebcheck:schema:model:1"
-ID_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_. -]*$"
+
+
+def whole(regex: str) -> str:
+    """A ``pattern`` that the whole string must match, alike in ECMA-262 (editors) and
+    in Python's ``re`` (jsonschema's ``re.search``): Python's ``$`` also matches before
+    a final newline (``"X-1\\n"`` would pass), which ``(?!\\n)`` rules out; ``\\Z``
+    is not ECMA-262."""
+    return f"^{regex}$(?!\\n)"
+
+
+ID_PATTERN = whole(r"[A-Za-z0-9][A-Za-z0-9_. -]*")
 
 
 def obj(desc: str, props: dict, required: tuple[str, ...] = (), **extra) -> dict:
@@ -165,7 +175,7 @@ def _function() -> dict:
                      "enum": list(BEHAVIORS)},
         "params": {"type": "object", "description": "the behavior's parameters (quantities with units)"},
         "activation": {"type": ["string", "object"], "description": "'triggered' (by an input) or {periodic: ...}",
-                       "pattern": "^triggered$", "properties": {"periodic": periodic},
+                       "pattern": whole("triggered"), "properties": {"periodic": periodic},
                        "required": ["periodic"], "additionalProperties": False,
                        "x-message": "must be 'triggered' or {periodic: {frequency: 10 Hz, phase: random}}"},
         "execution": time_dist("execution time of one job (default 0 ms)"),
@@ -224,7 +234,7 @@ def _document() -> dict:
         "properties": {
             "aebcheck": {"description": "format version", "const": 1},
             "extends": text("a model file this one extends (relative path); mappings merge, the rest is replaced"),
-            "name": {"type": "string", "description": "identifier of the model", "pattern": r"^[A-Za-z0-9_.-]+$"},
+            "name": {"type": "string", "description": "identifier of the model", "pattern": whole(r"[A-Za-z0-9_.-]+")},
             "title": text("display name"),
             "description": text("free text"),
             "regulations": idmap("regulations by id", obj("a regulation", {

@@ -26,7 +26,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-_CREATED = re.compile(r"^\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z$")
+_CREATED = re.compile(r"\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z")  # fullmatch: "$" would let "...Z\n" pass
 
 
 def _shown(path: Path) -> str:
@@ -79,7 +79,7 @@ def created_from(timestamp: str | None, environ=os.environ) -> str:
     from aebcheck.analysis import CreatedError, created_timestamp
 
     if timestamp is not None:
-        if not _CREATED.match(timestamp):
+        if not _CREATED.fullmatch(timestamp):
             raise SystemExit(f"--timestamp must be YYYY-MM-DDTHH:MM:SSZ (UTC), got {timestamp!r}")
         return timestamp
     try:

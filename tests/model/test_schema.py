@@ -86,3 +86,45 @@ def test_schema_messages_at_the_offending_node(variant, old, new, needle, messag
     assert any(message in p.message for p in problems), [str(p) for p in problems]
     p = next(p for p in problems if message in p.message)
     assert p.path == path and p.line == text[: text.index(needle)].count("\n") + 1
+
+
+def _patterns(node):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            if k == "pattern" and isinstance(v, str):
+                yield v
+            else:
+                yield from _patterns(v)
+    elif isinstance(node, list):
+        for v in node:
+            yield from _patterns(v)
+
+
+#: a string that each pattern of the shipped schemas must accept
+PATTERN_EXAMPLES = ("UN-R131 5.2.1.1", "aeb_highway_baseline", "triggered", "ab" * 32,
+                    "2025-10-01T00:00:00Z")
+
+
+@pytest.mark.parametrize("name", ["model.schema.json", "results.schema.json", "sweep.schema.json"])
+def test_every_schema_pattern_matches_whole_strings_under_python_re(name):
+    """jsonschema applies a pattern with re.search, where '$' also matches before a
+    final newline: "X-1\\n" passed as an id. Every pattern must refuse that."""
+    import re
+
+    for pattern in set(_patterns(json.loads((ROOT / "schemas" / name).read_text(encoding="utf-8")))):
+        examples = [x for x in PATTERN_EXAMPLES if re.search(pattern, x)]
+        assert examples, f"{pattern}: add an example it accepts to PATTERN_EXAMPLES"
+        for x in examples:
+            for bad in (x + "\n", x + "\n\n", "\n" + x):
+                assert not re.search(pattern, bad), (pattern, bad)
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("  ECREQ-2:\n", '  "ECREQ-2\\n":\n', "invalid id 'ECREQ-2\\n' in requirements"),
+    ("name: aeb_highway_baseline", 'name: "aeb_highway_baseline\\n"', "does not match the pattern"),
+    ("activation: triggered", 'activation: "triggered\\n"', "must be 'triggered' or {periodic"),
+])
+def test_a_trailing_newline_does_not_make_a_valid_id_or_name(variant, old, new, message):
+    path, text, model, problems = variant(old, new)
+    assert model is None
+    assert any(message in p.message for p in problems), [str(p) for p in problems]

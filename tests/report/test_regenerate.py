@@ -72,5 +72,7 @@ def test_timestamp_option_is_checked(monkeypatch):
     assert created_from(None, {"SOURCE_DATE_EPOCH": "0"}) == "1970-01-01T00:00:00Z"
     with pytest.raises(SystemExit):
         created_from("yesterday")
+    with pytest.raises(SystemExit):  # "$" alone would let a final newline into results.json
+        created_from("2026-12-12T00:00:00Z\n")
     with pytest.raises(SystemExit):
         created_from(None, {"SOURCE_DATE_EPOCH": "soon"})
