@@ -1,6 +1,8 @@
 """Composition: ``extends`` (a model reuses a base model) and ``--set`` overrides.
 
-``extends: base.yaml`` names a file relative to the extending file. The result is
+``extends: base.yaml`` names a file relative to the extending file; it must be a
+model (a YAML mapping with the ``aebcheck`` format key), and when it is not, the
+error says so without quoting it (:func:`_load_base`). The result is
 a deep merge: mappings merge key by key (the extending file wins), lists and
 scalars are replaced as a whole. Every node keeps the mark of the file that
 supplied it, so an error in the base is reported at the base's path and line.
@@ -39,8 +41,36 @@ def compose_file(path: str) -> tuple[Tree, list[str]]:
     return _compose(os.path.normpath(path), ())
 
 
+#: the key that makes a file a model: a file named by ``extends`` must have it
+FORMAT_KEY = "aebcheck"
+
+
+def _load_base(path: str) -> Tree:
+    """Load a file named by ``extends``; raise ModelError (at ``path``, no line) unless
+    it is a model: a YAML mapping with the format key. Anything else (a password
+    file, another program's configuration) could be any file the extending model
+    names, so no message may show its content: not its keys, not a parser's quote
+    of it. A model that does not parse says where; ``aebcheck validate`` on it alone
+    says what."""
+    def not_a_model(why: str) -> ModelError:
+        return ModelError([Problem(path, 0, 0, "", f"{path} is not an aebcheck model ({why}); "
+                                                   "its content is not shown")])
+
+    try:
+        tree = load_file(path)
+    except ModelError as exc:
+        if all(p.line == 0 for p in exc.problems):  # no such file, too large, ...: nothing of it quoted
+            raise
+        first = min((p for p in exc.problems if p.line), key=lambda p: (p.line, p.col))
+        raise not_a_model(f"not a YAML mapping: a problem at line {first.line}, column {first.col}, "
+                          f"which 'aebcheck validate' of that file shows") from None
+    if FORMAT_KEY not in tree.data:
+        raise not_a_model(f"no '{FORMAT_KEY}: 1' format key")
+    return tree
+
+
 def _compose(path: str, chain: tuple[str, ...]) -> tuple[Tree, list[str]]:
-    tree = load_file(path)
+    tree = _load_base(path) if chain else load_file(path)
     assert isinstance(tree.data, dict)  # load_file guarantees a mapping
     if "extends" not in tree.data:
         return tree, [path]

@@ -55,7 +55,7 @@ def test_error_in_base_is_reported_at_the_base(tmp_path):
 
 def test_extends_chain_too_deep(tmp_path):
     for i in range(MAX_EXTENDS + 1):
-        (tmp_path / f"m{i}.yaml").write_text(f"extends: m{i + 1}.yaml\n")
+        (tmp_path / f"m{i}.yaml").write_text(f"aebcheck: 1\nextends: m{i + 1}.yaml\n")
     with pytest.raises(ModelError, match="nested deeper than"):
         compose_file(str(tmp_path / "m0.yaml"))
 
@@ -66,6 +66,41 @@ def test_extends_must_be_a_file_name(tmp_path):
         compose_file(str(tmp_path / "m.yaml"))
     assert str(exc.value) == f"{tmp_path / 'm.yaml'}:2:10: error: 'extends' must name a model file, " \
                              "e.g. 'extends: base.yaml' (at /extends)"
+
+
+@pytest.mark.parametrize("secret", [
+    "root:$6$SECRETHASH:19000:0:99999:7:::\nalice:$6$ALICEHASH:19000:0:99999:7:::\n",  # /etc/shadow
+    "db_password: SECRET-hunter2\napi:\n  token: SECRET-TOKEN\n",  # another program's configuration
+    "SECRET-KEY: 1\nSECRET-KEY: 2\n",  # a duplicate key, which the YAML loader would quote
+    "key: !SECRET-TAG x\n",  # a tag, likewise
+    "- SECRET-1\n- SECRET-2\n",
+    "SECRET-TEXT without a colon\n",
+])
+def test_extends_never_shows_the_content_of_a_file_that_is_not_a_model(tmp_path, secret):
+    from typer.testing import CliRunner
+
+    from aebcheck.cli import app
+
+    (tmp_path / "secret").write_text(secret)
+    (tmp_path / "m.yaml").write_text("aebcheck: 1\nname: m\nextends: secret\n")
+    _, problems = check_model(tmp_path / "m.yaml")
+    assert [(p.path, p.line, p.col) for p in problems] == [(str(tmp_path / "m.yaml"), 3, 10)]
+    assert problems[0].message.startswith(f"extends 'secret': {tmp_path / 'secret'} is not an aebcheck model (")
+    assert problems[0].message.endswith("its content is not shown")
+    for args in (["validate"], ["validate", "--format", "json"], ["run", "--runs", "10", "--out"]):
+        args = args + ([str(tmp_path / "out")] if args[-1] == "--out" else [])
+        result = CliRunner().invoke(app, args[:1] + [str(tmp_path / "m.yaml")] + args[1:])
+        assert result.exit_code == 2, result.output
+        shown = result.output.replace(str(tmp_path), "DIR")  # the path may hold any word ("pytest-of-root")
+        for word in ("SECRET", "ALICE", "alice", "root", "db_password", "token"):
+            assert word not in shown, (word, shown)
+
+
+def test_a_base_that_is_a_model_is_still_reported_in_full(tmp_path):
+    (tmp_path / "base.yaml").write_text("aebcheck: 1\nname: base\nunknwn: 1\n")
+    (tmp_path / "m.yaml").write_text("aebcheck: 1\nextends: base.yaml\n")
+    _, problems = check_model(tmp_path / "m.yaml")
+    assert any(p.path == str(tmp_path / "base.yaml") and "unknown key 'unknwn'" in p.message for p in problems)
 
 
 def _tree():
