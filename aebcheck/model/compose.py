@@ -19,6 +19,7 @@ import os
 from typing import Mapping
 
 from aebcheck.model.problems import Mark, ModelError, Problem, did_you_mean, pointer
+from aebcheck.model.schema import allowed_keys
 from aebcheck.model.yamlsafe import Tree, load_file, parse_text
 
 MAX_EXTENDS = 8  #: longest chain of ``extends``
@@ -152,12 +153,14 @@ def _mark_all(value: object, ptr: str, mark: Mark, marks: dict[str, Mark]) -> No
 def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
     """(container, key, pointer) that ``dotted_path`` assigns to.
 
-    Every segment but the last must exist; the last may be a new mapping key
-    unless it looks like a typo of an existing one."""
+    Every segment but the last must exist; the last may be a new mapping key: one
+    the schema allows there (:func:`~aebcheck.model.schema.allowed_keys`, e.g. a
+    behavior's documented parameter that the model leaves at its default), or
+    any other that does not look like a typo of an allowed or existing key."""
     segs = dotted_path.split(".")
     if not dotted_path or any(not s for s in segs):
         raise ValueError(f"{dotted_path!r} is not a dotted path such as 'simulation.runs'")
-    node, i, ptr, done = doc, 0, "", []
+    node, i, ptr, done, keys = doc, 0, "", [], []
     while True:
         where = ".".join(done) or "the top level"
         if isinstance(node, list):
@@ -170,8 +173,12 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
         elif isinstance(node, dict):
             j = next((j for j in range(len(segs), i, -1) if ".".join(segs[i:j]) in node), 0)
             if not j:
+                allowed = allowed_keys(doc, keys)
+                if i == len(segs) - 1 and allowed is not None and segs[i] in allowed:
+                    return node, segs[i], ptr + pointer(segs[i])
+                known = sorted(set(node) | (allowed or set()))
                 rest = ".".join(segs[i:])
-                hint = did_you_mean(segs[i], node) or did_you_mean(rest, node)
+                hint = did_you_mean(segs[i], known) or did_you_mean(rest, known)
                 if i < len(segs) - 1 or hint:
                     raise ValueError(f"unknown path {dotted_path!r}: no key {segs[i]!r} in {where}{hint}")
                 return node, segs[i], ptr + pointer(segs[i])  # a new key; the schema judges it
@@ -180,6 +187,7 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
             raise ValueError(f"unknown path {dotted_path!r}: {where} is a value, not a mapping or list")
         ptr += pointer(key)
         done.append(str(key))
+        keys.append(key)
         if j == len(segs):
             return node, key, ptr
         node, i = node[key], j  # type: ignore[index]

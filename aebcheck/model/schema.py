@@ -148,3 +148,46 @@ def validate(tree: Tree) -> list[Problem]:
         if (ptr, key) not in suggested and not (key == "*" and ptr in hinted):  # "unknown key 'frequncy'; did you mean 'frequency'" says it all
             add(p)
     return sorted(found.values(), key=lambda p: (p.path, p.line, p.col, p.message))
+
+
+def _applicable(schema: object, instance: object) -> list[dict]:
+    """``schema`` and the subschemas that apply to ``instance`` with it: every ``allOf``
+    entry, and an ``if``'s ``then`` or ``else`` as ``instance`` decides (the behavior
+    selects its parameters, a constraint's kind its bounds)."""
+    if not isinstance(schema, dict):
+        return []
+    out = [schema]
+    for sub in schema.get("allOf", ()):
+        out += _applicable(sub, instance)
+    if "if" in schema:
+        chosen = "then" if _validator().evolve(schema=schema["if"]).is_valid(instance) else "else"
+        out += _applicable(schema.get(chosen), instance)
+    return out
+
+
+def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
+    """The keys that the model schema allows in the mapping at ``path`` (mapping keys
+    and list indices) of the composed document ``doc``: a behavior's documented
+    parameters, a constraint kind's bounds, ..., whether ``doc`` sets them or not.
+    None when any key is allowed there (a mapping keyed by id) or the schema does
+    not say."""
+    schemas = [_validator().schema["definitions"]["complete"]]
+    node = doc
+    for key in path:
+        below = []
+        for s in (a for s in schemas for a in _applicable(s, node)):
+            if isinstance(key, int):
+                below.append(s.get("items"))
+            elif key in s.get("properties", {}):
+                below.append(s["properties"][key])
+            elif isinstance(s.get("additionalProperties"), dict):
+                below.append(s["additionalProperties"])
+        schemas = [s for s in below if isinstance(s, dict)]
+        node = node[key]  # type: ignore[index]
+    closed = []  # each applicable schema that closes the mapping: its keys
+    for s in (a for s in schemas for a in _applicable(s, node)):
+        if s.get("additionalProperties") is False:
+            closed.append(frozenset(s.get("properties", {})))
+        if "enum" in s.get("propertyNames", {}):
+            closed.append(frozenset(s["propertyNames"]["enum"]))
+    return frozenset.intersection(*closed) if closed else None

@@ -127,6 +127,30 @@ def test_override_unknown_path(path, fragment):
     assert str(p).startswith(f"m.yaml: error: --set {path}=1: ") and fragment in p.message
 
 
+def test_override_may_set_any_key_the_schema_allows_and_suggests_from_those():
+    # the baseline leaves p_at_max at its default: r_max is the closest key it has, but
+    # p_at_max is a documented parameter of the sensor's behavior
+    assert "p_at_max" not in BASELINE.read_text()
+    model = load_model(BASELINE, {"functions.data_acquisition.params.p_at_max": "0.2"})
+    assert model.function("data_acquisition").params["p_at_max"] == 0.2
+    with pytest.raises(ModelError) as exc:
+        load_model(BASELINE, {"functions.data_acquisition.params.p_at_mx": "0.2"})
+    assert "no key 'p_at_mx' in functions.data_acquisition.params; did you mean 'p_at_max'?" in str(exc.value)
+    with pytest.raises(ModelError, match="did you mean 'max'"):  # a latency's bound, not set by ECREQ-2
+        load_model(BASELINE, {"requirements.ECREQ-2.constraint.mx": "2 s"})
+
+
+def test_allowed_keys_follow_the_schema_branch_the_document_selects():
+    from aebcheck.model.schema import allowed_keys
+
+    doc, _ = compose_file(str(BASELINE))
+    assert allowed_keys(doc.data, ["functions", "data_acquisition", "params"]) == {"r_g", "r_max", "p_at_max"}
+    assert allowed_keys(doc.data, ["functions", "trajectory_prediction", "params"]) == {"horizon"}
+    assert allowed_keys(doc.data, ["requirements", "ECREQ-2", "constraint"]) == {"kind", "from", "to", "min", "max"}
+    assert allowed_keys(doc.data, ["requirements"]) is None  # keyed by id: any id
+    assert "simulation" in allowed_keys(doc.data, [])
+
+
 def test_override_unreadable_value():
     (p,) = apply_overrides(_tree(), {"b": "[1, 2"}, "m.yaml")
     assert "cannot read the value" in p.message
