@@ -15,7 +15,7 @@ from importlib import resources
 from jsonschema import Draft7Validator, ValidationError, validators
 
 from aebcheck.model.problems import Problem, did_you_mean, dotted, pointer
-from aebcheck.model.units import UnitError, parse_quantity, period_ns
+from aebcheck.model.units import UnitError, parse_quantity
 from aebcheck.model.yamlsafe import Tree
 
 
@@ -28,9 +28,6 @@ def _x_dimension(validator, dimension, instance, schema):
     if not isinstance(instance, str) or instance in schema.get("x-literals", ()):
         return
     try:
-        if dimension == "period":
-            period_ns(instance)
-            return
         q = parse_quantity(instance, dimension)
     except UnitError as exc:
         hint = did_you_mean(instance, schema.get("x-literals", ()))
@@ -70,7 +67,7 @@ def _message(err: ValidationError, where: str) -> str:
                 and not isinstance(inst, bool):
             dim = schema["x-dimension"]
             try:
-                parse_quantity(inst, ("time", "frequency") if dim == "period" else dim)
+                parse_quantity(inst, dim)
             except UnitError as exc:
                 return f"{where}: {exc}"
         if hint:

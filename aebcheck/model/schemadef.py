@@ -5,7 +5,8 @@ from the behavior library.
 are this module's output (``python -m aebcheck.model.schemadef`` rewrites both; a
 test asserts they are current). Two extension keywords, ignored by editors, let
 the loader check quantities with the unit parser: ``x-dimension`` (a units
-dimension, or ``period`` for a time or frequency) and ``x-positive``.
+dimension: ``period`` is a time and ``frequency`` a frequency, so that a
+``--range`` of times cannot pass for a frequency lever) and ``x-positive``.
 ``x-literals`` lists words allowed instead of a quantity (``random``);
 ``x-message`` replaces a generic message for a union.
 """
@@ -161,8 +162,8 @@ def _function() -> dict:
     branches = [{"if": {"properties": {"behavior": {"const": name}}, "required": ["behavior"]},
                  "then": {"properties": {"params": _params(spec)}}} for name, spec in BEHAVIORS.items()]
     periodic = obj("activated at phase + k * period", {
-        "period": qty("activation period", "period", True, "100 ms"),
-        "frequency": qty("activation frequency", "period", True, "10 Hz"),
+        "period": qty("activation period", "time", True, "100 ms"),
+        "frequency": qty("activation frequency", "frequency", True, "10 Hz"),
         "phase": time_dist("offset of the first activation, or 'random' (uniform in [0, period))") | {
             "x-literals": ["random"]},
     }, (), oneOf=[{"required": ["period"]}, {"required": ["frequency"]}],

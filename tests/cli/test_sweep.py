@@ -91,6 +91,7 @@ def test_optimize_finds_the_least_compliant_frequency(tmp_path):
     (["--range", "10Hz..20Hz", "--goal", "best"], "min or max"),
     (["--range", "10Hz..20Hz", "--runs", "100", "--max-runs", "50"], "at least --runs"),
     (["--range", "10m..20m"], "is a length"),
+    (["--range", "10 ms..20 ms"], "'10 ms' is a time, but a frequency"),  # a period is not a frequency lever's value
 ])
 def test_optimize_bad_input_exits_2(args, message):
     res = invoke("optimize", BASELINE, "--lever", FREQ, *args)

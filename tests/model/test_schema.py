@@ -77,6 +77,10 @@ def test_shipped_models_are_schema_valid_for_editors():
     ("view: black-box", "view: blackbox", "blackbox", "did you mean 'black-box'?"),
     ("{frequency: 100 Hz, phase: random}", "{phase: random}", "{phase: random}",
      "give exactly one of 'period' and 'frequency'"),
+    ("{frequency: 100 Hz, phase: random}", "{frequency: 10 ms, phase: random}", "frequency: 10 ms",
+     "'10 ms' is a time, but a frequency"),
+    ("{frequency: 100 Hz, phase: random}", "{period: 100 Hz, phase: random}", "period: 100 Hz",
+     "'100 Hz' is a frequency, but a time"),
     ("ego: {speed: 30 m/s}", "ego: {speed: {uniform: {min: 20 m/s}}}", "uniform: {min",
      "missing key 'max' in scenario.ego.speed.uniform"),
 ])
