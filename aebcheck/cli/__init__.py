@@ -8,8 +8,11 @@ modules are listed in :data:`COMMANDS`.
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import importlib
 import sys
+from typing import Callable, Iterator
 
 import typer
 
@@ -42,8 +45,34 @@ def _root(
     """aebcheck: does the architecture meet the timing that regulations demand?"""
 
 
+@contextlib.contextmanager
+def interrupted_exit(what: str) -> Iterator[None]:
+    """A Ctrl-C within the block exits 130 with ``interrupted {what}; no file written``
+    on stderr. For the steps before a command writes anything (loading the model, the
+    analytic evaluation); the Monte Carlo loop reports its partial results itself."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        sys.stderr.write(f"interrupted {what}; no file written\n")
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+
+
+def _says_interrupted(command: Callable) -> Callable:
+    """``command`` with any other Ctrl-C reported: typer would exit 130 without a word."""
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        try:
+            return command(*args, **kwargs)
+        except KeyboardInterrupt:
+            sys.stderr.write("interrupted\n")
+            raise typer.Exit(EXIT_INTERRUPTED) from None
+    return wrapper
+
+
 for _name in COMMANDS:
     importlib.import_module(f"aebcheck.cli.{_name}").register(app)
+for _info in app.registered_commands:
+    _info.callback = _says_interrupted(_info.callback)
 
 
 def main() -> None:

@@ -14,7 +14,7 @@ from pathlib import Path
 import typer
 from rich.table import Table
 
-from aebcheck.cli import EXIT_OK
+from aebcheck.cli import EXIT_OK, interrupted_exit
 
 
 def _ms(ns: int | None, sup: bool = False) -> str:
@@ -75,7 +75,8 @@ def analyze(
 
     err = stderr_console()
     model = load_or_exit(model_path, parse_sets(sets), err)
-    report = run_analysis(model)
+    with interrupted_exit("during the analytic evaluation"):
+        report = run_analysis(model)
     out = err if json_out == "-" else console()
     out.print(bounds_table(report))
     out.print(quantities_table(report))

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Callable, NoReturn, TypeVar
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT
+from aebcheck.cli import EXIT_BAD_INPUT, interrupted_exit
 from aebcheck.files import write_atomic
 
 if TYPE_CHECKING:
@@ -81,13 +81,14 @@ def _problems_exit(exc: "ModelError", err: Console) -> NoReturn:
 
 
 def load_or_exit(path: Path, overrides: dict[str, str], err: Console) -> "Model":
-    """The loaded model, or the problems on stderr and exit 2."""
+    """The loaded model, or the problems on stderr and exit 2 (exit 130 on Ctrl-C)."""
     from aebcheck.model import ModelError, load_model
 
-    try:
-        return load_model(path, overrides=overrides)
-    except ModelError as exc:
-        _problems_exit(exc, err)
+    with interrupted_exit("while loading the model"):
+        try:
+            return load_model(path, overrides=overrides)
+        except ModelError as exc:
+            _problems_exit(exc, err)
 
 
 def prepare_or_exit(prepare: Callable[[], T], err: Console) -> T:

@@ -17,7 +17,7 @@ from typing import Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
+from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
 from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell, write_output)
 
@@ -101,7 +101,8 @@ def optimize(
     from aebcheck.model import load_model
 
     # load both ends first: a bad path or value fails before any simulation
-    prepare_or_exit(lambda: [load_model(model, overrides={**base_sets, lever: v.text}) for v in (values[0], values[-1])], err)
+    with interrupted_exit("while loading the model"):
+        prepare_or_exit(lambda: [load_model(model, overrides={**base_sets, lever: v.text}) for v in (values[0], values[-1])], err)
     view = console(stderr=json_out == "-")
 
     def progress(value, result) -> None:

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
+from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
 from aebcheck.cli.common import (console, created_or_exit, fmt_rate, load_or_exit, parse_sets, show_progress,
                                  stderr_console, verdict_cell, write_dossier_or_exit, write_output)
 
@@ -34,7 +34,6 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
     runs' random streams depend on the seed and the run index alone, so the
     Results are identical for every ``jobs``. On Ctrl-C the returned Results hold
     the completed runs with ``partial`` True (None if none completed)."""
-    from aebcheck.analysis import analyse
     from aebcheck.sim import Interrupted, simulate
 
     err = err or stderr_console()
@@ -44,7 +43,7 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
             batch = simulate(model, runs, seed, jobs=jobs)
         except Interrupted as exc:
             return _partial(model, exc, opts)
-        return analyse(model, batch, analytic=_analytic(model, err), **opts)
+        return _judge(model, batch, err, opts)
 
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -55,7 +54,18 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
             batch = simulate(model, runs, seed, jobs=jobs, progress=lambda done: bar.update(task, completed=done))
         except Interrupted as exc:
             return _partial(model, exc, opts)
-    return analyse(model, batch, analytic=_analytic(model, err), **opts)
+    return _judge(model, batch, err, opts)
+
+
+def _judge(model: "Model", batch, err: Console, opts: dict) -> "Results":
+    """The simulated runs analysed, with the analytic evaluation beside them; a Ctrl-C
+    in either step exits 130 saying which (nothing is written yet)."""
+    from aebcheck.analysis import analyse
+
+    with interrupted_exit("during the analytic evaluation"):
+        analytic = _analytic(model, err)
+    with interrupted_exit("while judging the runs"):
+        return analyse(model, batch, analytic=analytic, **opts)
 
 
 def _analytic(model: "Model", err: Console) -> dict | None:
@@ -77,7 +87,8 @@ def _partial(model: "Model", exc, opts: dict) -> "Results | None":
     batch = getattr(exc, "partial", None)
     if batch is None or batch.runs == 0:
         return None
-    return analyse(model, batch, partial=True, **opts)
+    with interrupted_exit("while judging the completed runs"):
+        return analyse(model, batch, partial=True, **opts)
 
 
 def exit_code(results: "Results", allow_inconclusive: bool) -> int:

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK
+from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
 from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell)
 from aebcheck.files import write_atomic
@@ -83,7 +83,8 @@ def sweep(
     except LeverError as exc:
         err.print(f"error: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    plan = prepare_or_exit(lambda: prepare_sweep(str(model), levers, parse_sets(sets)), err)
+    with interrupted_exit("while loading the model and its configurations"):
+        plan = prepare_or_exit(lambda: prepare_sweep(str(model), levers, parse_sets(sets)), err)
     n = runs if runs is not None else plan.base.simulation.runs
     s = seed if seed is not None else plan.base.simulation.seed
     view = console(stderr=json_out == "-")  # stdout stays pure JSON with --json -
