@@ -63,7 +63,7 @@ def _load_base(path: str) -> Tree:
         if all(p.line == 0 for p in exc.problems):  # no such file, too large, ...: nothing of it quoted
             raise
         first = min((p for p in exc.problems if p.line), key=lambda p: (p.line, p.col))
-        raise not_a_model(f"not a YAML mapping: a problem at line {first.line}, column {first.col}, "
+        raise not_a_model(f"it does not load: a problem at line {first.line}, column {first.col}, "
                           f"which 'aebcheck validate' of that file shows") from None
     if FORMAT_KEY not in tree.data:
         raise not_a_model(f"no '{FORMAT_KEY}: 1' format key")
