@@ -102,7 +102,8 @@ def optimize(
 
     # load both ends first: a bad path or value fails before any simulation
     with interrupted_exit("while loading the model"):
-        prepare_or_exit(lambda: [load_model(model, overrides={**base_sets, lever: v.text}) for v in (values[0], values[-1])], err)
+        prepare_or_exit(lambda: [load_model(model, overrides={**base_sets, lever: v.text})
+                                 for v in (values[0], values[-1])], err)
     view = console(stderr=json_out == "-")
 
     def progress(value, result) -> None:

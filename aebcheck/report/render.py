@@ -10,7 +10,9 @@ Escaping: both environments autoescape, with :class:`jinja2.StrictUndefined`
 so a missing value is an error, not an empty cell. HTML entities are the
 correct escape for GitHub-flavoured Markdown too (it passes HTML through and
 decodes entities outside code spans); the Markdown macros additionally
-escape the characters that Markdown itself interprets (:func:`md_escape`).
+escape the characters that Markdown itself interprets (:func:`md_escape`),
+fence verbatim text (:func:`md_code_block`) and encode link targets
+(:func:`md_url`).
 """
 
 from __future__ import annotations
@@ -103,7 +105,8 @@ def environment(fmt: str) -> jinja2.Environment:
         autoescape=True, undefined=jinja2.StrictUndefined,
         trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
     )
-    env.filters.update(md=md_escape, md_code_block=md_code_block, md_url=md_url, formal=pretty_formal, percent=percent, number=number, interval=interval)
+    env.filters.update(md=md_escape, md_code_block=md_code_block, md_url=md_url, formal=pretty_formal,
+                       percent=percent, number=number, interval=interval)
     env.globals.update(format=fmt, anchor=anchor)
     return env
 

@@ -92,7 +92,8 @@ def test_a_hostile_text_renders_as_that_text_in_every_macro(call, value):
 
 def test_md_escape_leaves_ordinary_text_alone():
     # the committed dossiers' texts: nothing to escape but the Markdown syntax characters
-    assert md_escape("Warning lead time (ECREQ-2), -3.2 ms, 4 m/s^2 #3") == "Warning lead time (ECREQ-2), -3.2 ms, 4 m/s^2 #3"
+    plain = "Warning lead time (ECREQ-2), -3.2 ms, 4 m/s^2 #3"
+    assert md_escape(plain) == plain
     assert md_escape("in_range → warned") == "in\\_range → warned"
     assert md_escape("2024 was a year. 1.5 s") == "2024 was a year. 1.5 s"
     assert md_escape("1. first") == "1\\. first" and md_escape("# h") == "\\# h" and md_escape("---") == "\\---"
