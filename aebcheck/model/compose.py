@@ -1,6 +1,8 @@
 """Composition: ``extends`` (a model reuses a base model) and ``--set`` overrides.
 
-``extends: base.yaml`` names a file relative to the extending file. The result is
+``extends: base.yaml`` names a file relative to the extending file; it must be a
+model (a YAML mapping with the ``aebcheck`` format key), and when it is not, the
+error says so without quoting it (:func:`_load_base`). The result is
 a deep merge: mappings merge key by key (the extending file wins), lists and
 scalars are replaced as a whole. Every node keeps the mark of the file that
 supplied it, so an error in the base is reported at the base's path and line.
@@ -17,6 +19,7 @@ import os
 from typing import Mapping
 
 from aebcheck.model.problems import Mark, ModelError, Problem, did_you_mean, pointer
+from aebcheck.model.schema import allowed_keys
 from aebcheck.model.yamlsafe import Tree, load_file, parse_text
 
 MAX_EXTENDS = 8  #: longest chain of ``extends``
@@ -39,8 +42,36 @@ def compose_file(path: str) -> tuple[Tree, list[str]]:
     return _compose(os.path.normpath(path), ())
 
 
+#: the key that makes a file a model: a file named by ``extends`` must have it
+FORMAT_KEY = "aebcheck"
+
+
+def _load_base(path: str) -> Tree:
+    """Load a file named by ``extends``; raise ModelError (at ``path``, no line) unless
+    it is a model: a YAML mapping with the format key. Anything else (a password
+    file, another program's configuration) could be any file the extending model
+    names, so no message may show its content: not its keys, not a parser's quote
+    of it. A model that does not parse says where; ``aebcheck validate`` on it alone
+    says what."""
+    def not_a_model(why: str) -> ModelError:
+        return ModelError([Problem(path, 0, 0, "", f"{path} is not an aebcheck model ({why}); "
+                                                   "its content is not shown")])
+
+    try:
+        tree = load_file(path)
+    except ModelError as exc:
+        if all(p.line == 0 for p in exc.problems):  # no such file, too large, ...: nothing of it quoted
+            raise
+        first = min((p for p in exc.problems if p.line), key=lambda p: (p.line, p.col))
+        raise not_a_model(f"it does not load: a problem at line {first.line}, column {first.col}, "
+                          f"which 'aebcheck validate' of that file shows") from None
+    if FORMAT_KEY not in tree.data:
+        raise not_a_model(f"no '{FORMAT_KEY}: 1' format key")
+    return tree
+
+
 def _compose(path: str, chain: tuple[str, ...]) -> tuple[Tree, list[str]]:
-    tree = load_file(path)
+    tree = _load_base(path) if chain else load_file(path)
     assert isinstance(tree.data, dict)  # load_file guarantees a mapping
     if "extends" not in tree.data:
         return tree, [path]
@@ -122,12 +153,14 @@ def _mark_all(value: object, ptr: str, mark: Mark, marks: dict[str, Mark]) -> No
 def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
     """(container, key, pointer) that ``dotted_path`` assigns to.
 
-    Every segment but the last must exist; the last may be a new mapping key
-    unless it looks like a typo of an existing one."""
+    Every segment but the last must exist; the last may be a new mapping key: one
+    the schema allows there (:func:`~aebcheck.model.schema.allowed_keys`, e.g. a
+    behavior's documented parameter that the model leaves at its default), or
+    any other that does not look like a typo of an allowed or existing key."""
     segs = dotted_path.split(".")
     if not dotted_path or any(not s for s in segs):
         raise ValueError(f"{dotted_path!r} is not a dotted path such as 'simulation.runs'")
-    node, i, ptr, done = doc, 0, "", []
+    node, i, ptr, done, keys = doc, 0, "", [], []
     while True:
         where = ".".join(done) or "the top level"
         if isinstance(node, list):
@@ -140,8 +173,12 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
         elif isinstance(node, dict):
             j = next((j for j in range(len(segs), i, -1) if ".".join(segs[i:j]) in node), 0)
             if not j:
+                allowed = allowed_keys(doc, keys)
+                if i == len(segs) - 1 and allowed is not None and segs[i] in allowed:
+                    return node, segs[i], ptr + pointer(segs[i])
+                known = sorted(set(node) | (allowed or set()))
                 rest = ".".join(segs[i:])
-                hint = did_you_mean(segs[i], node) or did_you_mean(rest, node)
+                hint = did_you_mean(segs[i], known) or did_you_mean(rest, known)
                 if i < len(segs) - 1 or hint:
                     raise ValueError(f"unknown path {dotted_path!r}: no key {segs[i]!r} in {where}{hint}")
                 return node, segs[i], ptr + pointer(segs[i])  # a new key; the schema judges it
@@ -150,6 +187,7 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
             raise ValueError(f"unknown path {dotted_path!r}: {where} is a value, not a mapping or list")
         ptr += pointer(key)
         done.append(str(key))
+        keys.append(key)
         if j == len(segs):
             return node, key, ptr
         node, i = node[key], j  # type: ignore[index]

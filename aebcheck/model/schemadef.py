@@ -5,7 +5,8 @@ from the behavior library.
 are this module's output (``python -m aebcheck.model.schemadef`` rewrites both; a
 test asserts they are current). Two extension keywords, ignored by editors, let
 the loader check quantities with the unit parser: ``x-dimension`` (a units
-dimension, or ``period`` for a time or frequency) and ``x-positive``.
+dimension: ``period`` is a time and ``frequency`` a frequency, so that a
+``--range`` of times cannot pass for a frequency lever) and ``x-positive``.
 ``x-literals`` lists words allowed instead of a quantity (``random``);
 ``x-message`` replaces a generic message for a union.
 """
@@ -22,7 +23,17 @@ from aebcheck.model.names import ID_MAX
 from aebcheck.model.types import LEVELS
 
 SCHEMA_ID = "urn:aebcheck:schema:model:1"
-ID_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_. -]*$"
+
+
+def whole(regex: str) -> str:
+    """A ``pattern`` that the whole string must match, alike in ECMA-262 (editors) and
+    in Python's ``re`` (jsonschema's ``re.search``): Python's ``$`` also matches before
+    a final newline (``"X-1\\n"`` would pass), which ``(?!\\n)`` rules out; ``\\Z``
+    is not ECMA-262."""
+    return f"^{regex}$(?!\\n)"
+
+
+ID_PATTERN = whole(r"[A-Za-z0-9][A-Za-z0-9_. -]*")
 
 
 def obj(desc: str, props: dict, required: tuple[str, ...] = (), **extra) -> dict:
@@ -169,8 +180,8 @@ def _function() -> dict:
     branches = [{"if": {"properties": {"behavior": {"const": name}}, "required": ["behavior"]},
                  "then": {"properties": {"params": _params(spec)}}} for name, spec in BEHAVIORS.items()]
     periodic = obj("activated at phase + k * period", {
-        "period": qty("activation period", "period", True, "100 ms"),
-        "frequency": qty("activation frequency", "period", True, "10 Hz"),
+        "period": qty("activation period", "time", True, "100 ms"),
+        "frequency": qty("activation frequency", "frequency", True, "10 Hz"),
         "phase": time_dist("offset of the first activation, or 'random' (uniform in [0, period))") | {
             "x-literals": ["random"]},
     }, (), oneOf=[{"required": ["period"]}, {"required": ["frequency"]}],
@@ -183,7 +194,7 @@ def _function() -> dict:
                      "enum": list(BEHAVIORS)},
         "params": {"type": "object", "description": "the behavior's parameters (quantities with units)"},
         "activation": {"type": ["string", "object"], "description": "'triggered' (by an input) or {periodic: ...}",
-                       "pattern": "^triggered$", "properties": {"periodic": periodic},
+                       "pattern": whole("triggered"), "properties": {"periodic": periodic},
                        "required": ["periodic"], "additionalProperties": False,
                        "x-message": "must be 'triggered' or {periodic: {frequency: 10 Hz, phase: random}}"},
         "execution": time_dist("execution time of one job (default 0 ms)"),
@@ -243,7 +254,7 @@ def _document() -> dict:
             "aebcheck": {"description": "format version", "const": 1},
             "extends": text("a model file this one extends (relative path); mappings merge, the rest is replaced"),
             "name": {"type": "string", "description": "identifier of the model (the default dossier directory "
-                     "reports/<name>)", "pattern": r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", "maxLength": ID_MAX,
+                     "reports/<name>)", "pattern": whole(r"[A-Za-z0-9][A-Za-z0-9_.-]*"), "maxLength": ID_MAX,
                      "x-message": f"must start with a letter or digit and have only letters, digits, '_', '-' "
                                   f"and '.', at most {ID_MAX} characters (it names the dossier's directory)"},
             "title": text("display name"),
