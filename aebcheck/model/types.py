@@ -319,6 +319,13 @@ class Simulation:
     horizon_ns: int = 60 * 10**9
 
 
+#: The engine processes at most this many events (heap entries) per run; one more
+#: is an error naming the function that floods the queue, and validation rejects a
+#: model whose periodic activations within the horizon alone exceed it
+#: (``docs/semantics.md``, section 1, "Bounded work").
+MAX_EVENTS_PER_RUN: int = 10_000_000
+
+
 # --- the model -------------------------------------------------------------------------
 
 

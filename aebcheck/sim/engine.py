@@ -1,20 +1,26 @@
-"""The discrete-event engine: a heap of ``(time_ns, priority, sequence, ...)``.
+"""The discrete-event engine: a heap of entries ``(t, priority, sequence, kind, f, payload)``.
 
 Generic over behaviors (it knows functions, activations, registers and links,
 nothing of AEB). Semantics, with equations, in ``docs/semantics.md``:
 
-* Time is integer ns; ties are broken by priority, then by insertion order
-  (``sequence``): at one instant every value becomes visible (priority 0) before
-  any function is activated, and activations run in data-flow order (priority
-  ``1 + rank``, upstream first), so a reader activated at ``t`` sees a value
-  published at ``t``, even by a job of execution time 0 activated at ``t``.
+* Time is integer ns; entries are ordered by time, then priority, then insertion
+  order (``sequence``): at one instant every value becomes visible (priority
+  :data:`VISIBLE`) before any function is activated, and activations run in
+  data-flow order (priority ``1 + rank``, upstream first), so a reader activated
+  at ``t`` sees a value published at ``t``, even by a job of execution time 0
+  activated at ``t``. The entry's :class:`Kind` says what it does; it takes no
+  part in the order.
 * Periodic function ``f``: activations at ``phase_f + k period_f``. Triggered: one
   activation per value arriving at one of its inputs.
 * A job activated at ``t`` reads its inputs at ``t`` and, if it has an effect,
   publishes its result at ``t + e`` (``e`` its execution time) into the function's
   last-is-best register. A reader on the same component sees it at ``t + e``; on
   another component after the latency of the link between the components.
-* Shortcuts (``shortcuts=True``, exact, tested against the plain path): a periodic
+* The run ends at an :attr:`Kind.END` entry: one at the instant after the horizon
+  (before anything else then), and one before everything once every observed step
+  has been recorded.
+* Shortcuts (``shortcuts=True``, exact, tested against the plain path and against
+  the plain reference engine of the tests): a periodic
   function whose behavior reports (``wake``) that no job can have an effect before
   some instant (or before an input arrives) is next activated at its first
   periodic instant at or after that; a triggered function is not activated by an
@@ -22,15 +28,40 @@ nothing of AEB). Semantics, with equations, in ``docs/semantics.md``:
   no effect; a ``retired`` behavior (no further job can have an effect) is no
   longer activated; a periodic behavior that ``stays_awake`` is no longer asked
   once ``wake`` has returned its argument.
+* A run processes at most ``MAX_EVENTS_PER_RUN`` entries; one more raises
+  :class:`SimulationError` naming the function whose activations flood the queue.
+
+The loop is SimPy's ``Environment.step`` repeated: pop the earliest entry and
+hand it to the handler of its kind (:meth:`Engine.run`).
 """
 
 from __future__ import annotations
 
-from heapq import heapify, heappop, heappush, heappushpop
+from enum import IntEnum
+from heapq import heappop, heappush, heappushpop
 
+from aebcheck.model.types import MAX_EVENTS_PER_RUN
+from aebcheck.model.units import format_ns
+from aebcheck.sim.plan import SimulationError
 from aebcheck.sim.trace import NEVER
 
-DELIVER = 0  # priority of values becoming visible; activations: 1 + data-flow rank
+
+class Kind(IntEnum):
+    """What a heap entry does when it is popped at its instant ``t``."""
+
+    ACTIVATION = 0  # a job of function f starts (payload None)
+    PUBLICATION = 1  # the result of a job of f becomes visible (payload: the value)
+    DELIVERY = 2  # a value reaches an input of reader f over a link (payload: (slot, value, stamp))
+    END = 3  # the run is over (the horizon is passed, or every observed step is recorded)
+
+
+ACTIVATION, PUBLICATION, DELIVERY, END = Kind
+#: Priority of publications and deliveries; an activation of ``f`` has ``1 + rank(f)``.
+VISIBLE = 0
+#: Pushed once every observed step has been recorded: it comes before everything.
+COMPLETE = (-1, -1, 0, END, -1, None)
+#: Entries processed after the limit to find the function that floods the queue.
+FLOOD_WINDOW = 100_000
 
 
 class Engine:
@@ -40,7 +71,7 @@ class Engine:
     ``latency(link)`` draw durations in ns."""
 
     __slots__ = ("plan", "behaviors", "phases", "exec_time", "latency", "shortcuts", "times", "pending",
-                 "observers", "fixed_exec", "events", "job_f", "job_t", "job_out", "log")
+                 "observers", "fixed_exec", "events", "job_f", "job_t", "job_out", "log", "heap")
 
     def __init__(self, plan, behaviors, phases, exec_time, latency, shortcuts: bool = True):
         self.plan, self.behaviors, self.phases = plan, behaviors, phases
@@ -52,6 +83,7 @@ class Engine:
         self.job_f, self.job_t, self.job_out = -1, 0, None
         #: None, or a list that receives ``(f, activation, output or None, published)`` per job
         self.log: list | None = None
+        self.heap: list = []
         for b in behaviors:
             b.engine = self
 
@@ -69,6 +101,8 @@ class Engine:
             if times[col] == NEVER:
                 times[col] = t_act if at_activation else t_out
                 self.pending -= 1
+                if not self.pending:  # the last observed step: the run is over
+                    heappush(self.heap, COMPLETE)
 
     def output_time(self) -> int:
         """Output instant of the running job (its execution time is drawn once, on
@@ -79,17 +113,17 @@ class Engine:
         return self.job_out
 
     # -- the run ----------------------------------------------------------------------
-    def run(self, horizon_ns: int) -> None:
-        """Process events until every observed step has been recorded, nothing is
-        left to happen, or the next event lies beyond the horizon.
+    def run(self, horizon_ns: int, max_events: int | None = None) -> None:
+        """Process entries until every observed step has been recorded, nothing is
+        left to happen, or the next entry lies beyond the horizon; more than
+        ``max_events`` (default :data:`MAX_EVENTS_PER_RUN`) is a :class:`SimulationError`.
 
-        Heap entries are ``(t, prio, seq, f, value)``: an activation of ``f``
-        (``prio >= 1``, value None), a publication by ``f`` (``prio 0``), or a
-        delivery over a link to reader ``f - n`` (``prio 0``, value ``(slot, value,
-        stamp)``). Everything the loop needs is bound to locals (the hot path)."""
+        The handlers, one per :class:`Kind`, share the run's state as closure
+        variables (the hot path: no attribute look-ups); every entry is scheduled
+        through ``push``."""
         plan, behaviors, phases, shortcuts = self.plan, self.behaviors, self.phases, self.shortcuts
         n = len(behaviors)
-        period, prio, fanout, fixed_exec = plan.period, plan.prio, plan.fanout, plan.fixed_exec
+        period, prio, fanout = plan.period, plan.prio, plan.fanout
         jobs = [b.job for b in behaviors]
         slots = [b.inputs for b in behaviors]
         # periodic: wake() consulted after each job; triggered: on each arrival
@@ -97,118 +131,163 @@ class Engine:
         stays_awake = plan.stays_awake
         obs_act, obs_out = list(plan.obs_activation), list(plan.obs_output)  # None once recorded
         dormant, next_min = [False] * n, [0] * n
+        # per input register: (publication instant, sequence) of the value it holds, for links
+        # with a random latency, on which a value can overtake an older one
         stamps = [[(-1, -1)] * len(s) for s in slots] if plan.latent_links else None
-        record, exec_time, latency, log = self._record, self.exec_time, self.latency, self.log
-        heap: list = []
+        record, output_time, latency, log = self._record, self.output_time, self.latency, self.log
+        heap = self.heap
         seq = 0
-        for f, phase in enumerate(phases):
-            if phase is not None:
-                seq += 1
-                heap.append((phase, prio[f], seq, f, None))
-        heapify(heap)
+        nxt = None  # the newest entry, not yet in the heap
+
+        def push(t: int, priority: int, kind: Kind, f: int, payload=None) -> None:
+            """Schedule an entry. The newest waits outside the heap until the next pop,
+            where ``heappushpop`` returns it at once if it is the earliest (one heap
+            operation saved per entry; the order is the same)."""
+            nonlocal seq, nxt
+            seq += 1
+            if nxt is None:
+                nxt = (t, priority, seq, kind, f, payload)
+            else:
+                heappush(heap, (t, priority, seq, kind, f, payload))
 
         def grid(f: int, t: int) -> int:
             """First periodic instant of ``f`` at or after ``t``: ``phase + ceil((t - phase)/P) P``."""
             phase = phases[f]
             return phase if t <= phase else phase - ((phase - t) // period[f]) * period[f]
 
-        events = 0
-        nxt = None  # the newest event, not yet in the heap: heappushpop saves a heap call per event
-        while self.pending > 0:
-            if nxt is not None:
-                t, p, _, f, value = heappushpop(heap, nxt)  # nxt itself when it is the smallest
-                nxt = None
-            elif heap:
-                t, p, _, f, value = heappop(heap)
-            else:
-                break
-            if t > horizon_ns:
-                break
-            events += 1
-            if p:  # an activation of f at t: run its job, schedule its next periodic activation
-                oa = obs_act[f]
-                if oa is not None:
-                    obs_act[f] = None
-                    record(oa, t, t)
-                self.job_f, self.job_t, self.job_out = f, t, None
-                value = jobs[f](t)
-                per = period[f]
-                if per:
-                    t_next = t + per
-                    wake = wakes[f]
-                    if wake is not None:  # honour wake / retired
-                        w = None if behaviors[f].retired else wake(t_next)
-                        if w is None:
-                            dormant[f], next_min[f], t_next = True, t_next, None
-                        elif w > t_next:
-                            t_next = grid(f, w)
-                        elif stays_awake[f]:  # awake now, so at every later instant: stop asking
-                            wakes[f] = None
-                    if t_next is not None:
-                        seq += 1
-                        if nxt is None:
-                            nxt = (t_next, p, seq, f, None)
-                        else:
-                            heappush(heap, (t_next, p, seq, f, None))
-                if value is None:
-                    if log is not None:
-                        log.append((f, t, self.job_out, False))
-                    continue
-                t_out = self.job_out
-                if t_out is None:
-                    e = fixed_exec[f]
-                    t_out = self.job_out = t + (e if e is not None else exec_time(f))
+        def wake_up(t: int, f: int) -> None:
+            """Schedule the next activation of periodic ``f`` after its job at ``t`` as its
+            behavior's ``wake`` and ``retired`` allow (the shortcut path)."""
+            t_next = t + period[f]
+            w = None if behaviors[f].retired else wakes[f](t_next)
+            if w is None:  # asleep until an input arrives (publish() wakes it)
+                dormant[f], next_min[f] = True, t_next
+                return
+            if w > t_next:
+                t_next = grid(f, w)
+            elif stays_awake[f]:  # awake now, so at every later instant: stop asking
+                wakes[f] = None
+            push(t_next, prio[f], ACTIVATION, f)
+
+        def activate(t: int, f: int, _=None) -> None:
+            """A job of ``f`` at ``t``: record, run it, schedule the next periodic
+            activation, then its result (now if its execution time is 0)."""
+            oa = obs_act[f]
+            if oa is not None:
+                obs_act[f] = None
+                record(oa, t, t)
+            self.job_f, self.job_t, self.job_out = f, t, None
+            value = jobs[f](t)
+            if period[f]:
+                if wakes[f] is None:
+                    push(t + period[f], prio[f], ACTIVATION, f)
+                else:
+                    wake_up(t, f)
+            if value is None:
                 if log is not None:
-                    log.append((f, t, t_out, True))
-                oo = obs_out[f]
-                if oo is not None:
-                    obs_out[f] = None
-                    record(oo, t, t_out)
-                if t_out != t:
-                    if fanout[f]:  # a publication nobody reads changes nothing
-                        seq += 1
-                        if nxt is None:
-                            nxt = (t_out, DELIVER, seq, f, value)
-                        else:
-                            heappush(heap, (t_out, DELIVER, seq, f, value))
-                    continue
-                # execution time 0: f publishes now
-                deliveries = fanout[f]
-            elif f >= n:  # a delivery over a link to reader f - n
-                f -= n
-                slot, value, stamp = value
-                if stamp is not None:
-                    if stamp < stamps[f][slot]:
-                        continue  # an older value overtaken on a link: last-is-best keeps the newest
-                    stamps[f][slot] = stamp
-                deliveries = ((f, slot, None, False, period[f], prio[f]),)
-            else:  # a publication by f
-                deliveries = fanout[f]
-            # value reaches each reader now (same component, no latency) or over its link
-            for reader, slot, link, random_link, periodic, reader_prio in deliveries:
+                    log.append((f, t, self.job_out, False))
+                return
+            t_out = output_time()
+            if log is not None:
+                log.append((f, t, t_out, True))
+            oo = obs_out[f]
+            if oo is not None:
+                obs_out[f] = None
+                record(oo, t, t_out)
+            if t_out == t:  # no entry needed: nothing of priority VISIBLE at t is left in the heap
+                publish(t, f, value)
+            elif fanout[f]:  # a publication nobody reads changes nothing
+                push(t_out, VISIBLE, PUBLICATION, f, value)
+
+        def publish(t: int, f: int, value, targets=None) -> None:
+            """``value`` of ``f`` becomes visible at ``t`` to ``targets`` (default: every
+            reader of ``f``): at once on its component (and over a link whose latency is
+            0 this time), after the link's latency elsewhere. In the register, it
+            activates a triggered reader and wakes a dormant periodic one at its next
+            periodic instant."""
+            for reader, slot, link, random_link, periodic, reader_prio in fanout[f] if targets is None else targets:
                 if link is not None:
                     lat = latency(link)
                     if lat:
-                        seq += 1
-                        heappush(heap, (t + lat, DELIVER, seq, n + reader,
-                                        (slot, value, (t, seq) if random_link else None)))
+                        push(t + lat, VISIBLE, DELIVERY, reader, (slot, value, (t, seq) if random_link else None))
                         continue
+                    if random_link:  # arrives now, so it is newer than any value still on the link
+                        stamps[reader][slot] = (t, seq)
                 slots[reader][slot] = value
                 if periodic:
-                    if dormant[reader]:  # woken by an input: its next periodic instant
+                    if dormant[reader]:
                         dormant[reader] = False
-                        seq += 1
-                        heappush(heap, (grid(reader, max(t, next_min[reader])), reader_prio, seq, reader, None))
+                        push(grid(reader, max(t, next_min[reader])), reader_prio, ACTIVATION, reader)
                 else:
                     wake = wakes[reader]
                     if wake is None or (not behaviors[reader].retired and wake(t) is not None):
-                        seq += 1
-                        if nxt is None:
-                            nxt = (t, reader_prio, seq, reader, None)
-                        else:
-                            heappush(heap, (t, reader_prio, seq, reader, None))
-        self.events = events
+                        push(t, reader_prio, ACTIVATION, reader)
+                    elif obs_act[reader] is not None:  # skipped, but an activation all the same
+                        record(obs_act[reader], t, t)
+                        obs_act[reader] = None
+
+        def deliver(t: int, reader: int, payload) -> None:
+            """A value reaches ``reader`` over a link (its last hop: no latency left);
+            one overtaken by a newer value is dropped (last-is-best keeps the newest)."""
+            slot, value, stamp = payload
+            if stamp is not None:
+                if stamp < stamps[reader][slot]:
+                    return
+                stamps[reader][slot] = stamp
+            publish(t, reader, value, ((reader, slot, None, False, period[reader] > 0, prio[reader]),))
+
+        handlers = [activate, publish, deliver]  # by Kind
+
+        def loop(limit: int) -> bool:
+            """Process at most ``limit`` entries (SimPy's ``step()``, repeated); returns
+            whether the run is over. Counts them in ``self.events``."""
+            nonlocal nxt
+            done = 0
+            try:
+                for done in range(limit):
+                    if nxt is None:
+                        t, _, _, kind, f, payload = heappop(heap)
+                    else:  # the newest entry, or an earlier one from the heap
+                        t, _, _, kind, f, payload = heappushpop(heap, nxt)
+                        nxt = None
+                    if kind is END:
+                        return True
+                    handlers[kind](t, f, payload)
+                done = limit
+                return min(heap[0], nxt or heap[0])[3] is END  # the next entry would end it
+            finally:
+                self.events += done
+
+        heappush(heap, (horizon_ns + 1, -1, 0, END, -1, None))  # before anything at that instant
+        if self.pending <= 0:
+            heappush(heap, COMPLETE)
+        for f, phase in enumerate(phases):
+            if phase is not None:
+                push(phase, prio[f], ACTIVATION, f)
+        limit = MAX_EVENTS_PER_RUN if max_events is None else max_events
+        if not loop(limit):  # one entry too many: find the function that floods the queue
+            activations = [0] * n
+
+            def counted(t: int, f: int, _=None) -> None:
+                activations[f] += 1
+                activate(t, f)
+
+            handlers[ACTIVATION] = counted
+            loop(FLOOD_WINDOW)
+            raise _flood(plan, activations, limit)
         times = self.times
         for col, t in enumerate(times):
             if t > horizon_ns:
                 times[col] = NEVER
+
+
+def _flood(plan, activations: list[int], limit: int) -> SimulationError:
+    """The error for a run beyond ``limit`` entries, naming the function activated
+    most often in the window after the limit."""
+    f = max(range(len(activations)), key=activations.__getitem__)
+    fn = plan.functions[f]
+    how = f"every {format_ns(plan.period[f])}" if plan.period[f] else "on each arriving value"
+    return SimulationError(
+        f"function {fn.id!r} floods the event queue: the run exceeds the limit of {limit:,} events per run "
+        f"(docs/semantics.md) and {activations[f]:,} of the next {FLOOD_WINDOW:,} events were activations of "
+        f"{fn.id!r}, activated {how}; lengthen its period or shorten simulation.horizon")

@@ -30,7 +30,7 @@ class Plan:
     prio: tuple[int, ...]  # heap priority of each function's activations: 1 + rank
     uniform_heads: tuple[tuple[int, int], ...]  # (function, uniforms its behavior wants prefetched)
     stays_awake: tuple[bool, ...]  # per function: :attr:`Behavior.stays_awake`
-    consult: tuple[bool, ...]  # per function: the shortcut path calls its ``wake`` (triggered, or overridden)
+    consult: tuple[bool, ...]  # per function: the shortcut path calls its ``wake`` (overridden)
     random: tuple[bool, ...]  # per function: its behavior draws (gets a stream)
     #: per function, its readers: (reader index, input slot, link index or None when no
     #: latency, whether the link's latency is random, i.e. values may overtake each other,
@@ -131,7 +131,7 @@ def compile_plan(model: t.Model) -> Plan:
         fanout=tuple(tuple((r, slot, link, rl, period[r] > 0, 1 + rank[r]) for r, slot, link, rl in rs)
                      for rs in readers),
         stays_awake=tuple(c.stays_awake for c in types), random=tuple(c.random for c in types),
-        consult=tuple(p == 0 or w for w, p in zip(wakes, period)),
+        consult=wakes,
         uniform_heads=tuple((k, c.uniforms_ahead) for k, c in enumerate(types) if c.uniforms_ahead),
         observers={k: tuple(v) for k, v in observers.items()}, columns=columns,
         obs_activation=tuple(tuple(observers[(k, "activation")]) if (k, "activation") in observers else None

@@ -84,7 +84,10 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     for col, event in plan.scenario_columns:
         if event == "object_in_range":
             engine.times[col] = world.t0
-    engine.run(model.simulation.horizon_ns)
+    try:
+        engine.run(model.simulation.horizon_ns)
+    except SimulationError as exc:  # too many events: say which run
+        raise SimulationError(f"run {run_index}: {exc}") from None
     white = engine.times
     state = world.state
     states = [(NAN, NAN) if tm == NEVER else state(tm) for tm in white]

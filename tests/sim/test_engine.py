@@ -13,6 +13,7 @@ from aebcheck.sim import SimulationError, simulate, simulate_run
 from aebcheck.sim import behaviors as lib
 from aebcheck.sim.run import plan_for, run_row
 from aebcheck.sim.trace import NEVER
+from conftest import replace_function
 
 MS = 1_000_000
 LOG: list[tuple[str, int, tuple]] = []
@@ -208,3 +209,56 @@ def test_same_instant_chain_of_triggered_jobs_runs_in_data_flow_order(baseline, 
     echo_library.clear()
     run_row(plan_for(m), 0, 0, False)  # the plain path: the same jobs in the same order
     assert [(name, tm) for name, tm, _ in echo_library][:4] == [("src", 0), ("a", 0), ("b", 0), ("rd", 0)]
+
+
+def test_a_value_arriving_without_latency_is_not_overwritten_by_an_older_one(baseline, echo_library, monkeypatch):
+    # a random latency that is 0 this once: the value published at 1 ms arrives at once and
+    # overtakes the one published at 0 (5 ms on the link); at 5 ms the older one is dropped
+    import aebcheck.sim.run as run_module
+    link = t.Link("l", "radar", "ecu", t.UniformTime(0, 20 * MS))
+    scripted = iter([5 * MS, 0] + [50 * MS] * 10)
+    monkeypatch.setattr(run_module, "_latency_sampler", lambda plan, seed, run: lambda k: next(scripted))
+    m = model_of(baseline, [fn("src", "test.source", periodic(1), 0, component="radar"),
+                            fn("rd", "test.echo", periodic(1), 0, ["src"])], links=[link], horizon_ms=7)
+    simulate_run(m, 0, 0)
+    assert jobs_of(echo_library, "rd") == [(0, (None,)), (1 * MS, (1 * MS,)), (2 * MS, (1 * MS,)), (3 * MS, (1 * MS,)),
+                                           (4 * MS, (1 * MS,)), (5 * MS, (1 * MS,)), (6 * MS, (1 * MS,)),
+                                           (7 * MS, (1 * MS,))]
+
+
+def test_a_triggered_activation_skipped_by_the_shortcut_still_counts_as_its_activation(baseline):
+    # collision_assessment's first arrival has no effect (no TTR below the threshold yet),
+    # so the shortcut path does not run it; its generic activation event is that arrival
+    step = t.Step("assessment_activated", "ec_white_box", "", (), t.Observation("activation", "collision_assessment"))
+    chains = tuple(dataclasses.replace(c, steps=c.steps + (step,)) if c.id == "ec_white_box" else c
+                   for c in baseline.chains)
+    m = dataclasses.replace(baseline, chains=chains)
+    plan = plan_for(m)
+    col = plan.step_ids.index("assessment_activated")
+    for i in range(20):
+        fast, plain = run_row(plan, 2, i, True), run_row(plan, 2, i, False)
+        assert fast[1] == plain[1] and fast[1][col] == plain[1][plan.step_ids.index("predicted")]
+
+
+def test_a_run_that_floods_the_queue_stops_with_an_error_naming_the_function(baseline, monkeypatch):
+    import aebcheck.sim.engine as engine
+    monkeypatch.setattr(engine, "MAX_EVENTS_PER_RUN", 20_000)
+    monkeypatch.setattr(engine, "FLOOD_WINDOW", 1_000)
+    # a 100 ns sensor: about 10^6 samples within the 100 ms of this horizon, the limit 2 * 10^4
+    m = replace_function(baseline, "data_acquisition", activation=t.Periodic(100, t.UniformTime(0, 99)))
+    m = dataclasses.replace(m, simulation=t.Simulation(1, 0, 140 * MS))
+    with pytest.raises(SimulationError, match=r"^run 3: function 'data_acquisition' floods the event queue: the run "
+                                              r"exceeds the limit of 20,000 events per run .* every 100 ns"):
+        simulate_run(m, 3, 0)
+    # the plain path runs every activation: the 10 us brake control floods it first
+    m = replace_function(baseline, "brake_control", activation=t.Periodic(10_000, t.Fixed(0)))
+    with pytest.raises(SimulationError, match="function 'brake_control' floods"):
+        run_row(plan_for(m), 0, 0, shortcuts=False)
+    assert run_row(plan_for(m), 0, 0, shortcuts=True)[1]  # the shortcut path: brake control sleeps until asked
+    # a run needing exactly the limit is fine, one more event is not
+    needed = simulate_run(baseline, 0, 0).events
+    monkeypatch.setattr(engine, "MAX_EVENTS_PER_RUN", needed)
+    assert simulate_run(baseline, 0, 0).events == needed
+    monkeypatch.setattr(engine, "MAX_EVENTS_PER_RUN", needed - 1)
+    with pytest.raises(SimulationError, match="floods"):
+        simulate_run(baseline, 0, 0)
