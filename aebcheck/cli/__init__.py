@@ -47,9 +47,18 @@ for _name in COMMANDS:
 
 
 def main() -> None:
-    """Console-script entry point; usage errors exit 2 (click's convention)."""
+    """Console-script entry point; usage errors exit 2 (click's convention), and so
+    does a model that cannot be simulated (``SimulationError``, e.g. one that floods
+    the engine's queue)."""
     try:
         app(standalone_mode=True)
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
         sys.exit(EXIT_INTERRUPTED)
+    except Exception as exc:
+        from aebcheck.sim import SimulationError  # imported here: the CLI starts without numpy
+
+        if not isinstance(exc, SimulationError):
+            raise
+        sys.stderr.write(f"error: {exc}\n")
+        sys.exit(EXIT_BAD_INPUT)

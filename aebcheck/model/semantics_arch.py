@@ -60,10 +60,33 @@ def check_architecture(model: t.Model, r: "Report") -> None:
     cycle = find_cycle({f.id: [i for i in f.inputs if i in fids] for f in model.functions})
     if cycle:
         r.error(pointer("functions", cycle[0], "inputs"), f"data-flow cycle in function inputs: {' -> '.join(cycle)}")
+    _activation_budget(model, r)
     braking = model.vehicle.braking
     _speed(model.scenario.ego_speed, "/scenario/ego/speed", physics.min_braking_speed(braking.a_const, braking.t_response_ns / 1e9), r)
     if braking.t_response_ns < 0:
         r.error("/vehicle/braking/t_response", "t_response must not be negative")
+
+
+def _activation_budget(model: t.Model, r: "Report") -> None:
+    """The periodic activations within the horizon fit the engine's bound on the
+    events of one run (:data:`types.MAX_EVENTS_PER_RUN`, ``docs/semantics.md``, "Bounded
+    work"); the error is at the period of the function activated most often."""
+    horizon = model.simulation.horizon_ns
+    counts = [(horizon // f.activation.period_ns + 1, k) for k, f in enumerate(model.functions)
+              if isinstance(f.activation, t.Periodic) and f.activation.period_ns > 0]
+    total = sum(c for c, _ in counts)
+    if total <= t.MAX_EVENTS_PER_RUN:
+        return
+    count, k = max(counts, key=lambda ck: (ck[0], -ck[1]))
+    f = model.functions[k]
+    assert isinstance(f.activation, t.Periodic)
+    ptr = pointer("functions", f.id, "activation", "periodic", "period")
+    if ptr not in r.tree.marks:  # given as a frequency
+        ptr = pointer("functions", f.id, "activation", "periodic", "frequency")
+    together = f" (the periodic functions together: {total:,})" if total != count else ""
+    r.error(ptr, f"function {f.id!r} is activated every {format_ns(f.activation.period_ns)}: {count:,} activations "
+            f"within the horizon of {format_ns(horizon)}{together}, more than the {t.MAX_EVENTS_PER_RUN:,} events a "
+            "run may process; lengthen the period or shorten simulation.horizon")
 
 
 def _value_kind(f: t.Function, src: t.Function, ptr: str, r: "Report") -> None:

@@ -222,3 +222,35 @@ def test_errors_are_one_line_each_whatever_the_terminal_width(tmp_path):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "did you mean 'frequency'?" in lines[0]
     assert not (tmp_path / "reports").exists()
+
+
+@pytest.mark.parametrize("command", [["run", "--runs", "3", "--jobs", "1", "-q"], ["replay", "--run", "0"]])
+def test_a_run_that_floods_the_event_queue_exits_2_with_one_line(command, tmp_path, monkeypatch, capsys):
+    # issue 15 item 9: the engine's bound on events per run (10^7; here 50) ends the run
+    # with a SimulationError, which the command line reports as an error (no traceback)
+    import aebcheck.sim.engine as engine
+    from aebcheck.cli import main
+
+    monkeypatch.setattr(engine, "MAX_EVENTS_PER_RUN", 50)
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", EPOCH["SOURCE_DATE_EPOCH"])
+    out = tmp_path / "out"
+    extra = ["--out", str(out)] if command[0] == "run" else []
+    monkeypatch.setattr(sys, "argv", ["aebcheck", command[0], BASELINE, *command[1:], *extra])
+    with pytest.raises(SystemExit) as exc:
+        main()
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: run 0: function '") and "floods the event queue" in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert not out.exists()  # nothing written
+
+
+def test_a_period_too_small_for_the_horizon_is_refused_at_its_line(tmp_path):
+    text = Path(BASELINE).read_text(encoding="utf-8").replace(
+        "activation: {periodic: {frequency: 10 Hz, phase: random}}", "activation: {periodic: {period: 1 ns}}")
+    path = tmp_path / "one_ns.yaml"
+    path.write_text(text, encoding="utf-8")
+    res = CliRunner().invoke(app, ["validate", str(path)])  # run loads it through the same checks
+    line = text[: text.index("period: 1 ns")].count("\n") + 1
+    assert res.exit_code == 2
+    assert f"{path}:{line}:" in res.stderr and "function 'data_acquisition' is activated every 1 ns" in res.stderr

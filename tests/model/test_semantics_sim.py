@@ -132,3 +132,38 @@ def test_normal_mass_hand_values():
     assert normal_mass(0, 1, 10, None) == pytest.approx(7.619853024160525e-24, rel=1e-9)
     assert normal_mass(0, 1, None, -10) == pytest.approx(7.619853024160525e-24, rel=1e-9)
     assert normal_mass(0, 1, 6, 10) == pytest.approx(0.5 * math.erfc(6 / math.sqrt(2)), rel=1e-9)
+
+
+SENSOR = "activation: {periodic: {frequency: 10 Hz, phase: random}}"
+
+
+@pytest.mark.parametrize("activation, needle, message", [
+    # issue 15 item 9: a 1 ns sensor never finished one run
+    ("activation: {periodic: {period: 1 ns, phase: random}}", "1 ns, phase",
+     "function 'data_acquisition' is activated every 1 ns: 30,000,000,001 activations within the horizon of 30 s "
+     "(the periodic functions together: 30,000,003,753), more than the 10,000,000 events a run may process; "
+     "lengthen the period or shorten simulation.horizon"),
+    ("activation: {periodic: {frequency: 500 kHz, phase: random}}", "500 kHz",
+     "function 'data_acquisition' is activated every 2 us: 15,000,001 activations"),
+    # 3 us: 10,000,001 activations alone
+    ("activation: {periodic: {period: 3 us, phase: random}}", "3 us, phase", "10,000,001 activations"),
+    # below the limit alone, above it with the 751 + 3001 activations of prediction and brake control
+    ("activation: {periodic: {period: 3001 ns, phase: random}}", "3001 ns",
+     "9,996,668 activations within the horizon of 30 s (the periodic functions together: 10,000,420)"),
+])
+def test_too_many_activations_within_the_horizon(variant, activation, needle, message):
+    path, text, model, problems = variant(SENSOR, activation)
+    assert model is None
+    (problem,) = [p for p in problems if message in p.message]
+    at = text.index(needle)  # the period's value
+    assert (problem.path, problem.line, problem.col) == (path, text[:at].count("\n") + 1, at - text.rfind("\n", 0, at))
+
+
+def test_activations_at_the_limit_are_accepted(variant):
+    # 30 s / 3002 ns + 1 = 9,993,338 sensor activations and 3752 of the other periodic functions
+    _, _, model, problems = variant(SENSOR, "activation: {periodic: {period: 3002 ns, phase: random}}")
+    assert model is not None, [str(p) for p in problems]
+    # a shorter horizon brings a smaller period within the limit
+    _, _, model, problems = variant(SENSOR, "activation: {periodic: {period: 1 us, phase: random}}",
+                                    "horizon: 30 s", "horizon: 9 s")
+    assert model is not None, [str(p) for p in problems]
