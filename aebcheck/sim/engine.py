@@ -32,7 +32,7 @@ nothing of AEB). Semantics, with equations, in ``docs/semantics.md``:
   :class:`SimulationError` naming the function whose activations flood the queue.
 
 The loop is SimPy's ``Environment.step`` repeated: pop the earliest entry and
-hand it to the handler of its kind (:meth:`Engine.run`).
+hand it to the handler of its kind (:meth:`Engine.loop`).
 """
 
 from __future__ import annotations
@@ -71,7 +71,9 @@ class Engine:
     ``latency(link)`` draw durations in ns."""
 
     __slots__ = ("plan", "behaviors", "phases", "exec_time", "latency", "shortcuts", "times", "pending",
-                 "observers", "fixed_exec", "events", "job_f", "job_t", "job_out", "log", "heap")
+                 "observers", "fixed_exec", "events", "job_f", "job_t", "job_out", "log", "heap",
+                 "seq", "nxt", "period", "prio", "fanout", "jobs", "slots", "wakes", "stays_awake",
+                 "obs_act", "obs_out", "dormant", "next_min", "stamps", "handlers")
 
     def __init__(self, plan, behaviors, phases, exec_time, latency, shortcuts: bool = True):
         self.plan, self.behaviors, self.phases = plan, behaviors, phases
@@ -112,168 +114,163 @@ class Engine:
             self.job_out = self.job_t + (e if e is not None else self.exec_time(self.job_f))
         return self.job_out
 
+    # -- scheduling -------------------------------------------------------------------
+    def push(self, t: int, priority: int, kind: Kind, f: int, payload=None) -> None:
+        """Schedule an entry. The newest waits outside the heap until the next pop,
+        where ``heappushpop`` returns it at once if it is the earliest (one heap
+        operation saved per entry; the order is the same)."""
+        self.seq += 1
+        if self.nxt is None:
+            self.nxt = (t, priority, self.seq, kind, f, payload)
+        else:
+            heappush(self.heap, (t, priority, self.seq, kind, f, payload))
+
+    def grid(self, f: int, t: int) -> int:
+        """First periodic instant of ``f`` at or after ``t``: ``phase + ceil((t - phase)/P) P``."""
+        phase, period = self.phases[f], self.period[f]
+        return phase if t <= phase else phase - ((phase - t) // period) * period
+
+    # -- the handlers, one per kind ------------------------------------------------------
+    def activate(self, t: int, f: int, _=None) -> None:
+        """A job of ``f`` at ``t``: record, run it, schedule the next periodic
+        activation, then its result (now if its execution time is 0)."""
+        oa = self.obs_act[f]
+        if oa is not None:
+            self.obs_act[f] = None
+            self._record(oa, t, t)
+        self.job_f, self.job_t, self.job_out = f, t, None
+        value = self.jobs[f](t)
+        if self.period[f]:
+            if self.wakes[f] is None:
+                self.push(t + self.period[f], self.prio[f], ACTIVATION, f)
+            else:
+                self.wake_up(t, f)
+        if value is None:
+            if self.log is not None:
+                self.log.append((f, t, self.job_out, False))
+            return
+        t_out = self.output_time()
+        if self.log is not None:
+            self.log.append((f, t, t_out, True))
+        oo = self.obs_out[f]
+        if oo is not None:
+            self.obs_out[f] = None
+            self._record(oo, t, t_out)
+        if t_out == t:  # no entry needed: nothing of priority VISIBLE at t is left in the heap
+            self.publish(t, f, value)
+        elif self.fanout[f]:  # a publication nobody reads changes nothing
+            self.push(t_out, VISIBLE, PUBLICATION, f, value)
+
+    def wake_up(self, t: int, f: int) -> None:
+        """Schedule the next activation of periodic ``f`` after its job at ``t`` as its
+        behavior's ``wake`` and ``retired`` allow (the shortcut path)."""
+        t_next = t + self.period[f]
+        w = None if self.behaviors[f].retired else self.wakes[f](t_next)
+        if w is None:  # asleep until an input arrives (publish() wakes it)
+            self.dormant[f], self.next_min[f] = True, t_next
+            return
+        if w > t_next:
+            t_next = self.grid(f, w)
+        elif self.stays_awake[f]:  # awake now, so at every later instant: stop asking
+            self.wakes[f] = None
+        self.push(t_next, self.prio[f], ACTIVATION, f)
+
+    def publish(self, t: int, f: int, value, targets=None) -> None:
+        """``value`` of ``f`` becomes visible at ``t`` to ``targets`` (default: every
+        reader of ``f``): at once on its component (and over a link whose latency is
+        0 this time), after the link's latency elsewhere. In the register, it
+        activates a triggered reader and wakes a dormant periodic one at its next
+        periodic instant."""
+        for reader, slot, link, random_link, periodic, reader_prio in self.fanout[f] if targets is None else targets:
+            if link is not None:
+                lat = self.latency(link)
+                if lat:
+                    self.push(t + lat, VISIBLE, DELIVERY, reader, (slot, value, (t, self.seq) if random_link else None))
+                    continue
+                if random_link:  # arrives now, so it is newer than any value still on the link
+                    self.stamps[reader][slot] = (t, self.seq)
+            self.slots[reader][slot] = value
+            if periodic:
+                if self.dormant[reader]:
+                    self.dormant[reader] = False
+                    self.push(self.grid(reader, max(t, self.next_min[reader])), reader_prio, ACTIVATION, reader)
+            else:
+                wake = self.wakes[reader]
+                if wake is None or (not self.behaviors[reader].retired and wake(t) is not None):
+                    self.push(t, reader_prio, ACTIVATION, reader)
+                elif self.obs_act[reader] is not None:  # skipped, but an activation all the same
+                    self._record(self.obs_act[reader], t, t)
+                    self.obs_act[reader] = None
+
+    def deliver(self, t: int, reader: int, payload) -> None:
+        """A value reaches ``reader`` over a link (its last hop: no latency left); one
+        overtaken by a newer value is dropped (last-is-best keeps the newest)."""
+        slot, value, stamp = payload
+        if stamp is not None:
+            if stamp < self.stamps[reader][slot]:
+                return
+            self.stamps[reader][slot] = stamp
+        self.publish(t, reader, value, ((reader, slot, None, False, self.period[reader] > 0, self.prio[reader]),))
+
     # -- the run ----------------------------------------------------------------------
+    def loop(self, limit: int) -> bool:
+        """Process at most ``limit`` entries (SimPy's ``step()``, repeated); returns
+        whether the run is over. Counts them in ``self.events``."""
+        heap, handlers = self.heap, self.handlers
+        done = 0
+        try:
+            for done in range(limit):
+                nxt = self.nxt
+                if nxt is None:
+                    t, _, _, kind, f, payload = heappop(heap)
+                else:  # the newest entry, or an earlier one from the heap
+                    t, _, _, kind, f, payload = heappushpop(heap, nxt)
+                    self.nxt = None
+                if kind is END:
+                    return True
+                handlers[kind](t, f, payload)
+            done = limit
+            return min(heap[0], self.nxt or heap[0])[3] is END  # the next entry would end it
+        finally:
+            self.events += done
+
     def run(self, horizon_ns: int, max_events: int | None = None) -> None:
         """Process entries until every observed step has been recorded, nothing is
         left to happen, or the next entry lies beyond the horizon; more than
         ``max_events`` (default :data:`MAX_EVENTS_PER_RUN`) is a :class:`SimulationError`.
-
-        The handlers, one per :class:`Kind`, share the run's state as closure
-        variables (the hot path: no attribute look-ups); every entry is scheduled
-        through ``push``."""
-        plan, behaviors, phases, shortcuts = self.plan, self.behaviors, self.phases, self.shortcuts
+        The run's state lives in the engine's slots, set up here; the handlers
+        (:meth:`activate`, :meth:`publish`, :meth:`deliver`) schedule through :meth:`push`."""
+        plan, behaviors = self.plan, self.behaviors
         n = len(behaviors)
-        period, prio, fanout = plan.period, plan.prio, plan.fanout
-        jobs = [b.job for b in behaviors]
-        slots = [b.inputs for b in behaviors]
+        self.period, self.prio, self.fanout = plan.period, plan.prio, plan.fanout
+        self.jobs = [b.job for b in behaviors]
+        self.slots = [b.inputs for b in behaviors]
         # periodic: wake() consulted after each job; triggered: on each arrival
-        wakes = [b.wake if c else None for b, c in zip(behaviors, plan.consult)] if shortcuts else [None] * n
-        stays_awake = plan.stays_awake
-        obs_act, obs_out = list(plan.obs_activation), list(plan.obs_output)  # None once recorded
-        dormant, next_min = [False] * n, [0] * n
-        # per input register: (publication instant, sequence) of the value it holds, for links
-        # with a random latency, on which a value can overtake an older one
-        stamps = [[(-1, -1)] * len(s) for s in slots] if plan.latent_links else None
-        record, output_time, latency, log = self._record, self.output_time, self.latency, self.log
+        self.wakes = [b.wake if c else None for b, c in zip(behaviors, plan.consult)] if self.shortcuts else [None] * n
+        self.stays_awake = plan.stays_awake
+        self.obs_act, self.obs_out = list(plan.obs_activation), list(plan.obs_output)  # None once recorded
+        self.dormant, self.next_min = [False] * n, [0] * n
+        self.stamps = [[(-1, -1)] * len(s) for s in self.slots] if plan.latent_links else None
+        self.seq, self.nxt = 0, None
+        self.handlers = [self.activate, self.publish, self.deliver]  # by Kind
         heap = self.heap
-        seq = 0
-        nxt = None  # the newest entry, not yet in the heap
-
-        def push(t: int, priority: int, kind: Kind, f: int, payload=None) -> None:
-            """Schedule an entry. The newest waits outside the heap until the next pop,
-            where ``heappushpop`` returns it at once if it is the earliest (one heap
-            operation saved per entry; the order is the same)."""
-            nonlocal seq, nxt
-            seq += 1
-            if nxt is None:
-                nxt = (t, priority, seq, kind, f, payload)
-            else:
-                heappush(heap, (t, priority, seq, kind, f, payload))
-
-        def grid(f: int, t: int) -> int:
-            """First periodic instant of ``f`` at or after ``t``: ``phase + ceil((t - phase)/P) P``."""
-            phase = phases[f]
-            return phase if t <= phase else phase - ((phase - t) // period[f]) * period[f]
-
-        def wake_up(t: int, f: int) -> None:
-            """Schedule the next activation of periodic ``f`` after its job at ``t`` as its
-            behavior's ``wake`` and ``retired`` allow (the shortcut path)."""
-            t_next = t + period[f]
-            w = None if behaviors[f].retired else wakes[f](t_next)
-            if w is None:  # asleep until an input arrives (publish() wakes it)
-                dormant[f], next_min[f] = True, t_next
-                return
-            if w > t_next:
-                t_next = grid(f, w)
-            elif stays_awake[f]:  # awake now, so at every later instant: stop asking
-                wakes[f] = None
-            push(t_next, prio[f], ACTIVATION, f)
-
-        def activate(t: int, f: int, _=None) -> None:
-            """A job of ``f`` at ``t``: record, run it, schedule the next periodic
-            activation, then its result (now if its execution time is 0)."""
-            oa = obs_act[f]
-            if oa is not None:
-                obs_act[f] = None
-                record(oa, t, t)
-            self.job_f, self.job_t, self.job_out = f, t, None
-            value = jobs[f](t)
-            if period[f]:
-                if wakes[f] is None:
-                    push(t + period[f], prio[f], ACTIVATION, f)
-                else:
-                    wake_up(t, f)
-            if value is None:
-                if log is not None:
-                    log.append((f, t, self.job_out, False))
-                return
-            t_out = output_time()
-            if log is not None:
-                log.append((f, t, t_out, True))
-            oo = obs_out[f]
-            if oo is not None:
-                obs_out[f] = None
-                record(oo, t, t_out)
-            if t_out == t:  # no entry needed: nothing of priority VISIBLE at t is left in the heap
-                publish(t, f, value)
-            elif fanout[f]:  # a publication nobody reads changes nothing
-                push(t_out, VISIBLE, PUBLICATION, f, value)
-
-        def publish(t: int, f: int, value, targets=None) -> None:
-            """``value`` of ``f`` becomes visible at ``t`` to ``targets`` (default: every
-            reader of ``f``): at once on its component (and over a link whose latency is
-            0 this time), after the link's latency elsewhere. In the register, it
-            activates a triggered reader and wakes a dormant periodic one at its next
-            periodic instant."""
-            for reader, slot, link, random_link, periodic, reader_prio in fanout[f] if targets is None else targets:
-                if link is not None:
-                    lat = latency(link)
-                    if lat:
-                        push(t + lat, VISIBLE, DELIVERY, reader, (slot, value, (t, seq) if random_link else None))
-                        continue
-                    if random_link:  # arrives now, so it is newer than any value still on the link
-                        stamps[reader][slot] = (t, seq)
-                slots[reader][slot] = value
-                if periodic:
-                    if dormant[reader]:
-                        dormant[reader] = False
-                        push(grid(reader, max(t, next_min[reader])), reader_prio, ACTIVATION, reader)
-                else:
-                    wake = wakes[reader]
-                    if wake is None or (not behaviors[reader].retired and wake(t) is not None):
-                        push(t, reader_prio, ACTIVATION, reader)
-                    elif obs_act[reader] is not None:  # skipped, but an activation all the same
-                        record(obs_act[reader], t, t)
-                        obs_act[reader] = None
-
-        def deliver(t: int, reader: int, payload) -> None:
-            """A value reaches ``reader`` over a link (its last hop: no latency left);
-            one overtaken by a newer value is dropped (last-is-best keeps the newest)."""
-            slot, value, stamp = payload
-            if stamp is not None:
-                if stamp < stamps[reader][slot]:
-                    return
-                stamps[reader][slot] = stamp
-            publish(t, reader, value, ((reader, slot, None, False, period[reader] > 0, prio[reader]),))
-
-        handlers = [activate, publish, deliver]  # by Kind
-
-        def loop(limit: int) -> bool:
-            """Process at most ``limit`` entries (SimPy's ``step()``, repeated); returns
-            whether the run is over. Counts them in ``self.events``."""
-            nonlocal nxt
-            done = 0
-            try:
-                for done in range(limit):
-                    if nxt is None:
-                        t, _, _, kind, f, payload = heappop(heap)
-                    else:  # the newest entry, or an earlier one from the heap
-                        t, _, _, kind, f, payload = heappushpop(heap, nxt)
-                        nxt = None
-                    if kind is END:
-                        return True
-                    handlers[kind](t, f, payload)
-                done = limit
-                return min(heap[0], nxt or heap[0])[3] is END  # the next entry would end it
-            finally:
-                self.events += done
-
         heappush(heap, (horizon_ns + 1, -1, 0, END, -1, None))  # before anything at that instant
         if self.pending <= 0:
             heappush(heap, COMPLETE)
-        for f, phase in enumerate(phases):
+        for f, phase in enumerate(self.phases):
             if phase is not None:
-                push(phase, prio[f], ACTIVATION, f)
+                self.push(phase, self.prio[f], ACTIVATION, f)
         limit = MAX_EVENTS_PER_RUN if max_events is None else max_events
-        if not loop(limit):  # one entry too many: find the function that floods the queue
+        if not self.loop(limit):  # one entry too many: find the function that floods the queue
             activations = [0] * n
+            activate = self.activate
 
             def counted(t: int, f: int, _=None) -> None:
                 activations[f] += 1
                 activate(t, f)
 
-            handlers[ACTIVATION] = counted
-            loop(FLOOD_WINDOW)
+            self.handlers[ACTIVATION] = counted
+            self.loop(FLOOD_WINDOW)
             raise _flood(plan, activations, limit)
         times = self.times
         for col, t in enumerate(times):

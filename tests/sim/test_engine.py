@@ -13,7 +13,6 @@ from aebcheck.sim import SimulationError, simulate, simulate_run
 from aebcheck.sim import behaviors as lib
 from aebcheck.sim.run import plan_for, run_row
 from aebcheck.sim.trace import NEVER
-from conftest import replace_function
 
 MS = 1_000_000
 LOG: list[tuple[str, int, tuple]] = []
@@ -240,18 +239,24 @@ def test_a_triggered_activation_skipped_by_the_shortcut_still_counts_as_its_acti
         assert fast[1] == plain[1] and fast[1][col] == plain[1][plan.step_ids.index("predicted")]
 
 
+def activated(model, fid, activation):
+    """``model`` with function ``fid`` activated as given."""
+    return dataclasses.replace(model, functions=tuple(
+        dataclasses.replace(f, activation=activation) if f.id == fid else f for f in model.functions))
+
+
 def test_a_run_that_floods_the_queue_stops_with_an_error_naming_the_function(baseline, monkeypatch):
     import aebcheck.sim.engine as engine
     monkeypatch.setattr(engine, "MAX_EVENTS_PER_RUN", 20_000)
     monkeypatch.setattr(engine, "FLOOD_WINDOW", 1_000)
     # a 100 ns sensor: about 10^6 samples within the 100 ms of this horizon, the limit 2 * 10^4
-    m = replace_function(baseline, "data_acquisition", activation=t.Periodic(100, t.UniformTime(0, 99)))
+    m = activated(baseline, "data_acquisition", t.Periodic(100, t.UniformTime(0, 99)))
     m = dataclasses.replace(m, simulation=t.Simulation(1, 0, 140 * MS))
     with pytest.raises(SimulationError, match=r"^run 3: function 'data_acquisition' floods the event queue: the run "
                                               r"exceeds the limit of 20,000 events per run .* every 100 ns"):
         simulate_run(m, 3, 0)
     # the plain path runs every activation: the 10 us brake control floods it first
-    m = replace_function(baseline, "brake_control", activation=t.Periodic(10_000, t.Fixed(0)))
+    m = activated(baseline, "brake_control", t.Periodic(10_000, t.Fixed(0)))
     with pytest.raises(SimulationError, match="function 'brake_control' floods"):
         run_row(plan_for(m), 0, 0, shortcuts=False)
     assert run_row(plan_for(m), 0, 0, shortcuts=True)[1]  # the shortcut path: brake control sleeps until asked
