@@ -119,11 +119,11 @@ class Engine:
         """Schedule an entry. The newest waits outside the heap until the next pop,
         where ``heappushpop`` returns it at once if it is the earliest (one heap
         operation saved per entry; the order is the same)."""
-        self.seq += 1
+        seq = self.seq = self.seq + 1
         if self.nxt is None:
-            self.nxt = (t, priority, self.seq, kind, f, payload)
+            self.nxt = (t, priority, seq, kind, f, payload)
         else:
-            heappush(self.heap, (t, priority, self.seq, kind, f, payload))
+            heappush(self.heap, (t, priority, seq, kind, f, payload))
 
     def grid(self, f: int, t: int) -> int:
         """First periodic instant of ``f`` at or after ``t``: ``phase + ceil((t - phase)/P) P``."""
@@ -140,18 +140,20 @@ class Engine:
             self._record(oa, t, t)
         self.job_f, self.job_t, self.job_out = f, t, None
         value = self.jobs[f](t)
-        if self.period[f]:
+        period = self.period[f]
+        if period:
             if self.wakes[f] is None:
-                self.push(t + self.period[f], self.prio[f], ACTIVATION, f)
+                self.push(t + period, self.prio[f], ACTIVATION, f)
             else:
                 self.wake_up(t, f)
+        log = self.log
         if value is None:
-            if self.log is not None:
-                self.log.append((f, t, self.job_out, False))
+            if log is not None:
+                log.append((f, t, self.job_out, False))
             return
         t_out = self.output_time()
-        if self.log is not None:
-            self.log.append((f, t, t_out, True))
+        if log is not None:
+            log.append((f, t, t_out, True))
         oo = self.obs_out[f]
         if oo is not None:
             self.obs_out[f] = None
