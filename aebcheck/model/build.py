@@ -10,8 +10,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from aebcheck.behaviors.declaration import Param
+from aebcheck.model import registry
 from aebcheck.model import types as t
-from aebcheck.model.behaviors import BEHAVIORS
 from aebcheck.model.units import UnitError, period_ns, si, time_ns
 
 
@@ -78,8 +79,17 @@ def _value_dist(value: Any, pointer: str, dimension: str) -> t.ValueDistribution
     return t.Choice(values, weights)
 
 
+def _param_value(param: Param, value: Any, pointer: str) -> object:
+    """One value in the parameter's normalised unit (the schema checked its form)."""
+    if param.dimension == "probability":
+        return float(value)
+    if param.dimension == "time":
+        return _q(time_ns, value, pointer)
+    return _q(si, value, pointer, param.dimension)
+
+
 def _params(behavior: str, raw: dict, pointer: str) -> dict[str, object]:
-    spec = BEHAVIORS[behavior]
+    spec = registry.current()[behavior]
     out: dict[str, object] = {}
     for param in spec.params:
         p = f"{pointer}/{param.name}"
@@ -87,12 +97,10 @@ def _params(behavior: str, raw: dict, pointer: str) -> dict[str, object]:
             if param.default is None:
                 raise BuildError(pointer, f"behavior {behavior!r} needs parameter {param.name!r} ({param.description})")
             out[param.name] = param.default
-        elif param.dimension == "probability":
-            out[param.name] = float(raw[param.name])
-        elif param.dimension == "time":
-            out[param.name] = _q(time_ns, raw[param.name], p)
+        elif param.many:
+            out[param.name] = tuple(_param_value(param, v, f"{p}/{i}") for i, v in enumerate(raw[param.name]))
         else:
-            out[param.name] = _q(si, raw[param.name], p, param.dimension)
+            out[param.name] = _param_value(param, raw[param.name], p)
     unknown = sorted(set(raw) - {p.name for p in spec.params})
     if unknown:
         raise BuildError(f"{pointer}/{unknown[0]}", f"behavior {behavior!r} has no parameter {unknown[0]!r}")

@@ -12,7 +12,7 @@ import json
 import os
 from typing import Mapping
 
-from aebcheck.model import semantics
+from aebcheck.model import registry, semantics
 from aebcheck.model.build import BuildError, build_model
 from aebcheck.model.compose import apply_overrides, compose_file, origins
 from aebcheck.model.problems import ModelError, Problem
@@ -39,7 +39,10 @@ def check_model(path: str | os.PathLike, overrides: Mapping[str, object] | None 
     problems = apply_overrides(tree, overrides or {}, top)
     if problems:
         return None, problems
-    problems = validate(tree)
+    try:
+        problems = validate(tree)
+    except registry.PluginError as exc:  # installed plugins clash: no behavior name is unambiguous
+        return None, [Problem(path, 0, 0, "", str(exc))]
     if problems:
         return None, problems
     doc = tree.data

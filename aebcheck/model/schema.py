@@ -8,20 +8,20 @@ their position, together with every other schema error.
 
 from __future__ import annotations
 
-import json
-from functools import lru_cache
-from importlib import resources
 
 from jsonschema import Draft7Validator, ValidationError, validators
 
+from aebcheck.model import registry, schemadef
 from aebcheck.model.problems import Problem, did_you_mean, dotted, pointer
 from aebcheck.model.units import UnitError, parse_quantity, period_ns
 from aebcheck.model.yamlsafe import Tree
 
 
 def schema_text() -> str:
-    """The packaged ``model.schema.json`` (identical to ``schemas/model.schema.json``)."""
-    return resources.files("aebcheck").joinpath("data/model.schema.json").read_text(encoding="utf-8")
+    """The schema of the registry in use: the packaged ``model.schema.json`` (and
+    ``schemas/model.schema.json``) when no plugin is installed, with the plugins'
+    behaviors when some are."""
+    return schemadef.dumps()
 
 
 def _x_dimension(validator, dimension, instance, schema):
@@ -40,10 +40,16 @@ def _x_dimension(validator, dimension, instance, schema):
         yield ValidationError(f"{instance!r} must be greater than zero")
 
 
-@lru_cache(maxsize=1)
+_built: list[tuple[registry.Registry, Draft7Validator]] = []  # the last registry's validator
+
+
 def _validator() -> Draft7Validator:
-    cls = validators.extend(Draft7Validator, {"x-dimension": _x_dimension})
-    return cls(json.loads(schema_text()))
+    """The validator of the registry in use (built once per registry)."""
+    behaviors = registry.current()
+    if not _built or _built[0][0] is not behaviors:
+        cls = validators.extend(Draft7Validator, {"x-dimension": _x_dimension})
+        _built[:] = [(behaviors, cls(schemadef.model_schema(behaviors)))]
+    return _built[0][1]
 
 
 _KIND = {"string": "a string", "object": "a mapping", "array": "a list", "number": "a number",

@@ -1,9 +1,11 @@
 """The model's JSON Schema (draft-07), generated from code so that it cannot drift
-from the behavior library.
+from the behaviors' declarations.
 
-``schemas/model.schema.json`` and its packaged copy ``aebcheck/data/model.schema.json``
-are this module's output (``python -m aebcheck.model.schemadef`` rewrites both; a
-test asserts they are current). Two extension keywords, ignored by editors, let
+The loader validates against the schema of the registry in use (built-ins plus
+installed plugins, :mod:`aebcheck.model.registry`). ``schemas/model.schema.json``
+and its packaged copy ``aebcheck/data/model.schema.json`` are this module's output
+for the built-ins (``python -m aebcheck.model.schemadef`` rewrites both; a test
+asserts they are current). Two extension keywords, ignored by editors, let
 the loader check quantities with the unit parser: ``x-dimension`` (a units
 dimension, or ``period`` for a time or frequency) and ``x-positive``.
 ``x-literals`` lists words allowed instead of a quantity (``random``);
@@ -15,7 +17,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from aebcheck.model.behaviors import BEHAVIORS, SCENARIO_EVENTS
+from aebcheck.behaviors.declaration import Declaration, Param, Range
+from aebcheck.model import registry
+from aebcheck.model.behaviors import SCENARIO_EVENTS
 from aebcheck.model.types import LEVELS, QUANTITIES, QUANTITY_DIMENSIONS
 from aebcheck.model.units import SI_UNIT
 
@@ -87,17 +91,37 @@ def value_dist(desc: str, dim: str, example: str) -> dict:
     }
 
 
-def _params(spec) -> dict:
-    props, required = {}, []
-    for p in spec.params:
-        if p.dimension == "probability":
-            props[p.name] = {"type": "number", "description": p.description, "exclusiveMinimum": 0, "maximum": 1}
-        else:
-            example = {"time": "90 ms", "length": "136.44 m"}.get(p.dimension, "1")
-            props[p.name] = qty(p.description, p.dimension, example=example)
-        if p.default is None:
-            required.append(p.name)
-    return obj(f"parameters of behavior {spec.name}", props, tuple(required))
+def _number(x: float) -> float | int:
+    return int(x) if float(x).is_integer() else x
+
+
+def _plain(p: Param) -> dict:
+    """A plain number (a probability): its range in the schema itself."""
+    rng = p.range or Range(0.0, 1.0)
+    out: dict = {"type": "number", "description": p.description}
+    if rng.min is not None:
+        out["exclusiveMinimum" if rng.min_open else "minimum"] = _number(rng.min)
+    if rng.max is not None:
+        out["exclusiveMaximum" if rng.max_open else "maximum"] = _number(rng.max)
+    return out
+
+
+def _param(p: Param) -> dict:
+    """A quantity's range is checked with its unit, by the semantic checks."""
+    if p.dimension == "probability":
+        one = _plain(p)
+    else:
+        example = {"time": "90 ms", "length": "136.44 m"}.get(p.dimension, "1")
+        one = qty(p.description, p.dimension, example=example)
+    if not p.many:
+        return one
+    return {"type": "array", "description": f"{p.description} (a list)", "items": one, "minItems": 1}
+
+
+def _params(spec: Declaration) -> dict:
+    props = {p.name: _param(p) for p in spec.params}
+    required = tuple(p.name for p in spec.params if p.default is None)
+    return obj(f"parameters of behavior {spec.name}", props, required)
 
 
 def _constraint() -> dict:
@@ -147,9 +171,9 @@ def _observes() -> dict:
               "else": {"required": ["function", "event"]}})
 
 
-def _function() -> dict:
+def _function(behaviors: registry.Registry) -> dict:
     branches = [{"if": {"properties": {"behavior": {"const": name}}, "required": ["behavior"]},
-                 "then": {"properties": {"params": _params(spec)}}} for name, spec in BEHAVIORS.items()]
+                 "then": {"properties": {"params": _params(spec)}}} for name, spec in behaviors.items()]
     periodic = obj("activated at phase + k * period", {
         "period": qty("activation period", "period", True, "100 ms"),
         "frequency": qty("activation frequency", "period", True, "10 Hz"),
@@ -162,7 +186,7 @@ def _function() -> dict:
         "description": text("free text"),
         "component": text("id of the component it runs on"),
         "behavior": {"type": "string", "description": "built-in behavior, see docs/model-format.md",
-                     "enum": list(BEHAVIORS)},
+                     "enum": list(behaviors)},
         "params": {"type": "object", "description": "the behavior's parameters (quantities with units)"},
         "activation": {"type": ["string", "object"], "description": "'triggered' (by an input) or {periodic: ...}",
                        "pattern": "^triggered$", "properties": {"periodic": periodic},
@@ -211,7 +235,7 @@ def _chain() -> dict:
 TOP_REQUIRED = ("aebcheck", "name", "requirements", "chains", "components", "functions", "scenario", "vehicle")
 
 
-def _document() -> dict:
+def _document(behaviors: registry.Registry) -> dict:
     """The schema of a complete (composed) model document."""
     paragraph = obj("a digitized paragraph", {
         "title": text("heading"), "text": text("the paragraph's text (or a faithful paraphrase)"),
@@ -242,7 +266,7 @@ def _document() -> dict:
                 "from": text("source component"), "to": text("target component"),
                 "latency": time_dist("transfer latency (default 0 ms)"),
             }, ("from", "to"))),
-            "functions": idmap("functions by id", _function()),
+            "functions": idmap("functions by id", _function(behaviors)),
             "scenario": obj("the traffic scenario", {
                 "description": text("free text"),
                 "ego": obj("the ego vehicle", {"speed": value_dist("initial speed", "speed", "30 m/s")},
@@ -274,10 +298,11 @@ def _partial(node: object) -> object:
     return {k: (v if k == "if" else _partial(v)) for k, v in node.items() if k not in ("required", "oneOf")}
 
 
-def model_schema() -> dict:
+def model_schema(behaviors: registry.Registry | None = None) -> dict:
     """The draft-07 schema of a model file: complete, or partial when it ``extends``
-    another (the loader validates the composed document against the complete one)."""
-    full = _document()
+    another (the loader validates the composed document against the complete one),
+    for ``behaviors`` (default: the registry in use)."""
+    full = _document(registry.current() if behaviors is None else behaviors)
     return {
         "$schema": "http://json-schema.org/draft-07/schema#",
         "$id": SCHEMA_ID,
@@ -290,14 +315,19 @@ def model_schema() -> dict:
     }
 
 
-def dumps() -> str:
-    return json.dumps(model_schema(), indent=2, ensure_ascii=False) + "\n"
+def dumps(behaviors: registry.Registry | None = None) -> str:
+    return json.dumps(model_schema(behaviors), indent=2, ensure_ascii=False) + "\n"
+
+
+def builtin_dumps() -> str:
+    """The schema of the built-in behaviors alone: the shipped files' content."""
+    return dumps(registry.Registry((d, registry.BUILT_IN) for d in registry.BUILTINS))
 
 
 def main() -> None:
     root = Path(__file__).resolve().parents[2]
     for target in (root / "schemas" / "model.schema.json", root / "aebcheck" / "data" / "model.schema.json"):
-        target.write_text(dumps(), encoding="utf-8")
+        target.write_text(builtin_dumps(), encoding="utf-8")
         print(f"wrote {target}")
 
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 from typing import Iterable, Mapping
 
 from aebcheck.model import types as t
-from aebcheck.model.behaviors import BEHAVIORS, GENERIC_EVENTS, SCENARIO_EVENT_SOURCES
+from aebcheck.behaviors.declaration import GENERIC_EVENTS, Role
+from aebcheck.model import registry
 from aebcheck.model.budgets import BudgetPath, Segment, budget_paths
 from aebcheck.model.problems import Problem, did_you_mean, pointer
 from aebcheck.model.semantics_arch import check_architecture
@@ -139,11 +140,13 @@ def _observation(model: t.Model, chain: t.EventChain, s: t.Step, r: Report) -> N
     obs = s.observes
     assert obs is not None
     p = pointer("chains", chain.id, "steps", s.id, "observes")
-    if obs.function is None:  # the schema's enum checks the event's name
-        source = SCENARIO_EVENT_SOURCES.get(obs.event)
-        if source is not None and not any(f.behavior == source for f in model.functions):
+    behaviors = registry.current()
+    if obs.function is None:  # the schema's enum checks the event's name (object_in_range)
+        sources = behaviors.with_role(Role.RANGE_SOURCE)
+        if not any(f.behavior in {d.name for d in sources} for f in model.functions):
+            names = ", ".join(d.name for d in sources)
             r.error(p + "/scenario", f"step {s.id!r} observes the scenario event {obs.event!r}, which needs a "
-                    f"function with behavior {source} (the event is defined by its r_max)")
+                    f"function with a range-source behavior ({names}): the event is defined by its maximum range")
         return
     fids = [f.id for f in model.functions]
     if obs.function not in fids:
@@ -151,7 +154,7 @@ def _observation(model: t.Model, chain: t.EventChain, s: t.Step, r: Report) -> N
                 f"{did_you_mean(obs.function, fids)}")
         return
     f = model.function(obs.function)
-    events = GENERIC_EVENTS + BEHAVIORS[f.behavior].events
+    events = GENERIC_EVENTS + behaviors[f.behavior].event_names
     if obs.event not in events:
         r.error(p + "/event", f"function {f.id!r} (behavior {f.behavior}) has no event {obs.event!r}"
                 f"{did_you_mean(obs.event, events)}; its events: {', '.join(events)}")

@@ -1,19 +1,21 @@
 """Semantic checks of the architecture and the physical values: components,
-function inputs (count and value kind per behavior, no cycle), links, activations, the sensor
-model's ranges and the value distributions (the ego speed as the simulation
+function inputs (count and value kind per behavior, no cycle), links, activations, each
+function's behavior parameters (the declared ranges and the behavior's own checks) and the
+value distributions (the ego speed as the simulation
 draws it: above the braking profile's limit, a truncated normal with enough
 mass to sample by rejection)."""
 
 from __future__ import annotations
 
 import math
+from functools import partial
 from typing import TYPE_CHECKING
 
 from aebcheck import physics
 from aebcheck.model import types as t
-from aebcheck.model.behaviors import BEHAVIORS
+from aebcheck.model import registry
 from aebcheck.model.problems import did_you_mean, pointer
-from aebcheck.model.units import format_ns
+from aebcheck.model.units import format_ns, format_value
 
 if TYPE_CHECKING:  # pragma: no cover
     from aebcheck.model.semantics import Report
@@ -42,7 +44,7 @@ def check_architecture(model: t.Model, r: "Report") -> None:
                 r.error(f"{base}/inputs/{i}", f"function {f.id!r} reads unknown function {src!r}"
                         f"{did_you_mean(src, fids)}")
                 continue
-            _value_kind(f, model.function(src), f"{base}/inputs/{i}", r)
+            _value_kind(f, i, model.function(src), f"{base}/inputs/{i}", r)
             a, b = model.function(src).component, f.component
             if links_ok and a != b and a in cids and b in cids and (a, b) not in linked:
                 r.error(f"{base}/inputs/{i}", f"function {f.id!r} on {b!r} reads {src!r} on {a!r}, but no link "
@@ -50,13 +52,13 @@ def check_architecture(model: t.Model, r: "Report") -> None:
         _input_count(f, base, r)
         if isinstance(f.activation, t.Triggered) and not f.inputs:
             r.error(base + "/activation", f"function {f.id!r} is triggered but has no inputs, so it never runs")
+        elif isinstance(f.activation, t.Triggered) and not _triggering(f):
+            r.error(base + "/activation", f"function {f.id!r} is triggered, but none of its behavior's inputs "
+                    "triggers it, so it never runs")
         if isinstance(f.activation, t.Periodic):
             _phase(f, base + "/activation/periodic/phase", r)
         _non_negative(f.execution, base + "/execution", "execution time", r)
-        params = f.params
-        if "r_g" in params and "r_max" in params and not params["r_g"] < params["r_max"]:  # type: ignore[operator]
-            r.error(base + "/params/r_g", f"r_g ({params['r_g']:g} m) must be less than r_max "
-                    f"({params['r_max']:g} m)")
+        _params(f, base + "/params", r)
     cycle = find_cycle({f.id: [i for i in f.inputs if i in fids] for f in model.functions})
     if cycle:
         r.error(pointer("functions", cycle[0], "inputs"), f"data-flow cycle in function inputs: {' -> '.join(cycle)}")
@@ -66,21 +68,48 @@ def check_architecture(model: t.Model, r: "Report") -> None:
         r.error("/vehicle/braking/t_response", "t_response must not be negative")
 
 
-def _value_kind(f: t.Function, src: t.Function, ptr: str, r: "Report") -> None:
-    """The input publishes the kind of value the behavior reads (else the job misreads it)."""
-    spec, given = BEHAVIORS.get(f.behavior), BEHAVIORS.get(src.behavior)
-    if spec is None or given is None or spec.reads is None or spec.reads == given.emits:
+def _value_kind(f: t.Function, slot: int, src: t.Function, ptr: str, r: "Report") -> None:
+    """The input publishes the kind of value the behavior reads there (else the job misreads it)."""
+    spec, given = registry.current().get(f.behavior), registry.current().get(src.behavior)
+    if spec is None or given is None or slot >= len(spec.inputs) or spec.inputs[slot].reads == given.publishes:
         return
-    r.error(ptr, f"function {f.id!r} (behavior {f.behavior}) reads a {spec.reads}, but {src.id!r} (behavior "
-            f"{src.behavior}) outputs a {given.emits}")
+    r.error(ptr, f"function {f.id!r} (behavior {f.behavior}) reads a {spec.inputs[slot].reads}, but {src.id!r} "
+            f"(behavior {src.behavior}) outputs a {given.publishes}")
+
+
+def _triggering(f: t.Function) -> bool:
+    """Some input of its behavior activates it when it is triggered (unknown behavior: assume so)."""
+    spec = registry.current().get(f.behavior)
+    return spec is None or any(i.triggers for i in spec.inputs[:len(f.inputs)])
+
+
+def _params(f: t.Function, base: str, r: "Report") -> None:
+    """Each parameter within its declared range, then the behavior's own checks."""
+    spec = registry.current().get(f.behavior)
+    if spec is None:
+        return
+    inside = True
+    for p in spec.params:
+        value = f.params.get(p.name)
+        values = value if isinstance(value, tuple) else (value,)
+        for i, x in enumerate(values):
+            if p.range is not None and isinstance(x, (int, float)) and not p.range.contains(float(x)):
+                inside = False
+                where = f"{base}/{p.name}" + (f"/{i}" if p.many else "")
+                show = partial(format_value, dimension=p.dimension)
+                r.error(where, f"{p.name} must lie in {p.range.interval(show)}, got {show(x)}")
+    if inside:  # the behavior's checks may assume its ranges
+        for name, message in spec.check(f.params):
+            r.error(f"{base}/{name}", message)
 
 
 def _input_count(f: t.Function, base: str, r: "Report") -> None:
     """The behavior reads a fixed number of inputs (the engine gives it one register each)."""
-    spec = BEHAVIORS.get(f.behavior)
-    if spec is None or len(f.inputs) == spec.inputs:
+    spec = registry.current().get(f.behavior)
+    n = len(spec.inputs) if spec is not None else 0
+    if spec is None or len(f.inputs) == n:
         return
-    expected = "no inputs" if spec.inputs == 0 else f"exactly {spec.inputs} input" + "s" * (spec.inputs > 1)
+    expected = "no inputs" if n == 0 else f"exactly {n} input" + "s" * (n > 1)
     if f.inputs:
         r.error(base + "/inputs", f"function {f.id!r}: behavior {f.behavior} takes {expected}, got {len(f.inputs)}")
     else:

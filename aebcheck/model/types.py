@@ -241,10 +241,10 @@ class Link:
 
 @dataclass(frozen=True)
 class Function:
-    """A function allocated to a component, implemented by a library behavior.
+    """A function allocated to a component, implemented by a registered behavior.
 
-    ``params`` are normalised to SI (times as int ns) by the behavior's
-    parameter spec in :mod:`aebcheck.model.behaviors`.
+    ``params`` are normalised to SI (times as int ns; a list parameter as a tuple)
+    by the behavior's declaration (:mod:`aebcheck.behaviors`).
     """
 
     id: str

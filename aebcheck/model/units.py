@@ -121,3 +121,12 @@ def format_ns(ns: int) -> str:
             value = Fraction(ns, div)
             return f"{float(value):g} {unit}" if value.denominator != 1 else f"{value.numerator} {unit}"
     return f"{ns} ns"
+
+
+def format_value(x: float, dimension: str) -> str:
+    """A normalised value in its unit: a time (integer ns) as :func:`format_ns`, a
+    plain number (``probability``) bare, any other in its SI unit (``"160.44 m"``)."""
+    if dimension == "time":
+        return format_ns(int(x))
+    unit = SI_UNIT.get(dimension, "")
+    return f"{x:g} {unit}".strip()

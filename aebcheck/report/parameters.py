@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Iterator, Mapping
 
-from aebcheck.model.behaviors import BEHAVIORS
-from aebcheck.model.units import SI_UNIT, UNITS, UnitError, format_ns, parse_quantity
+from aebcheck.model import registry
+from aebcheck.model.units import SI_UNIT, UNITS, UnitError, format_value, parse_quantity
 
 _DIMENSIONS = tuple(UNITS)
 #: keys whose values are never parameters, even when they look numeric
@@ -101,33 +101,36 @@ def parameters(doc: Mapping[str, Any], origins: Mapping[str, str] | None = None)
 
 
 def _describe(doc: Mapping[str, Any], path: tuple[str, ...]) -> str:
-    """The behavior library's description of a function parameter."""
-    if len(path) == 4 and path[0] == "functions" and path[2] == "params":
-        spec = BEHAVIORS.get(str(doc["functions"][path[1]].get("behavior")))
-        for param in spec.params if spec else ():
-            if param.name == path[3]:
-                return param.description
+    """The behavior's description of a function parameter (``params/<name>`` or an
+    element ``params/<name>/<i>`` of a list)."""
+    if len(path) in (4, 5) and path[0] == "functions" and path[2] == "params":
+        spec = registry.current().get(str(doc["functions"][path[1]].get("behavior")))
+        param = spec.param(path[3]) if spec else None
+        if param is not None and (len(path) == 4 or param.many):
+            return param.description
     return ""
 
 
 def _defaults(doc: Mapping[str, Any]) -> list[Parameter]:
-    """Behavior parameters that the model leaves at the library's default."""
+    """Behavior parameters that the model leaves at the behavior's default (a list
+    default: one parameter per element, as written ones)."""
     out = []
     for fid, spec in (doc.get("functions") or {}).items():
-        behavior = BEHAVIORS.get(str(spec.get("behavior")))
+        behavior = registry.current().get(str(spec.get("behavior")))
         written = spec.get("params") or {}
         for param in behavior.params if behavior else ():
             if param.name in written or param.default is None:
                 continue
-            if param.dimension == "time":
-                text, si_value, unit = format_ns(int(param.default)), int(param.default) / 1e9, "s"
-            else:
-                si_value = float(param.default)  # type: ignore[arg-type]
-                unit = SI_UNIT.get(param.dimension, "")
-                text = f"{si_value:g} {unit}".strip()
-            out.append(Parameter(f"/functions/{_escape(fid)}/params/{_escape(param.name)}", "functions", fid,
-                                 f"params/{param.name}", text, param.dimension, si_value, unit,
-                                 origin=f"default of {behavior.name}", description=param.description))
+            values = param.default if param.many and isinstance(param.default, tuple) else (param.default,)
+            for i, value in enumerate(values):
+                suffix = f"/{i}" if param.many else ""
+                assert isinstance(value, (int, float))
+                si_value = value / 1e9 if param.dimension == "time" else float(value)
+                unit = "s" if param.dimension == "time" else SI_UNIT.get(param.dimension, "")
+                out.append(Parameter(f"/functions/{_escape(fid)}/params/{_escape(param.name)}{suffix}", "functions",
+                                     fid, f"params/{param.name}{suffix}", format_value(value, param.dimension),
+                                     param.dimension, si_value, unit, origin=f"default of {behavior.name}",
+                                     description=param.description))
     return out
 
 

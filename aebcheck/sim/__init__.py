@@ -1,4 +1,5 @@
-"""The simulation layer: engine, behaviors, Monte Carlo (``docs/semantics.md``).
+"""The simulation layer: engine, Monte Carlo (``docs/semantics.md``); the behaviors'
+classes it runs come from their declarations (:mod:`aebcheck.behaviors`).
 
 ``simulate_run(model, run_index, seed) -> Trace``; ``simulate(model, runs, seed, ...)
 -> Batch`` (raises :class:`Interrupted` on Ctrl-C); ``simulate_chunk`` (in

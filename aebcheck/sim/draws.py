@@ -124,6 +124,10 @@ class Stream:
     def bits(self, block: int = 0):
         return bits(self.seed, self.run, self.purpose, self.index, block)
 
+    def uniforms(self) -> "UniformBlock":
+        """Its uniform doubles on [0, 1), in order (what a behavior draws)."""
+        return UniformBlock(self)
+
 
 class UniformBlock:
     """Uniform doubles on [0, 1) of one stream: its prefetched head, then words from

@@ -8,8 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from aebcheck.behaviors.declaration import Declaration, RangeSource
+from aebcheck.behaviors.runtime import Behavior
+from aebcheck.model import registry
 from aebcheck.model import types as t
-from aebcheck.sim.behaviors import LIBRARY, Behavior, TruncatedExponentialSensor
 
 
 class SimulationError(ValueError):
@@ -34,7 +36,8 @@ class Plan:
     random: tuple[bool, ...]  # per function: its behavior draws (gets a stream)
     #: per function, its readers: (reader index, input slot, link index or None when no
     #: latency, whether the link's latency is random, i.e. values may overtake each other,
-    #: whether the reader is periodic, its activation priority)
+    #: whether an arrival leaves the reader's activations alone (it is periodic, or the
+    #: input does not trigger it), its activation priority)
     fanout: tuple[tuple[tuple[int, int, int | None, bool, bool, int], ...], ...]
     observers: dict  # (function index, event) -> ((column, at_activation), ...)
     obs_activation: tuple  # per function: observers of its generic ``activation`` event (or None)
@@ -45,7 +48,7 @@ class Plan:
     step_ids: tuple[str, ...]  # every step of every chain: the Batch columns
     step_source: tuple[int, ...]  # per step id: the column of its realizing white-box step (-1: none)
     t_pre_ns: int  # time from the start of the run to t0
-    r_max: float
+    d0: float  # m; the gap at t0: the largest maximum range of the range sources
 
 
 def _rank(functions: tuple[t.Function, ...], index: dict[str, int]) -> tuple[int, ...]:
@@ -68,17 +71,21 @@ def compile_plan(model: t.Model) -> Plan:
     """Resolve ids to indices and check what the engine relies on."""
     functions = model.functions
     index = {f.id: k for k, f in enumerate(functions)}
-    types = []
+    behaviors = registry.current()
+    decls: list[Declaration] = []
     for f in functions:
-        if f.behavior not in LIBRARY:
-            raise SimulationError(f"function {f.id!r}: unknown behavior {f.behavior!r}")
-        cls = LIBRARY[f.behavior]
-        if len(f.inputs) != cls.arity:
-            raise SimulationError(f"function {f.id!r}: behavior {f.behavior!r} takes {cls.arity} input(s), "
+        try:
+            decl = behaviors[f.behavior]
+        except registry.UnknownBehavior as exc:
+            raise SimulationError(f"function {f.id!r}: {exc}") from None
+        arity = len(decl.inputs)
+        if len(f.inputs) != arity:
+            raise SimulationError(f"function {f.id!r}: behavior {f.behavior!r} takes {arity} input(s), "
                                   f"got {len(f.inputs)}")
-        if isinstance(f.activation, t.Triggered) and cls.arity == 0:
-            raise SimulationError(f"function {f.id!r} is triggered but has no inputs")
-        types.append(cls)
+        if isinstance(f.activation, t.Triggered) and not any(i.triggers for i in decl.inputs):
+            raise SimulationError(f"function {f.id!r} is triggered but has no input that triggers it")
+        decls.append(decl)
+    types = [d.simulation for d in decls]
     links = {(l.source, l.target): k for k, l in enumerate(model.links)}
     readers: list[list] = [[] for _ in functions]
     for r, f in enumerate(functions):
@@ -96,7 +103,11 @@ def compile_plan(model: t.Model) -> Plan:
                 lat = model.links[lk].latency
                 link = None if isinstance(lat, t.Fixed) and lat.value_ns == 0 else lk
                 random_link = isinstance(lat, t.UniformTime)
-            readers[s].append((r, slot, link, random_link))
+            quiet = isinstance(f.activation, t.Triggered) and not decls[r].inputs[slot].triggers
+            if quiet and link is not None:  # the engine activates every reader at the end of a link
+                raise SimulationError(f"function {f.id!r}: its input {src!r} does not trigger it, which the engine "
+                                      "supports only on one component or over a link without latency")
+            readers[s].append((r, slot, link, random_link, quiet))
     observers: dict = {}
     scenario_columns, columns, white = [], 0, {}
     for step in model.steps:
@@ -111,9 +122,9 @@ def compile_plan(model: t.Model) -> Plan:
     periodic = [f.activation for f in functions if isinstance(f.activation, t.Periodic)]
     t_pre = max((max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
                  for p in periodic), default=0)
-    sensors = [float(f.params["r_max"]) for f, c in zip(functions, types) if issubclass(c, TruncatedExponentialSensor)]
-    if scenario_columns and not sensors:
-        raise SimulationError("the scenario event object_in_range needs a sensor function (its r_max)")
+    ranges = [d.role.profile(f.params).max_range for f, d in zip(functions, decls) if isinstance(d.role, RangeSource)]
+    if scenario_columns and not ranges:
+        raise SimulationError("the scenario event object_in_range needs a range-source function (its maximum range)")
     step_ids = tuple(s.id for s in model.steps)
     rank = _rank(functions, index)
     period = tuple(f.activation.period_ns if isinstance(f.activation, t.Periodic) else 0 for f in functions)
@@ -128,7 +139,7 @@ def compile_plan(model: t.Model) -> Plan:
         latent_links=any(r[2] is not None for rs in readers for r in rs),
         fixed_exec=tuple(f.execution.value_ns if isinstance(f.execution, t.Fixed) else None for f in functions),
         rank=rank, prio=tuple(1 + r for r in rank),
-        fanout=tuple(tuple((r, slot, link, rl, period[r] > 0, 1 + rank[r]) for r, slot, link, rl in rs)
+        fanout=tuple(tuple((r, slot, link, rl, period[r] > 0 or quiet, 1 + rank[r]) for r, slot, link, rl, quiet in rs)
                      for rs in readers),
         stays_awake=tuple(c.stays_awake for c in types), random=tuple(c.random for c in types),
         consult=tuple(p == 0 or w for w, p in zip(wakes, period)),
@@ -140,4 +151,4 @@ def compile_plan(model: t.Model) -> Plan:
                          for k in range(len(functions))),
         observed_count=columns - len(scenario_columns), scenario_columns=tuple(scenario_columns),
         step_ids=step_ids, step_source=tuple(white.get(model.realization(s), -1) for s in step_ids),
-        t_pre_ns=t_pre, r_max=max(sensors, default=0.0))
+        t_pre_ns=t_pre, d0=max(ranges, default=0.0))

@@ -1,9 +1,9 @@
 """One Monte Carlo run: draw, simulate, record (``simulate_run``).
 
-The run starts at time 0 with the object at ``r_max + v0 T_pre``; ``T_pre`` (the
+The run starts at time 0 with the object at ``d0 + v0 T_pre``; ``T_pre`` (the
 largest period or phase of a periodic function) puts every phase, drawn per run,
-before ``t0 = T_pre``, the instant the object is at ``r_max`` (step
-``object_in_range``).
+before ``t0 = T_pre``, the instant the object is at ``d0``, the largest maximum
+range of the range sources (step ``object_in_range``).
 """
 
 from __future__ import annotations
@@ -62,7 +62,7 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     if not v0 > physics.min_braking_speed(braking.a_const, braking.t_response_ns / 1e9):
         raise SimulationError(f"run {run_index}: ego speed {v0:g} m/s is too low for the two-phase braking "
                               f"profile (the vehicle would stop within t_response; needs v0 > a_const t_response / 2)")
-    world = World(plan.t_pre_ns, plan.r_max, v0, braking.a_const, braking.t_response_ns)
+    world = World(plan.t_pre_ns, plan.d0, v0, braking.a_const, braking.t_response_ns)
     phases: list[int | None] = list(plan.fixed_phase)
     if drawn is None:
         words = draws.bits(seed, run_index, draws.PHASES).random_raw(len(plan.random_phases)).tolist() \

@@ -1,8 +1,9 @@
 """The scenario of one run: the ego vehicle approaching a stationary object.
 
 Times are integer ns since the start of the run, distances m, speeds m/s.
-``t0`` is the instant the object is at ``r_max`` (the step ``object_in_range``):
-before brake onset ``gap(t) = r_max - v0 (t - t0)``; from brake onset ``t_b`` on,
+``t0`` is the instant the object is at ``d0``, the largest maximum range of the
+range sources (the step ``object_in_range``):
+before brake onset ``gap(t) = d0 - v0 (t - t0)``; from brake onset ``t_b`` on,
 ``gap(t) = gap(t_b) - s(t - t_b)`` with ``s`` the two-phase braking profile of
 :func:`aebcheck.physics.braking_state`. At the profile's break points the state is
 taken from the closed forms themselves, so that recorded numbers sit exactly on
@@ -18,10 +19,10 @@ from aebcheck import physics
 class World:
     """Ego state over time; :meth:`brake` starts the two-phase profile once."""
 
-    __slots__ = ("t0", "r_max", "v0", "a", "t_r_ns", "t_r", "onset", "t3", "t4", "gap_onset")
+    __slots__ = ("t0", "d0", "v0", "a", "t_r_ns", "t_r", "onset", "t3", "t4", "gap_onset")
 
-    def __init__(self, t0_ns: int, r_max: float, v0: float, a_const: float, t_response_ns: int):
-        self.t0, self.r_max, self.v0, self.a = t0_ns, r_max, v0, a_const
+    def __init__(self, t0_ns: int, d0: float, v0: float, a_const: float, t_response_ns: int):
+        self.t0, self.d0, self.v0, self.a = t0_ns, d0, v0, a_const
         self.t_r_ns, self.t_r = t_response_ns, t_response_ns / 1e9
         self.onset: int | None = None
         self.t3 = self.t4 = None
@@ -47,7 +48,7 @@ class World:
     def state(self, t_ns: int) -> tuple[float, float]:
         """``(speed, gap)`` at ``t_ns``, exact at the profile's break points."""
         if self.onset is None or t_ns <= self.onset:
-            return self.v0, self.r_max - self.v0 * ((t_ns - self.t0) / 1e9)
+            return self.v0, self.d0 - self.v0 * ((t_ns - self.t0) / 1e9)
         v, a, t_r = self.v0, self.a, self.t_r
         if t_ns >= self.t4:
             return 0.0, self.gap_onset - physics.stopping_distance(v, a, t_r)

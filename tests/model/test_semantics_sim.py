@@ -94,8 +94,9 @@ def test_object_in_range_needs_sensor(tmp_path):
     result = CliRunner().invoke(app, ["validate", str(path)])
     assert result.exit_code == 2
     assert (f"{path}:8:39: error: step 'in_range' observes the scenario event 'object_in_range', which needs a "
-            "function with behavior sensor.truncated_exponential") in result.stderr
-    with pytest.raises(SimulationError, match="needs a sensor function"):
+            "function with a range-source behavior (sensor.truncated_exponential): the event is defined by its "
+            "maximum range") in result.stderr
+    with pytest.raises(SimulationError, match="needs a range-source function"):
         simulate_run(unchecked(path), 0, 1)
 
 

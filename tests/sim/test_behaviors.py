@@ -1,4 +1,4 @@
-"""Each behavior on its own, and the scenario's ego state."""
+"""Each built-in behavior's simulation class on its own, and the scenario's ego state."""
 
 from __future__ import annotations
 
@@ -8,7 +8,13 @@ import numpy as np
 import pytest
 
 from aebcheck import physics
-from aebcheck.sim import behaviors as lib
+from aebcheck.behaviors import Behavior
+from aebcheck.behaviors.assessment import CollisionAssessment, WarningAssessment
+from aebcheck.behaviors.constant_speed_prediction import ConstantSpeedPrediction
+from aebcheck.behaviors.forward_detection import ForwardDetection
+from aebcheck.behaviors.truncated_exponential import TruncatedExponentialSensor
+from aebcheck.behaviors.two_phase_brake import TwoPhaseBrake
+from aebcheck.sim.draws import UniformBlock
 from aebcheck.sim.world import World
 
 MS = 1_000_000
@@ -55,6 +61,9 @@ class FakeStream:
         self.made += 1
         return Uniforms(self.values)
 
+    def uniforms(self):
+        return UniformBlock(self)
+
 
 class Uniforms:
     def __init__(self, values):
@@ -82,7 +91,7 @@ def test_world_before_and_after_brake_onset(world):
 def test_sensor_draws_only_in_range_and_detects_iff_u_below_p(world):
     rng = FakeStream([0.5, 0.2, 0.99, 0.0])
     params = {"r_g": 136.44, "r_max": 160.44, "p_at_max": math.exp(-1)}
-    b = attach(lib.TruncatedExponentialSensor(params, world, rng))
+    b = attach(TruncatedExponentialSensor(params, world, rng))
     assert b.wake(30 * MS) == 100 * MS and b.wake(150 * MS) == 150 * MS
     assert job(b, 99 * MS) is None and not rng.made  # beyond r_max: p = 0, no draw
     assert job(b, 100 * MS) is None  # p(r_max) = e^-1 = 0.37 < 0.5
@@ -96,12 +105,12 @@ def test_sensor_draws_only_in_range_and_detects_iff_u_below_p(world):
 
 
 def test_sensor_p_at_max_sets_lambda(world):
-    b = lib.TruncatedExponentialSensor({"r_g": 136.44, "r_max": 160.44, "p_at_max": 0.2}, world, FakeStream([]))
+    b = TruncatedExponentialSensor({"r_g": 136.44, "r_max": 160.44, "p_at_max": 0.2}, world, FakeStream([]))
     assert b.lam == pytest.approx(-math.log(0.2))
 
 
 def test_forward_detection_forwards_what_it_reads(world):
-    b = attach(lib.ForwardDetection({}, world, None), 10 * MS)
+    b = attach(ForwardDetection({}, world, None), 10 * MS)
     assert job(b, 5) is None and b.engine.notes == []
     b.inputs[0] = (100 * MS, 160.44)
     assert job(b, 100 * MS) == (100 * MS, 160.44) and job(b, 200 * MS) == (100 * MS, 160.44)
@@ -109,7 +118,7 @@ def test_forward_detection_forwards_what_it_reads(world):
 
 
 def test_prediction_ttr_with_horizon(world):
-    b = attach(lib.ConstantSpeedPrediction({"horizon": 90 * MS}, world, None), 30 * MS)
+    b = attach(ConstantSpeedPrediction({"horizon": 90 * MS}, world, None), 30 * MS)
     assert b.wake(0) is None and job(b, 0) is None
     b.inputs[0] = (100 * MS, 160.44)
     assert b.wake(123) == 123
@@ -122,8 +131,8 @@ def test_prediction_ttr_with_horizon(world):
     assert len(b.engine.notes) == 1  # the track event is the first job's
 
 
-@pytest.mark.parametrize("cls, threshold, event", [(lib.WarningAssessment, 800 * MS, "warning"),
-                                                   (lib.CollisionAssessment, 0, "brake_request")])
+@pytest.mark.parametrize("cls, threshold, event", [(WarningAssessment, 800 * MS, "warning"),
+                                                   (CollisionAssessment, 0, "brake_request")])
 def test_assessments_fire_once_below_threshold(world, cls, threshold, event):
     b = attach(cls({"threshold": threshold}, world, None), 10 * MS)
     limit = threshold / 1e9
@@ -137,7 +146,7 @@ def test_assessments_fire_once_below_threshold(world, cls, threshold, event):
 
 
 def test_two_phase_brake(world):
-    b = attach(lib.TwoPhaseBrake({}, world, None))
+    b = attach(TwoPhaseBrake({}, world, None))
     assert b.wake(3) is None and job(b, 3) is None
     b.inputs[0] = True
     assert job(b, 1000 * MS) is True and b.retired and job(b, 1010 * MS) is None
@@ -148,17 +157,10 @@ def test_two_phase_brake(world):
 
 def test_behaviors_that_stay_awake_do(world):
     # the engine stops asking wake() once it has returned its argument: that must hold for all later t
-    sensor = lib.TruncatedExponentialSensor({"r_g": 136.44, "r_max": 160.44, "p_at_max": 0.2}, world, FakeStream([]))
-    pred = lib.ConstantSpeedPrediction({"horizon": 0}, world, None)
+    sensor = TruncatedExponentialSensor({"r_g": 136.44, "r_max": 160.44, "p_at_max": 0.2}, world, FakeStream([]))
+    pred = ConstantSpeedPrediction({"horizon": 0}, world, None)
     pred.inputs[0] = (100 * MS, 160.44)
     for b, first in ((sensor, 100 * MS), (pred, 0)):
         assert type(b).stays_awake and b.wake(first) == first
         assert all(b.wake(x) == x and not b.retired for x in range(first, first + 10**10, 10**8 + 7))
-    assert not lib.TwoPhaseBrake.stays_awake and not lib.Behavior.stays_awake  # it retires
-
-
-def test_library_implements_exactly_the_model_layer_behaviors():
-    # the loader validates behavior names against aebcheck.model.behaviors: an unknown
-    # behavior can then never reach the simulation
-    from aebcheck.model.behaviors import BEHAVIORS
-    assert set(lib.LIBRARY) == set(BEHAVIORS)
+    assert not TwoPhaseBrake.stays_awake and not Behavior.stays_awake  # it retires

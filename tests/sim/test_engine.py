@@ -8,9 +8,10 @@ import dataclasses
 import numpy as np
 import pytest
 
+from aebcheck.behaviors import Behavior, Declaration, Event, Forward, Input, Timing
+from aebcheck.model import registry
 from aebcheck.model import types as t
 from aebcheck.sim import SimulationError, simulate, simulate_run
-from aebcheck.sim import behaviors as lib
 from aebcheck.sim.run import plan_for, run_row
 from aebcheck.sim.trace import NEVER
 
@@ -18,10 +19,8 @@ MS = 1_000_000
 LOG: list[tuple[str, int, tuple]] = []
 
 
-class Echo(lib.Behavior):
+class Echo(Behavior):
     """Test behavior: logs each job (name, t, inputs) and publishes its activation instant."""
-
-    arity = 1
 
     def __init__(self, params, world, rng):
         super().__init__(params, world, rng)
@@ -34,15 +33,26 @@ class Echo(lib.Behavior):
 
 
 class Source(Echo):
-    arity = 0
+    pass
+
+
+class Pair(Echo):
+    pass
+
+
+_ECHO = (Event("echo", "every job", Timing.DATA),)
+SOURCE = Declaration("test.source", "a source", (), (), "instant", _ECHO, Forward(), Source)
+ECHO = Declaration("test.echo", "an echo", (), (Input("instant"),), "instant", _ECHO, Forward(), Echo)
+#: reads two inputs; only the first triggers it
+PAIR = Declaration("test.pair", "an echo of two inputs", (), (Input("instant"), Input("instant", triggers=False)),
+                   "instant", _ECHO, Forward(), Pair)
 
 
 @pytest.fixture
-def echo_library(monkeypatch):
-    monkeypatch.setitem(lib.LIBRARY, "test.source", Source)
-    monkeypatch.setitem(lib.LIBRARY, "test.echo", Echo)
-    LOG.clear()
-    yield LOG
+def echo_library():
+    with registry.registered(SOURCE, ECHO, PAIR):
+        LOG.clear()
+        yield LOG
 
 
 def fn(fid, behavior, activation, execution=0, inputs=(), component="ecu"):
@@ -107,6 +117,27 @@ def test_triggered_function_runs_once_per_arrival(baseline, echo_library):
     assert len(jobs_of(echo_library, "trg")) == 1
     assert {k: r.time_ns for k, r in tr.steps.items()} == {
         "s_trg_activation": 5 * MS, "s_trg_output": 6 * MS, "s_trg_echo": 5 * MS}
+
+
+def test_an_input_that_does_not_trigger_only_updates_the_register(baseline, echo_library):
+    # "pair" is triggered by "a" (every 10 ms from 3 ms); "b" (every 4 ms) only updates its second register
+    functions = [fn("a", "test.source", periodic(10, 3)), fn("b", "test.source", periodic(4, 1)),
+                 fn("pair", "test.pair", t.Triggered(), 0, ["a", "b"])]
+    for shortcuts in (True, False):
+        echo_library.clear()
+        plan = plan_for(model_of(baseline, functions, horizon_ms=30))
+        run_row(plan, 0, 0, shortcuts)
+        assert jobs_of(echo_library, "pair") == [(3 * MS, (3 * MS, 1 * MS)), (13 * MS, (13 * MS, 13 * MS)),
+                                                 (23 * MS, (23 * MS, 21 * MS))]
+
+
+def test_an_input_that_does_not_trigger_over_a_latent_link_is_refused(baseline, echo_library):
+    # the engine activates every triggered reader at the end of a link: refused rather than misread
+    link = t.Link("l", "radar", "ecu", t.Fixed(1 * MS))
+    m = model_of(baseline, [fn("a", "test.source", periodic(10)), fn("b", "test.source", periodic(4), component="radar"),
+                            fn("pair", "test.pair", t.Triggered(), 0, ["a", "b"])], links=[link])
+    with pytest.raises(SimulationError, match="does not trigger it"):
+        simulate_run(m, 0, 0)
 
 
 def test_link_latency_between_components_only(baseline, echo_library):

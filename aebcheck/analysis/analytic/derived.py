@@ -8,7 +8,11 @@
 - the minimum prediction horizon: the worst-case delay from a TTR crossing to
   brake onset, the Duerr bound of predictor (sampling the crossing) ->
   collision assessment -> brake control activation (90 ms);
-- the warning distance, ``d_w = s_stop + v * theta_w`` (TTR = theta_w, 145.44 m).
+- the warning distance, ``d_w = s_stop + v * theta_w`` (TTR = theta_w, 145.44 m);
+- the uncertain-zone crossing time of the first range source, ``t_zone = (r_max - r_g) / v``
+  (its maximum and certain range, as its detection profile names them; 0.8 s).
+
+The functions are found by the role their behavior declares (:mod:`.roles`).
 """
 
 from __future__ import annotations
@@ -18,6 +22,8 @@ from dataclasses import dataclass
 from aebcheck import physics
 from aebcheck.analysis.analytic.bounds import duerr_bound
 from aebcheck.analysis.analytic.paths import ChainPath, Stage, _stage, data_paths
+from aebcheck.analysis.analytic.roles import roles
+from aebcheck.behaviors.declaration import Decides
 from aebcheck.model.types import Choice, FixedValue, LatencyConstraint, Model, Normal, Uniform
 
 NS = 1e-9
@@ -75,21 +81,18 @@ def processing_budgets(model: Model, step_id: str) -> tuple[list[str], int]:
     return [s[2] for s in chosen], sum(s[3] for s in chosen)
 
 
-def _behavior(model: Model, name: str):
-    return next((f for f in model.functions if f.behavior == name), None)
-
-
 def _event_step(model: Model, function: str, event: str) -> str | None:
     return next((s.id for s in model.steps if s.observes is not None and s.observes.function == function
                  and s.observes.event == event and s.observes.at == "output"), None)
 
 
 def horizon_path(model: Model) -> ChainPath | None:
-    """Predictor (sampling the TTR crossing) -> ... -> brake control activation."""
-    pred, brake = _behavior(model, "prediction.constant_speed"), _behavior(model, "actuation.two_phase_brake")
-    if pred is None or brake is None:
+    """Predictor (sampling the TTR crossing) -> ... -> brake control activation
+    (the first prediction and the first actuation of the model)."""
+    cast = roles(model)
+    if not cast.predictions or not cast.actuations:
         return None
-    paths = data_paths(model, pred.id, brake.id)
+    paths = data_paths(model, cast.predictions[0][0].id, cast.actuations[0][0].id)
     if len(paths) != 1:
         return None
     fns = paths[0]
@@ -111,8 +114,9 @@ def derive(model: Model) -> tuple[Quantity, ...]:
                  f"v = {v:g} m/s (design speed), a_const = {a:g} m/s^2, t_response = {tr:g} s"),
         Quantity("stopping time", "t_stop", t_stop, "s", "t_stop = t_r + (v - a t_r/2)/a", "as above"),
     ]
-    collider = _behavior(model, "assessment.collision")
-    req_step = _event_step(model, collider.id, "brake_request") if collider else None
+    cast = roles(model)
+    colliders, warners = cast.deciding(Decides.BRAKE_REQUEST), cast.deciding(Decides.WARNING)
+    req_step = _event_step(model, colliders[0][0].id, colliders[0][1].event) if colliders else None
     if req_step is not None:
         ids, total = processing_budgets(model, req_step)
         if ids:
@@ -129,14 +133,17 @@ def derive(model: Model) -> tuple[Quantity, ...]:
         out.append(Quantity("minimum prediction horizon", "h_min", duerr_bound(hp) * NS, "s",
                             "h_min = sum_periodic T_i + sum_i R_i (TTR crossing -> brake onset)",
                             " -> ".join(hp.functions) + "; the crossing is sampled by the first"))
-    warner = _behavior(model, "assessment.warning")
-    if warner is not None:
-        theta = int(warner.params["threshold"]) * NS
+    if warners:
+        warner, decision = warners[0]
+        theta = decision.threshold_ns(warner.params) * NS
         out.append(Quantity("warning distance", "d_w", physics.distance_for_ttr(theta, v, a, tr), "m",
                             "d_w = s_stop + v theta_w (TTR = theta_w)", f"theta_w = {theta:g} s of {warner.id}"))
-    sensor = _behavior(model, "sensor.truncated_exponential")
-    if sensor is not None:
-        zone = (float(sensor.params["r_max"]) - float(sensor.params["r_g"])) / v
-        out.append(Quantity("uncertain-zone crossing time", "t_zone", zone, "s", "t_zone = (r_max - r_g)/v",
-                            f"{sensor.id} r_g, r_max"))
+    if cast.range_sources:
+        sensor, source = cast.range_sources[0]
+        profile = source.profile(sensor.params)
+        if profile.certain_range is not None:
+            certain, maximum = profile.labels
+            zone = (profile.max_range - profile.certain_range) / v
+            out.append(Quantity("uncertain-zone crossing time", "t_zone", zone, "s",
+                                f"t_zone = ({maximum} - {certain})/v", f"{sensor.id} {certain}, {maximum}"))
     return tuple(out)

@@ -1,15 +1,18 @@
 """Exact violation probabilities of the detection-driven constraints, by
 integration over the phases (derivation: docs/analytic.md).
 
-The reference structure, found in the model by behavior: a periodic sampler
-(``sensor.truncated_exponential``) feeds, through triggered functions only, a
-periodic predictor (``prediction.constant_speed``, horizon ``h``) whose output
-triggers the warning and collision assessments; the brake request reaches the
-brake control (``actuation.two_phase_brake``) through any stages. Every periodic
-phase is uniform over its period and independent; the ego speed is fixed or a
-discrete choice; execution and link times on these paths are fixed.
+The reference structure, found in the model by the roles its behaviors declare
+(:mod:`.roles`): a periodic sampler (the range source, e.g.
+``sensor.truncated_exponential``; its detection profile must have a range of
+certain detection) feeds, through triggered functions only, a periodic predictor
+(the prediction, horizon ``h``) whose output triggers the warning and
+brake-request decisions; the brake request reaches the actuation through any
+stages. Every periodic phase is uniform over its period and independent; the ego
+speed is fixed or a discrete choice; execution and link times on these paths are
+fixed.
 
-With relative time ``x`` (0 at t0) the predictor's activation at ``x`` sees
+With relative time ``x`` (0 at t0, the object at the sampler's maximum range
+``r_max``) the predictor's activation at ``x`` sees
 ``TTR < theta`` iff ``x > X_theta = (r_max - d_theta) / v - h`` with
 ``d_theta = physics.distance_for_ttr(theta, v)``. The warning comes at the first
 predictor activation after ``X_w`` at which a detection is available, ``K``
@@ -22,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 
@@ -29,9 +33,12 @@ from aebcheck import physics
 from aebcheck.analysis.analytic.paths import bounds_of, data_paths, find_link
 from aebcheck.analysis.analytic.quadrature import (Sampler, no_detection, no_detection_kinks, piecewise_gauss,
                                                    uniform_sum_cdf)
-from aebcheck.model.types import Choice, FixedValue, Model, Periodic
+from aebcheck.analysis.analytic.roles import roles, triggers_on
+from aebcheck.behaviors.declaration import Decides, DetectionProfile
+from aebcheck.model.types import Choice, FixedValue, Function, Model, Periodic
 
 NS = 1e-9
+R = TypeVar("R")
 #: Gauss-Legendre points per piece: the result uses FINE, the error bound compares with COARSE
 COARSE, FINE = 16, 32
 
@@ -60,12 +67,13 @@ class ReferenceChain:
     warner: str | None
     collider: str | None
     brake: str | None
+    detection_event: str  # the sampler's event of its first successful sample
+    warning_event: str | None
+    onset_event: str | None  # the brake's onset event
     sample_period: float
     predictor_period: float
     speeds: tuple[tuple[float, float], ...]  # (v, weight)
-    r_g: float
-    r_max: float
-    lam: float
+    profile: DetectionProfile  # the sampler's detection probability over distance
     a_const: float
     t_response: float
     horizon: float
@@ -78,11 +86,12 @@ class ReferenceChain:
     brake_waits: tuple[float, ...]  # periods of the periodic stages after the collision assessment
 
     def sampler_at(self, v: float) -> Sampler:
-        return Sampler(self.sample_period, v, self.r_g, self.r_max, self.lam)
+        return Sampler(self.sample_period, v, self.profile)
 
     def crossing(self, theta: float, v: float) -> float:
         """``X_theta``: a predictor activation after it sees ``TTR < theta``."""
-        return (self.r_max - physics.distance_for_ttr(theta, v, self.a_const, self.t_response)) / v - self.horizon
+        d_theta = physics.distance_for_ttr(theta, v, self.a_const, self.t_response)
+        return (self.profile.max_range - d_theta) / v - self.horizon
 
 
 def _fixed(dist, what: str) -> float:
@@ -92,10 +101,10 @@ def _fixed(dist, what: str) -> float:
     return lo * NS
 
 
-def _one(model: Model, behavior: str) -> str | None:
-    found = [f.id for f in model.functions if f.behavior == behavior]
+def _one(found: tuple[tuple[Function, R], ...], what: str) -> tuple[Function, R] | None:
+    """The only function of a role (None: none); more than one is outside the structure."""
     if len(found) > 1:
-        raise NotExact(f"more than one function implements {behavior}")
+        raise NotExact(f"more than one function is a {what} ({', '.join(f.id for f, _ in found)})")
     return found[0] if found else None
 
 
@@ -124,6 +133,8 @@ def _delay(model: Model, path: tuple[str, ...], allow_periodic: bool) -> tuple[f
             if not allow_periodic:
                 raise NotExact(f"{fid} between the sampler and the predictor must be triggered")
             waits.append(_period(model, fid))
+        elif not triggers_on(model, prev, fid):
+            raise NotExact(f"{fid} must be triggered by its input {prev}")
         delay += _fixed(fn.execution, f"execution time of {fid}")
     return delay, tuple(waits)
 
@@ -137,10 +148,13 @@ def _path(model: Model, a: str, b: str) -> tuple[str, ...]:
 
 def reference_chain(model: Model) -> ReferenceChain:
     """Find the reference structure in ``model``; :class:`NotExact` says what is missing."""
-    sampler = _one(model, "sensor.truncated_exponential")
-    predictor = _one(model, "prediction.constant_speed")
-    if sampler is None or predictor is None:
-        raise NotExact("needs a sensor.truncated_exponential sampler and a prediction.constant_speed predictor")
+    cast = roles(model)
+    sampling, predicting = _one(cast.range_sources, "range source"), _one(cast.predictions, "prediction")
+    if sampling is None or predicting is None:
+        raise NotExact("needs a range-source sampler and a prediction")
+    s, source = sampling
+    pred, prediction = predicting
+    sampler, predictor = s.id, pred.id
     sp = model.scenario.ego_speed
     if isinstance(sp, FixedValue):
         speeds = ((sp.value, 1.0),)
@@ -149,16 +163,21 @@ def reference_chain(model: Model) -> ReferenceChain:
         speeds = tuple((v, wi / sum(w)) for v, wi in zip(sp.values, w))
     else:
         raise NotExact("the ego speed must be fixed or a discrete choice")
-    s = model.function(sampler)
+    profile = source.profile(s.params)
+    if profile.certain_range is None:
+        raise NotExact(f"the detection of {sampler} is never certain, so its first detection is unbounded")
     to_pred = _path(model, sampler, predictor)
     avail, _ = _delay(model, to_pred[:-1], allow_periodic=False)
-    pred = model.function(predictor)
     into_pred = _link(model, to_pred[-2], predictor)
-    warner, collider = _one(model, "assessment.warning"), _one(model, "assessment.collision")
-    brake = _one(model, "actuation.two_phase_brake")
+    warning = _one(cast.deciding(Decides.WARNING), "warning decision")
+    request = _one(cast.deciding(Decides.BRAKE_REQUEST), "brake-request decision")
+    actuation = _one(cast.actuations, "actuation")
+    warner, collider = (warning[0].id if warning else None), (request[0].id if request else None)
+    brake = actuation[0].id if actuation else None
     for fid in (warner, collider):
         if fid is not None and (predictor not in model.function(fid).inputs or
-                                isinstance(model.function(fid).activation, Periodic)):
+                                isinstance(model.function(fid).activation, Periodic)
+                                or not triggers_on(model, predictor, fid)):
             raise NotExact(f"{fid} must be triggered by the predictor")
     wd = _delay(model, (predictor, warner), False)[0] if warner else 0.0
     bd, bw = (0.0, ())
@@ -166,28 +185,31 @@ def reference_chain(model: Model) -> ReferenceChain:
         bd, bw = _delay(model, _path(model, predictor, brake), allow_periodic=True)
     b = model.vehicle.braking
     return ReferenceChain(
-        sampler, predictor, warner, collider, brake, _period(model, sampler), _period(model, predictor), speeds,
-        float(s.params["r_g"]), float(s.params["r_max"]), physics.detection_lambda(float(s.params["p_at_max"])),
-        b.a_const, b.t_response_ns * NS, int(pred.params.get("horizon", 0)) * NS,
+        sampler, predictor, warner, collider, brake, source.detection_event,
+        warning[1].event if warning else None, actuation[1].onset_event if actuation else None,
+        _period(model, sampler), _period(model, predictor), speeds,
+        profile, b.a_const, b.t_response_ns * NS, prediction.horizon_ns(pred.params) * NS,
         _fixed(s.execution, f"execution time of {sampler}"), _fixed(s.execution, "") + avail + into_pred,
-        int(model.function(warner).params["threshold"]) * NS if warner else math.nan,
+        warning[1].threshold_ns(warning[0].params) * NS if warning else math.nan,
         _fixed(pred.execution, f"execution time of {predictor}") + wd,
-        int(model.function(collider).params["threshold"]) * NS if collider else math.nan,
+        request[1].threshold_ns(request[0].params) * NS if request else math.nan,
         _fixed(pred.execution, "") + bd, bw)
 
 
-CONDITIONS = (
-    "every periodic phase uniform over its period and independent (of each other and of t0)",
-    "independent Bernoulli detections per sample, p(d) of physics.detection_probability",
-    "constant ego speed (fixed or a discrete choice) towards a stationary object",
-    "fixed execution and link times; triggered functions between sampler and predictor",
-    "continuous phases: ties of integer-ns instants (probability ~1/period_ns) neglected",
-)
+def conditions(ref: ReferenceChain) -> tuple[str, ...]:
+    """The assumptions every exact probability of ``ref`` holds under."""
+    return (
+        "every periodic phase uniform over its period and independent (of each other and of t0)",
+        f"independent Bernoulli detections per sample, p(d) of {ref.profile.formula}",
+        "constant ego speed (fixed or a discrete choice) towards a stationary object",
+        "fixed execution and link times; triggered functions between sampler and predictor",
+        "continuous phases: ties of integer-ns instants (probability ~1/period_ns) neglected",
+    )
 
 
-def _estimate(compute, method: str, extra: tuple[str, ...] = ()) -> ExactProbability:
+def _estimate(ref: ReferenceChain, compute, method: str, extra: tuple[str, ...] = ()) -> ExactProbability:
     fine, coarse = compute(FINE), compute(COARSE)
-    return ExactProbability(float(fine), float(max(abs(fine - coarse), 1e-15)), method, CONDITIONS + extra)
+    return ExactProbability(float(fine), float(max(abs(fine - coarse), 1e-15)), method, conditions(ref) + extra)
 
 
 def acquisition_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
@@ -195,7 +217,7 @@ def acquisition_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
     def compute(n: int) -> float:
         return sum(w * float(no_detection(ref.sampler_at(v), np.array([deadline - ref.acq_offset]), n)[0])
                    for v, w in ref.speeds)
-    return _estimate(compute, "F(deadline), Gauss-Legendre over the sampler phase")
+    return _estimate(ref, compute, "F(deadline), Gauss-Legendre over the sampler phase")
 
 
 def _lateness_integral(ref: ReferenceChain, v: float, n: int, g, g_breaks) -> float:
@@ -226,7 +248,7 @@ def warning_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
     def g_breaks(xw, kmax, v):
         return [deadline - ref.warn_delay - xw - k * T for k in range(kmax + 1)]
 
-    return _estimate(lambda n: sum(w * _lateness_integral(ref, v, n, g, g_breaks) for v, w in ref.speeds),
+    return _estimate(ref, lambda n: sum(w * _lateness_integral(ref, v, n, g, g_breaks) for v, w in ref.speeds),
                      "sum over the warning's lateness K, Gauss-Legendre over the predictor phase")
 
 
@@ -257,7 +279,7 @@ def lead_short(ref: ReferenceChain, minimum: float) -> ExactProbability:
     def compute(n: int) -> float:
         return sum(w * _lateness_integral(ref, v, n, g, g_breaks) for v, w in ref.speeds)
 
-    return _estimate(compute, "sum over the warning's lateness K, brake waits in closed form, "
+    return _estimate(ref, compute, "sum over the warning's lateness K, brake waits in closed form, "
                               "Gauss-Legendre over the predictor phase",
                      ("the brake decision's activation always has a detection (checked)",))
 

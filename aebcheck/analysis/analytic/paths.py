@@ -21,30 +21,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from aebcheck.model.types import Fixed, Function, Link, Model, Observation, Periodic, TimeDistribution
-
-#: How a behavior event's first occurrence relates to the data it receives.
-EVENT_GATING: dict[tuple[str, str], str] = {
-    ("sensor.truncated_exponential", "detection"): "probabilistic",
-    ("sensor.truncated_exponential", "sample"): "unconditioned",
-    ("detection.forward", "object"): "forward",
-    ("prediction.constant_speed", "track"): "forward",
-    ("assessment.warning", "warning"): "decision",
-    ("assessment.collision", "brake_request"): "decision",
-    ("actuation.two_phase_brake", "brake_onset"): "forward",
-    ("actuation.two_phase_brake", "full_deceleration"): "physics",
-    ("actuation.two_phase_brake", "standstill"): "physics",
-}
-#: How a function passes data on when it lies *inside* a path.
-BEHAVIOR_GATING: dict[str, str] = {
-    "sensor.truncated_exponential": "probabilistic",
-    "detection.forward": "forward",
-    "prediction.constant_speed": "forward",
-    "assessment.warning": "decision",
-    "assessment.collision": "decision",
-    "actuation.two_phase_brake": "forward",
-}
-
+from aebcheck.analysis.analytic.roles import event_gating, passes_data, triggers_on
+from aebcheck.model import registry
+from aebcheck.model.types import (Fixed, Function, Link, Model, Observation, Periodic, TimeDistribution,
+                                  Triggered)
 
 def bounds_of(dist: TimeDistribution) -> tuple[int, int]:
     """``(min, max)`` ns of a fixed or uniform time."""
@@ -174,11 +154,25 @@ def _source(model: Model, fid: str) -> tuple[Stage, ...]:
 
 
 def _gating(model: Model, obs: Observation) -> str:
+    """How the observed event relates to the data (the behavior declares each event's timing)."""
     if obs.function is None:
         return "scenario"
     if obs.event in ("activation", "output"):
         return "unconditioned"
-    return EVENT_GATING.get((model.function(obs.function).behavior, obs.event), "decision")
+    decl = registry.current()[model.function(obs.function).behavior]
+    event = decl.event(obs.event)
+    if event is None:  # the loader's checks rule this out
+        raise ValueError(f"behavior {decl.name} has no event {obs.event!r}")
+    return event_gating(event.timing)
+
+
+def _quiet_hop(model: Model, fns: tuple[str, ...]) -> tuple[str, str] | None:
+    """The first ``(reader, source)`` on the path where the data reaches a triggered
+    function through an input that does not trigger it (it waits for another input)."""
+    for prev, fid in zip(fns, fns[1:]):
+        if isinstance(model.function(fid).activation, Triggered) and not triggers_on(model, prev, fid):
+            return fid, prev
+    return None
 
 
 def resolve(model: Model, from_step: str, to_step: str) -> StepPair:
@@ -219,8 +213,14 @@ def resolve(model: Model, from_step: str, to_step: str) -> StepPair:
     if len(paths) > 1:
         return StepPair(kind="no-path", reason="several data paths; the reaction bound is per path", **pair)
     fns = paths[0]
-    inner = [model.function(f).behavior for f in fns[1:-1]]
-    if gt == "decision" or any(BEHAVIOR_GATING.get(b, "decision") == "decision" for b in inner):
+    quiet = _quiet_hop(model, fns)
+    if quiet is not None:
+        return StepPair(kind="no-path", reason=(
+            f"{quiet[0]} reads {quiet[1]} through an input that does not trigger it: the data waits for "
+            "another input's arrival, not only for scheduling"), **pair)
+    behaviors = registry.current()
+    inner = [behaviors[model.function(f).behavior].role.role for f in fns[1:-1]]
+    if gt == "decision" or any(passes_data(role) == "decision" for role in inner):
         return StepPair(kind="decision", reason=(
             "a TTR-threshold decision gates the path: the to step waits for the physical "
             "crossing, not only for the data"), **pair)

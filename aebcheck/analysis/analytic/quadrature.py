@@ -17,7 +17,7 @@ from itertools import combinations
 
 import numpy as np
 
-from aebcheck import physics
+from aebcheck.behaviors.declaration import DetectionProfile
 
 
 @dataclass(frozen=True)
@@ -25,20 +25,34 @@ class Sampler:
     """A periodic sensor approaching a stationary object at constant speed ``v``.
 
     A sample at relative time ``x`` (phase ``sigma`` uniform on ``[0, period)``,
-    samples at ``sigma + k period``) sees the distance ``r_max - v x`` and succeeds
-    with ``physics.detection_probability``, independently of every other sample.
+    samples at ``sigma + k period``) sees the distance ``r_max - v x`` (``r_max``
+    the profile's maximum range) and succeeds with the profile's probability,
+    independently of every other sample. The profile must have a certain range
+    ``r_g`` (detection certain at or inside it).
     """
 
     period: float  # s
     v: float  # m/s
-    r_g: float  # m
-    r_max: float  # m
-    lam: float
+    profile: DetectionProfile
+
+    def __post_init__(self) -> None:
+        if self.profile.certain_range is None:
+            raise ValueError("the exact integration needs a range of certain detection")
 
     @property
     def x_g(self) -> float:
         """Relative time at which the object reaches r_g (detection certain)."""
-        return (self.r_max - self.r_g) / self.v
+        return (self.profile.max_range - self.certain) / self.v
+
+    @property
+    def certain(self) -> float:
+        d = self.profile.certain_range
+        assert d is not None  # checked on construction
+        return d
+
+    def kink_times(self) -> tuple[float, ...]:
+        """Relative times at which a sample sees a kink of the probability."""
+        return tuple((self.profile.max_range - d) / self.v for d in self.profile.kinks)
 
 
 def _gauss(n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -51,9 +65,10 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
 
     For fixed ``c`` the integrand is smooth except where a sample crosses ``c``
     (``sigma = c mod T``, where the number of factors changes) and where one
-    crosses ``x_g`` (a kink), so ``[0, T)`` is split there into three pieces, each
-    integrated with ``n``-point Gauss-Legendre. ``F = 1`` for ``c < 0`` and
-    ``F = 0`` for ``c >= x_g + T``.
+    crosses a kink of the probability (``x_g`` for the truncated exponential), so
+    ``[0, T)`` is split there into pieces (three for one kink), each integrated
+    with ``n``-point Gauss-Legendre. ``F = 1`` for ``c < 0`` and ``F = 0`` for
+    ``c >= x_g + T``.
     """
     c = np.atleast_1d(np.asarray(c, dtype=float))
     out = np.empty_like(c)
@@ -61,16 +76,16 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
     nodes, weights = _gauss(n)
     kmax = int(math.ceil(max(float(c.max()), 0.0) / T)) + 2
     ks = np.arange(kmax) * T
+    kinks = s.kink_times()
     for lo in range(0, c.size, 512):  # chunks bound the memory of the 4-d arrays
         cc = c[lo:lo + 512]
         rc = np.where(cc >= 0, np.mod(cc, T), 0.0)
-        rg = math.fmod(s.x_g, T)
-        b = np.sort(np.stack([rc, np.full_like(cc, rg)], axis=1), axis=1)
+        b = np.sort(np.stack([rc, *(np.full_like(cc, math.fmod(xk, T)) for xk in kinks)], axis=1), axis=1)
         edges = np.concatenate([np.zeros((cc.size, 1)), b, np.full((cc.size, 1), T)], axis=1)
-        width = np.diff(edges, axis=1)  # (m, 3)
-        sigma = edges[:, :3, None] + width[:, :, None] * nodes[None, None, :]  # (m, 3, n)
-        x = sigma[..., None] + ks  # (m, 3, n, k)
-        p = physics.detection_probability_array(s.r_max - s.v * x, s.r_g, s.r_max, s.lam)
+        width = np.diff(edges, axis=1)  # (m, pieces)
+        sigma = edges[:, :-1, None] + width[:, :, None] * nodes[None, None, :]  # (m, pieces, n)
+        x = sigma[..., None] + ks  # (m, pieces, n, k)
+        p = s.profile.probability(s.profile.max_range - s.v * x)
         factor = np.where(x <= cc[:, None, None, None], 1.0 - p, 1.0)
         integrand = factor.prod(axis=-1)
         val = (integrand * weights).sum(axis=-1) * width
@@ -80,10 +95,10 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
 
 def no_detection_kinks(s: Sampler, lo: float, hi: float) -> list[float]:
     """Values of ``c`` in ``(lo, hi)`` where ``F`` has a kink: multiples of the
-    period, and ``x_g`` plus multiples of it."""
+    period, and each kink time (``x_g``) plus multiples of it."""
     T = s.period
     pts = []
-    for base in (0.0, s.x_g):
+    for base in (0.0, *s.kink_times()):
         k0 = math.floor((lo - base) / T)
         for k in range(k0, k0 + int((hi - lo) / T) + 3):
             c = base + k * T

@@ -6,7 +6,8 @@ Each constraint says on what its bound rests (``basis``):
 - ``timing``: a pure reaction latency along a data path (exact over the phases);
 - ``timing, given detection``: the same, conditional on the sensor's detection
   having happened (the from step is that probabilistic detection);
-- ``sensor model``: starts at t0; bounded because detection is certain at r_g;
+- ``sensor model``: starts at t0; bounded because detection is certain at the
+  range source's certain range (``r_g`` of the truncated exponential);
 - ``given a timely detection``: a decision gap (warning to brake onset) whose
   bound holds when the warning is not delayed by a missing detection;
 - ``none``: no analytic bound (``note`` says why).
@@ -99,16 +100,19 @@ def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, w
     fo, to = pair.from_obs, pair.to_obs
     special = None
     if ref is not None and to is not None and fo is not None:
+        certain = ref.profile.labels[0]  # the certain range's name, e.g. r_g
         try:
-            if pair.kind == "scenario" and to.function == ref.sampler and to.event == "detection" and hi is not None:
+            if (pair.kind == "scenario" and to.function == ref.sampler and to.event == ref.detection_event
+                    and hi is not None):
                 special = ("sensor model", exact.acquisition_bounds(ref), exact.acquisition_late(ref, hi * 1e-9),
                            "t0 is a scenario event: the acquisition waits for a successful sample; "
-                           "bounded because a sample at or inside r_g always succeeds")
-            elif pair.kind == "scenario" and to.function == ref.warner and to.event == "warning" and hi is not None:
+                           f"bounded because a sample at or inside {certain} always succeeds")
+            elif (pair.kind == "scenario" and to.function == ref.warner and to.event == ref.warning_event
+                  and hi is not None):
                 special = ("sensor model", exact.warning_bounds(ref), exact.warning_late(ref, hi * 1e-9),
                            "t0 is a scenario event: the warning comes at the TTR crossing, later when no "
-                           "detection is available yet; bounded because detection is certain at r_g")
-            elif (fo.function == ref.warner and to.function == ref.brake and to.event == "brake_onset"
+                           f"detection is available yet; bounded because detection is certain at {certain}")
+            elif (fo.function == ref.warner and to.function == ref.brake and to.event == ref.onset_event
                   and lo is not None and hi is None):
                 special = ("given a timely detection", exact.lead_conditional_bounds(ref),
                            exact.lead_short(ref, lo * 1e-9),

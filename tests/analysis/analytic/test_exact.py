@@ -8,16 +8,19 @@ import pytest
 from aebcheck import physics
 from aebcheck.analysis.analytic import exact
 from aebcheck.analysis.analytic.quadrature import Sampler, no_detection, uniform_sum_cdf
+from aebcheck.behaviors import truncated_exponential
 
 from analytic_helpers import periodic, with_function
 
-S = Sampler(period=0.1, v=30.0, r_g=136.44, r_max=160.44, lam=1.0)
+PROFILE = truncated_exponential.profile({"r_g": 136.44, "r_max": 160.44, "p_at_max": math.exp(-1.0)})
+S = Sampler(period=0.1, v=30.0, profile=PROFILE)
+LAM = 1.0
 
 
 def test_no_detection_one_sample_closed_form():
     # c = 50 ms: only sigma <= c samples once, with p = exp(-lam (1 - x / x_g))
     c = 0.05
-    integral = (S.x_g / S.lam) * math.exp(-S.lam) * (math.exp(S.lam * c / S.x_g) - 1)
+    integral = (S.x_g / LAM) * math.exp(-LAM) * (math.exp(LAM * c / S.x_g) - 1)
     assert no_detection(S, np.array([c]))[0] == pytest.approx(1 - integral / S.period, rel=1e-12)
 
 
@@ -49,7 +52,7 @@ def _independent_mc(ref, n=400_000, seed=3):
     first = np.full(n, np.inf)
     for k in range(int(1.5 / Ts)):
         x = sig + k * Ts
-        p = physics.detection_probability_array(ref.r_max - v * x, ref.r_g, ref.r_max, ref.lam)
+        p = ref.profile.probability(ref.profile.max_range - v * x)
         hit = (rng.random(n) < p) & np.isinf(first)
         first[hit] = x[hit]
     a0 = th + np.floor((xw - th) / T + 1) * T
