@@ -28,11 +28,11 @@ class Assessment(Behavior):
 
     def wake(self, t: int) -> int | None:
         track = self.inputs[0]
-        return None if self.retired or track is None or not track[1] < self.threshold else t  # type: ignore[index]
+        return None if self.retired or track is None or not track[1] < self.threshold else t
 
     def job(self, t: int) -> bool | None:
         track = self.inputs[0]
-        if self.retired or track is None or not track[1] < self.threshold:  # type: ignore[index]
+        if self.retired or track is None or not track[1] < self.threshold:
             return None
         self.retired = True
         self.engine.note(self.event)

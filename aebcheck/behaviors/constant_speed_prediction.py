@@ -40,7 +40,7 @@ class ConstantSpeedPrediction(Behavior):
         det = self.inputs[0]
         if det is None:
             return None
-        t_m, d_m = det  # type: ignore[misc]  # a detection (t_meas, d_meas): the input kind is checked
+        t_m, d_m = det  # a detection (t_meas, d_meas): the loader checks the input's kind
         world = self.world
         v = world.v0 if world.onset is None else world.speed(tau)
         if v > 0.0:

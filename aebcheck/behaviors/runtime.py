@@ -14,7 +14,7 @@ values). Events are recorded with ``self.engine.note(event)``.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Protocol
+from typing import Any, Protocol
 
 
 class World(Protocol):
@@ -94,7 +94,7 @@ class Behavior:
     stays_awake = False
 
     def __init__(self, params: Mapping[str, object], world: World, rng: Stream | None) -> None:
-        self.inputs: list[object] = [None] * self.arity
+        self.inputs: list[Any] = [None] * self.arity  # values of the declared kinds, None until one arrives
         self.world = world
         self.engine: Engine = _DETACHED
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import warnings
 
 import typer
 
@@ -18,7 +19,7 @@ from aebcheck import __version__
 EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 #: command modules under ``aebcheck.cli``, registered in this order
-COMMANDS: tuple[str, ...] = ("validate", "run", "sweep", "optimize", "analyze", "replay", "report")
+COMMANDS: tuple[str, ...] = ("validate", "run", "sweep", "optimize", "analyze", "replay", "report", "behaviors")
 
 app = typer.Typer(
     name="aebcheck",
@@ -35,11 +36,31 @@ def _version(value: bool) -> None:
         raise typer.Exit(EXIT_OK)
 
 
+def _plugin_warnings() -> None:
+    """Warnings about behavior plugins as one ``warning: ...`` line on stderr (not
+    Python's ``file:line: Category`` form); other warnings as before."""
+    shown = warnings.showwarning
+    if getattr(shown, "aebcheck", False):
+        return
+
+    def show(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001 - warnings' signature
+        from aebcheck.model.registry import PluginWarning
+
+        if issubclass(category, PluginWarning):
+            sys.stderr.write(f"warning: {message}\n")
+        else:
+            shown(message, category, filename, lineno, file, line)
+
+    show.aebcheck = True  # type: ignore[attr-defined]
+    warnings.showwarning = show
+
+
 @app.callback()
 def _root(
     version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version and exit."),
 ) -> None:
     """aebcheck: does the architecture meet the timing that regulations demand?"""
+    _plugin_warnings()
 
 
 for _name in COMMANDS:

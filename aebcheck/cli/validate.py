@@ -56,8 +56,15 @@ def validate(
 
 
 def schema() -> None:
-    """Print the model's JSON Schema (draft-07) to stdout."""
-    typer.echo(schema_text(), nl=False)
+    """Print the model's JSON Schema (draft-07) to stdout (with the installed plugins' behaviors)."""
+    from aebcheck.model.registry import PluginError
+
+    try:
+        text = schema_text()
+    except PluginError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    typer.echo(text, nl=False)
 
 
 def register(app: typer.Typer) -> None:

@@ -98,9 +98,15 @@ def _params(f: t.Function, base: str, r: "Report") -> None:
                 where = f"{base}/{p.name}" + (f"/{i}" if p.many else "")
                 show = partial(format_value, dimension=p.dimension)
                 r.error(where, f"{p.name} must lie in {p.range.interval(show)}, got {show(x)}")
-    if inside:  # the behavior's checks may assume its ranges
-        for name, message in spec.check(f.params):
-            r.error(f"{base}/{name}", message)
+    if not inside:  # the behavior's checks may assume its ranges
+        return
+    try:
+        found = list(spec.check(f.params))
+    except Exception as exc:  # a plugin's bug: said, with its name, instead of a traceback
+        found = [("", f"the checks of behavior {spec.name} ({registry.current().origin(spec.name)}) failed: "
+                      f"{type(exc).__name__}: {exc}")]
+    for name, message in found:
+        r.error(f"{base}/{name}" if name else base, message)
 
 
 def _input_count(f: t.Function, base: str, r: "Report") -> None:

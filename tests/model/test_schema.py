@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 from jsonschema import Draft7Validator
 
-from aebcheck.model.schemadef import dumps
+from aebcheck.model.schemadef import builtin_dumps, dumps
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -15,7 +15,7 @@ def test_committed_schema_is_current_and_packaged_copy_identical():
     committed = (ROOT / "schemas" / "model.schema.json").read_text(encoding="utf-8")
     packaged = (ROOT / "aebcheck" / "data" / "model.schema.json").read_text(encoding="utf-8")
     assert committed == packaged
-    assert committed == dumps(), "run: python -m aebcheck.model.schemadef"
+    assert committed == builtin_dumps(), "run: python -m aebcheck.model.schemadef"
 
 
 def _objects(node, path="#"):

@@ -65,6 +65,9 @@ WB_RANGE = "      in_range:\n        description: The object is at r_max, the se
     # values
     ("{r_g: 136.44 m, r_max: 160.44 m}", "{r_g: 170 m, r_max: 160.44 m}", "r_g: 170 m",
      "r_g (170 m) must be less than r_max (160.44 m)"),
+    ("{r_g: 136.44 m, r_max: 160.44 m}", "{r_g: -1 m, r_max: 160.44 m}", "r_g: -1 m",
+     "r_g must lie in [0 m, inf), got -1 m"),  # a declared range; the behavior's own check then waits
+    ("{horizon: 90 ms}", "{horizon: -10 ms}", "horizon: -10 ms", "horizon must lie in [0 ns, inf), got -10 ms"),
     ("ego: {speed: 30 m/s}", "ego: {speed: {uniform: {min: 30 m/s, max: 20 m/s}}}", "min: 30 m/s",
      "uniform min is greater than max"),
     ("ego: {speed: 30 m/s}", "ego: {speed: 0 m/s}", "speed: 0 m/s", "ego speed must be greater than 0 m/s"),
