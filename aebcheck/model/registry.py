@@ -81,6 +81,8 @@ class Origin:
 
 
 BUILT_IN = Origin("built-in")
+#: declarations added in-process (:func:`registered`, tests), not through an entry point
+IN_PROCESS = Origin("plugin", "registered in-process")
 
 
 class Registry(Mapping[str, Declaration]):
@@ -111,13 +113,13 @@ class Registry(Mapping[str, Declaration]):
         return len(self._by_name)
 
     def origin(self, name: str) -> Origin:
-        self[name]  # noqa: B018 - the did-you-mean error for an unknown name
+        self[name]  # the did-you-mean error for an unknown name
         return self._origin[name]
 
     def with_role(self, role: Role) -> tuple[Declaration, ...]:
         return tuple(d for d in self._by_name.values() if d.role.role is role)
 
-    def extended(self, *declarations: Declaration, origin: Origin = Origin("plugin", "test")) -> "Registry":
+    def extended(self, *declarations: Declaration, origin: Origin = IN_PROCESS) -> Registry:
         """This registry with more declarations (a clash is a :class:`PluginError`)."""
         return Registry([*((d, self._origin[d.name]) for d in self.values()), *((d, origin) for d in declarations)],
                         self.skipped)
@@ -139,7 +141,7 @@ def discover(entry_points: Iterable[metadata.EntryPoint] | None = None) -> Regis
         what = _describe(ep)
         try:
             obj = ep.load()
-        except Exception as exc:  # any failure of third-party code: reported, never a traceback
+        except Exception as exc:  # noqa: BLE001 - any failure of third-party code: reported, never a traceback
             skipped.append(f"{what} cannot be loaded: {type(exc).__name__}: {exc}")
             continue
         if not isinstance(obj, Declaration):
@@ -182,9 +184,3 @@ def registered(*declarations: Declaration) -> Iterator[Registry]:
         yield current()
     finally:
         use(before)
-
-
-def lookup(name: str) -> Declaration:
-    """The declaration of behavior ``name`` (:class:`UnknownBehavior` with a
-    did-you-mean when none is registered)."""
-    return current()[name]

@@ -129,3 +129,21 @@ def test_a_misnamed_or_clashing_plugin(plugins):
         assert res.exit_code == 2, args
         assert ("behavior 'detection.forward' of plugin detection.forward = aebcheck.behaviors.forward_detection:"
                 "DECLARATION is already registered (built-in); uninstall one of them") in res.stderr, args
+
+
+def test_the_listing_of_one_built_in_and_of_an_unknown_name():
+    res = invoke("behaviors", "prediction.constant_speed")
+    assert res.exit_code == 0
+    assert res.stdout.splitlines() == [
+        "prediction.constant_speed  [prediction, built-in]",
+        "  Trajectory prediction at constant ego speed: predicts the object distance at activation + horizon and "
+        "the Time-To-React TTR = (d_pred - s_stop(v)) / v.",
+        "  inputs: detection -> publishes: track",
+        "  events: track (and activation, output)",
+        "  parameters:",
+        "    horizon: time [s], default 0 ns, in [0 ns, inf): prediction horizon h",
+    ]
+    res = invoke("behaviors", "prediction.constant_sped")
+    assert res.exit_code == 2
+    assert res.stderr == ("error: unknown behavior 'prediction.constant_sped'; did you mean "
+                          "'prediction.constant_speed'?\n")

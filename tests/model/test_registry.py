@@ -79,8 +79,8 @@ def test_current_warns_once_per_skipped_plugin(monkeypatch):
 
 
 def test_two_plugins_of_one_name_clash():
-    with pytest.raises(registry.PluginError, match="behavior 'test.echo' of plugin test is already registered "
-                                                   r"\(plugin test\)"):
+    with pytest.raises(registry.PluginError, match="behavior 'test.echo' of plugin registered in-process is already "
+                                                   r"registered \(plugin registered in-process\)"):
         registry.discover(()).extended(ECHO, ECHO)
 
 
@@ -150,4 +150,5 @@ def test_a_failing_check_of_a_plugin_is_reported_with_its_name(variant):
         _, _, model, problems = variant("behavior: detection.forward", "behavior: test.fragile")
     assert model is None
     assert [p.message for p in problems] == [
-        "the checks of behavior test.fragile (plugin test) failed: ZeroDivisionError: division by zero"]
+        "the checks of behavior test.fragile (plugin registered in-process) failed: ZeroDivisionError: division by "
+        "zero"]
