@@ -1,7 +1,9 @@
-"""Fixtures for every test directory: the test behavior plugin, installed."""
+"""Fixtures for tests of more than one package: the test behavior plugin, installed; /dev/null."""
 
 from __future__ import annotations
 
+import os
+import stat
 import sys
 import tomllib
 from pathlib import Path
@@ -64,3 +66,19 @@ def camera_model(tmp_path, camera_plugin):
         return path
     write.table = CAMERA_TABLE
     return write
+
+
+@pytest.fixture
+def dev_null(tmp_path):
+    """/dev/null, or as root a node of the same device in tmp_path: a replacing
+    write (the defect tested for) then cannot break the machine's /dev/null."""
+    if os.geteuid() != 0:
+        return "/dev/null"  # /dev is not writable: a defect fails without harm
+    node = tmp_path / "null"
+    try:
+        os.mknod(node, stat.S_IFCHR | 0o666, os.lstat("/dev/null").st_rdev)
+        with open(node, "wb") as fh:
+            fh.write(b"probe")
+    except OSError:
+        pytest.skip("cannot make a device node here")
+    return str(node)

@@ -17,10 +17,10 @@ from typing import TYPE_CHECKING, Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK
-from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
-                                 prepare_or_exit, stderr_console, verdict_cell)
-from aebcheck.files import write_atomic
+from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
+from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, open_executor,
+                                 parse_sets, prepare_or_exit, stderr_console, verdict_cell)
+from aebcheck.files import write_file
 
 if TYPE_CHECKING:
     from aebcheck.levers.sweep import ConfigurationResult
@@ -74,6 +74,7 @@ def sweep(
     from aebcheck.levers.document import dumps, sweep_document
     from aebcheck.levers.grid import LeverError, parse_lever
     from aebcheck.levers.sweep import SweepInterrupted, execute_sweep, make_sweep, prepare_sweep
+    from aebcheck.report.sweep import owned as sweep_files
     from aebcheck.sim.montecarlo import shutdown_pool
 
     err = stderr_console()
@@ -83,7 +84,9 @@ def sweep(
     except LeverError as exc:
         err.print(f"error: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    plan = prepare_or_exit(lambda: prepare_sweep(str(model), levers, parse_sets(sets)), err)
+    dossier_dir_or_exit(str(out), err, sweep_files)
+    with interrupted_exit("while loading the model and its configurations"):
+        plan = prepare_or_exit(lambda: prepare_sweep(str(model), levers, parse_sets(sets)), err)
     n = runs if runs is not None else plan.base.simulation.runs
     s = seed if seed is not None else plan.base.simulation.seed
     view = console(stderr=json_out == "-")  # stdout stays pure JSON with --json -
@@ -120,17 +123,21 @@ def sweep(
 
 
 def write_outputs(doc: dict, text: str, out: Path, json_out: str | None, err: Console) -> None:
-    """sweep.json (to OUT, FILE or stdout) and the dossier into OUT; OSError -> exit 2."""
+    """sweep.json (to FILE or stdout, else into OUT) and the dossier as the directory OUT,
+    replaced whole; an unusable directory or file exits 2."""
+    from aebcheck.outdir import OutDirError
     from aebcheck.report import sweep as dossier
 
     try:
-        out.mkdir(parents=True, exist_ok=True)
         if json_out == "-":
             sys.stdout.write(text)
             sys.stdout.flush()
-        else:
-            write_atomic(Path(json_out) if json_out else out / "sweep.json", text)
-        dossier.write(doc, out)
+        elif json_out:
+            write_file(Path(json_out), text)
+        dossier.write(doc, out, None if json_out else text)
+    except OutDirError as exc:
+        err.print(f"error: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
     except OSError as exc:
         err.print(f"error: cannot write the sweep outputs: {exc.strerror or exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None

@@ -13,7 +13,7 @@ from jsonschema import Draft7Validator, ValidationError, validators
 
 from aebcheck.model import registry, schemadef
 from aebcheck.model.problems import Problem, did_you_mean, dotted, pointer
-from aebcheck.model.units import UnitError, parse_quantity, period_ns
+from aebcheck.model.units import UnitError, parse_quantity
 from aebcheck.model.yamlsafe import Tree
 
 
@@ -28,9 +28,6 @@ def _x_dimension(validator, dimension, instance, schema):
     if not isinstance(instance, str) or instance in schema.get("x-literals", ()):
         return
     try:
-        if dimension == "period":
-            period_ns(instance)
-            return
         q = parse_quantity(instance, dimension)
     except UnitError as exc:
         hint = did_you_mean(instance, schema.get("x-literals", ()))
@@ -76,7 +73,7 @@ def _message(err: ValidationError, where: str) -> str:
                 and not isinstance(inst, bool):
             dim = schema["x-dimension"]
             try:
-                parse_quantity(inst, ("time", "frequency") if dim == "period" else dim)
+                parse_quantity(inst, dim)
             except UnitError as exc:
                 return f"{where}: {exc}"
         if hint:
@@ -90,7 +87,7 @@ def _message(err: ValidationError, where: str) -> str:
         return f"{where} must be {value!r}" + (" (the format version)" if where == "aebcheck" else "")
     if v == "pattern":
         if hint:
-            return f"{where} {hint}{did_you_mean(inst, ['triggered'])}"
+            return f"{where} {hint}" + (did_you_mean(inst, ["triggered"]) if "triggered" in hint else "")
         return f"{where}: {inst!r} does not match the pattern {value}"
     bounds = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
               "exclusiveMaximum": "less than"}
@@ -136,6 +133,9 @@ def validate(tree: Tree) -> list[Problem]:
                 allowed = [k for k in err.validator_value if k != err.instance]
                 msg = f"unknown key {err.instance!r} in {scope}{did_you_mean(err.instance, allowed)}"
                 msg += f" (allowed here: {', '.join(allowed)})"
+            elif err.validator == "maxLength":
+                msg = f"id {err.instance[:24]!r}... in {scope} has {len(err.instance)} characters, more than " \
+                      f"the {err.validator_value} allowed (the dossier names files after ids)"
             else:
                 msg = f"invalid id {err.instance!r} in {scope}: an id starts with a letter or digit " \
                       "and has only letters, digits, '_', '-', '.' and spaces"
@@ -154,3 +154,46 @@ def validate(tree: Tree) -> list[Problem]:
         if (ptr, key) not in suggested and not (key == "*" and ptr in hinted):  # "unknown key 'frequncy'; did you mean 'frequency'" says it all
             add(p)
     return sorted(found.values(), key=lambda p: (p.path, p.line, p.col, p.message))
+
+
+def _applicable(schema: object, instance: object) -> list[dict]:
+    """``schema`` and the subschemas that apply to ``instance`` with it: every ``allOf``
+    entry, and an ``if``'s ``then`` or ``else`` as ``instance`` decides (the behavior
+    selects its parameters, a constraint's kind its bounds)."""
+    if not isinstance(schema, dict):
+        return []
+    out = [schema]
+    for sub in schema.get("allOf", ()):
+        out += _applicable(sub, instance)
+    if "if" in schema:
+        chosen = "then" if _validator().evolve(schema=schema["if"]).is_valid(instance) else "else"
+        out += _applicable(schema.get(chosen), instance)
+    return out
+
+
+def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
+    """The keys that the model schema allows in the mapping at ``path`` (mapping keys
+    and list indices) of the composed document ``doc``: a behavior's documented
+    parameters, a constraint kind's bounds, ..., whether ``doc`` sets them or not.
+    None when any key is allowed there (a mapping keyed by id) or the schema does
+    not say."""
+    schemas = [_validator().schema["definitions"]["complete"]]
+    node = doc
+    for key in path:
+        below = []
+        for s in (a for s in schemas for a in _applicable(s, node)):
+            if isinstance(key, int):
+                below.append(s.get("items"))
+            elif key in s.get("properties", {}):
+                below.append(s["properties"][key])
+            elif isinstance(s.get("additionalProperties"), dict):
+                below.append(s["additionalProperties"])
+        schemas = [s for s in below if isinstance(s, dict)]
+        node = node[key]  # type: ignore[index]
+    closed = []  # each applicable schema that closes the mapping: its keys
+    for s in (a for s in schemas for a in _applicable(s, node)):
+        if s.get("additionalProperties") is False:
+            closed.append(frozenset(s.get("properties", {})))
+        if "enum" in s.get("propertyNames", {}):
+            closed.append(frozenset(s["propertyNames"]["enum"]))
+    return frozenset.intersection(*closed) if closed else None

@@ -7,7 +7,8 @@ and its packaged copy ``aebcheck/data/model.schema.json`` are this module's outp
 for the built-ins (``python -m aebcheck.model.schemadef`` rewrites both; a test
 asserts they are current). Two extension keywords, ignored by editors, let
 the loader check quantities with the unit parser: ``x-dimension`` (a units
-dimension, or ``period`` for a time or frequency) and ``x-positive``.
+dimension: ``period`` is a time and ``frequency`` a frequency, so that a
+``--range`` of times cannot pass for a frequency lever) and ``x-positive``.
 ``x-literals`` lists words allowed instead of a quantity (``random``);
 ``x-message`` replaces a generic message for a union.
 """
@@ -18,13 +19,24 @@ import json
 from pathlib import Path
 
 from aebcheck.behaviors.declaration import Declaration, Param, Range
-from aebcheck.model import registry
+from aebcheck.model import constraints, registry
 from aebcheck.model.behaviors import SCENARIO_EVENTS
-from aebcheck.model.types import LEVELS, QUANTITIES, QUANTITY_DIMENSIONS
-from aebcheck.model.units import SI_UNIT
+from aebcheck.model.constraints.base import Field, Value
+from aebcheck.model.names import ID_MAX
+from aebcheck.model.types import LEVELS
 
 SCHEMA_ID = "urn:aebcheck:schema:model:1"
-ID_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_. -]*$"
+
+
+def whole(regex: str) -> str:
+    """A ``pattern`` that the whole string must match, alike in ECMA-262 (editors) and
+    in Python's ``re`` (jsonschema's ``re.search``): Python's ``$`` also matches before
+    a final newline (``"X-1\\n"`` would pass), which ``(?!\\n)`` rules out; ``\\Z``
+    is not ECMA-262."""
+    return f"^{regex}$(?!\\n)"
+
+
+ID_PATTERN = whole(r"[A-Za-z0-9][A-Za-z0-9_. -]*")
 
 
 def obj(desc: str, props: dict, required: tuple[str, ...] = (), **extra) -> dict:
@@ -37,7 +49,7 @@ def obj(desc: str, props: dict, required: tuple[str, ...] = (), **extra) -> dict
 
 def idmap(desc: str, item: dict) -> dict:
     """A mapping keyed by id (the key is the element's id)."""
-    return {"type": "object", "description": desc, "propertyNames": {"pattern": ID_PATTERN},
+    return {"type": "object", "description": desc, "propertyNames": {"pattern": ID_PATTERN, "maxLength": ID_MAX},
             "additionalProperties": item}
 
 
@@ -124,40 +136,56 @@ def _params(spec: Declaration) -> dict:
     return obj(f"parameters of behavior {spec.name}", props, required)
 
 
+def _value(v: Value) -> dict:
+    return text(v.description) if v.dimension is None else qty(v.description, v.dimension, example=v.example)
+
+
+def _either(items: list[str], serial: bool = False) -> str:
+    """``"a, b or c"`` (``"a, b, or c"`` when ``serial``)."""
+    if len(items) < 3:
+        return " or ".join(items)
+    return ", ".join(items[:-1]) + ("," if serial else "") + " or " + items[-1]
+
+
+def _listed(users: list[tuple[str, Field]]) -> dict:
+    """A field at the top of the constraint schema, for editors: its phrase, with the
+    kinds' details when several share it, or prefixed by the kind that owns it."""
+    first = users[0][1]
+    if any(f.phrase != first.phrase for _, f in users):
+        raise ValueError(f"constraint kinds describe field {first.name!r} differently: {[k for k, _ in users]}")
+    details = [f.detail for _, f in users if f.detail]
+    desc = first.phrase + (f" ({_either(details, serial=True)})" if details else "")
+    out = text(desc if len(users) > 1 else f"{users[0][0]}: {desc}")
+    return out | ({"enum": list(first.choices)} if first.choices else {})
+
+
 def _constraint() -> dict:
-    t = lambda d: qty(d, "time", example="800 ms")  # noqa: E731
-    kinds = {
-        "latency": ({"from": text("step"), "to": text("step"), "min": t("lower bound of t(to) - t(from)"),
-                     "max": t("upper bound of t(to) - t(from)")}, ("from", "to")),
-        "deceleration": ({"from": text("step"), "to": text("step"),
-                          "min": qty("least mean deceleration", "acceleration", example="4 m/s^2")},
-                         ("from", "to", "min")),
-        "detection": ({"from": text("step"), "to": text("step"),
-                       "within": t("to must occur no later than this after from")}, ("from", "to", "within")),
-        "quantity": ({"step": text("step"), "quantity": text("quantity")}, ("step", "quantity")),
-    }
-    branches = []
-    for kind, (props, required) in kinds.items():
-        then = {"required": list(required), "propertyNames": {"enum": ["kind", *props] + (
-            ["min", "max"] if kind == "quantity" else [])}, "properties": props}
-        branches.append({"if": {"properties": {"kind": {"const": kind}}}, "then": then})
-    for quantity, dim in QUANTITY_DIMENSIONS.items():
-        ex = f"0 {SI_UNIT[dim]}"
-        branches.append({"if": {"properties": {"kind": {"const": "quantity"}, "quantity": {"const": quantity}}},
-                         "then": {"properties": {"min": qty("lower bound", dim, example=ex),
-                                                 "max": qty("upper bound", dim, example=ex)}}})
+    """One ``if kind == ...`` branch per registered kind (its fields, what it
+    requires and allows), the branches of fields that a selector refines, and every
+    kind's fields listed at the top (steps, then selectors, then bounds)."""
+    kinds = constraints.kinds()
+    branches: list[dict] = []
+    refined: list[dict] = []
+    for k in kinds:
+        then = {"required": [f.name for f in k.fields if f.required],
+                "propertyNames": {"enum": ["kind", *(f.name for f in k.fields)]},
+                "properties": {f.name: _value(f.value) for f in k.fields if f.value is not None}}
+        cases = [{"if": {"properties": {"kind": {"const": k.name}, r.selector: {"const": r.equals}}},
+                  "then": {"properties": {name: _value(v) for name, v in r.values}}} for r in k.refinements]
+        # a kind with refined fields comes after the others, followed by its refinements
+        (refined if cases else branches).extend([{"if": {"properties": {"kind": {"const": k.name}}}, "then": then},
+                                                 *cases])
+    users: dict[str, list[tuple[str, Field]]] = {}
+    for role in ("step", "selector", "bound"):
+        for k in kinds:
+            for f in k.fields:
+                if f.role == role:
+                    users.setdefault(f.name, []).append((k.name, f))
+    names = [k.name for k in kinds]
     return obj("the timing (or physical) constraint on event-chain steps", {
-        "kind": {"type": "string", "description": "latency, deceleration, quantity or detection",
-                 "enum": ["latency", "deceleration", "quantity", "detection"]},
-        "from": text("the step where the measured interval starts"),
-        "to": text("the step where the measured interval ends"),
-        "step": text("quantity: the step at which the quantity is recorded"),
-        "quantity": {"type": "string", "description": "quantity: what is recorded (gap in m, speed in m/s)",
-                     "enum": list(QUANTITIES)},
-        "min": text("lower bound (a time, an acceleration, or the quantity's unit)"),
-        "max": text("upper bound (a time or the quantity's unit)"),
-        "within": text("detection: the time within which 'to' must follow 'from'"),
-    }, ("kind",), allOf=branches)
+        "kind": {"type": "string", "description": _either(names), "enum": names},
+        **{name: _listed(u) for name, u in users.items()},
+    }, ("kind",), allOf=branches + refined)
 
 
 def _observes() -> dict:
@@ -175,8 +203,8 @@ def _function(behaviors: registry.Registry) -> dict:
     branches = [{"if": {"properties": {"behavior": {"const": name}}, "required": ["behavior"]},
                  "then": {"properties": {"params": _params(spec)}}} for name, spec in behaviors.items()]
     periodic = obj("activated at phase + k * period", {
-        "period": qty("activation period", "period", True, "100 ms"),
-        "frequency": qty("activation frequency", "period", True, "10 Hz"),
+        "period": qty("activation period", "time", True, "100 ms"),
+        "frequency": qty("activation frequency", "frequency", True, "10 Hz"),
         "phase": time_dist("offset of the first activation, or 'random' (uniform in [0, period))") | {
             "x-literals": ["random"]},
     }, (), oneOf=[{"required": ["period"]}, {"required": ["frequency"]}],
@@ -189,7 +217,7 @@ def _function(behaviors: registry.Registry) -> dict:
                      "enum": list(behaviors)},
         "params": {"type": "object", "description": "the behavior's parameters (quantities with units)"},
         "activation": {"type": ["string", "object"], "description": "'triggered' (by an input) or {periodic: ...}",
-                       "pattern": "^triggered$", "properties": {"periodic": periodic},
+                       "pattern": whole("triggered"), "properties": {"periodic": periodic},
                        "required": ["periodic"], "additionalProperties": False,
                        "x-message": "must be 'triggered' or {periodic: {frequency: 10 Hz, phase: random}}"},
         "execution": time_dist("execution time of one job (default 0 ms)"),
@@ -248,7 +276,10 @@ def _document(behaviors: registry.Registry) -> dict:
         "properties": {
             "aebcheck": {"description": "format version", "const": 1},
             "extends": text("a model file this one extends (relative path); mappings merge, the rest is replaced"),
-            "name": {"type": "string", "description": "identifier of the model", "pattern": r"^[A-Za-z0-9_.-]+$"},
+            "name": {"type": "string", "description": "identifier of the model (the default dossier directory "
+                     "reports/<name>)", "pattern": whole(r"[A-Za-z0-9][A-Za-z0-9_.-]*"), "maxLength": ID_MAX,
+                     "x-message": f"must start with a letter or digit and have only letters, digits, '_', '-' "
+                                  f"and '.', at most {ID_MAX} characters (it names the dossier's directory)"},
             "title": text("display name"),
             "description": text("free text"),
             "regulations": idmap("regulations by id", obj("a regulation", {

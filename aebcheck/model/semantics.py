@@ -1,7 +1,8 @@
 """Semantic checks the schema cannot express, each with its own message and the
 position of the offending node: references resolve, no cycles, one start step
 per chain, refinements cover the black-box chain, the ontology's levels and
-traceability, constraint steps, value ranges, and the budget sums.
+traceability, constraint steps, value ranges, ids distinct in the dossier's
+names (:mod:`aebcheck.model.names`), and the budget sums.
 """
 
 from __future__ import annotations
@@ -12,6 +13,8 @@ from aebcheck.model import types as t
 from aebcheck.behaviors.declaration import GENERIC_EVENTS, Role
 from aebcheck.model import registry
 from aebcheck.model.budgets import BudgetPath, Segment, budget_paths
+from aebcheck.model.constraints import kind_of
+from aebcheck.model.names import slug_collisions
 from aebcheck.model.problems import Problem, did_you_mean, pointer
 from aebcheck.model.semantics_arch import check_architecture
 from aebcheck.model.yamlsafe import Tree
@@ -65,6 +68,8 @@ def check(model: t.Model, tree: Tree) -> list[Problem]:
     acyclic = _chains(model, r)
     _requirements(model, r)
     check_architecture(model, r)
+    for ptr, message in slug_collisions(tree.data):
+        r.error(ptr, message, key=True)
     if acyclic and not r.problems:
         for path in budget_paths(model):
             ptr = pointer("requirements", path.requirement, "constraint", "max")
@@ -244,21 +249,21 @@ def _traces(rid: str, graph: dict[str, list[str]], paragraphs: set[str], model: 
 
 
 def _constraint(model: t.Model, q: t.Requirement, ptr: str, r: Report) -> None:
+    """The steps a constraint names exist, are white-box for a budget and are
+    distinct; then its kind's own checks (:meth:`ConstraintKind.check`)."""
     c = q.constraint
+    k = kind_of(c)
     view = {s.id: ch.view for ch in model.chains for s in ch.steps}
-    names = [("step", c.step)] if isinstance(c, t.QuantityConstraint) else [("from", c.from_step), ("to", c.to_step)]
+    names = list(zip(k.step_fields, k.steps(c)))
     for key, sid in names:
         if sid not in view:
             r.error(f"{ptr}/{key}", f"{q.id} constrains unknown step {sid!r}{did_you_mean(sid, view)}")
         elif q.level == "budget" and view[sid] != "white-box":
             r.error(f"{ptr}/{key}", f"budget {q.id} constrains {sid!r}, a black-box step; a budget constrains "
                     f"white-box steps (use the step that realizes it)")
-    if len(names) == 2 and names[0][1] == names[1][1]:
-        r.error(ptr + "/to", f"{q.id}: 'from' and 'to' are the same step {names[0][1]!r}")
-    lo, hi = (c.min_ns, c.max_ns) if isinstance(c, t.LatencyConstraint) else \
-        (c.min, c.max) if isinstance(c, t.QuantityConstraint) else (0, 0)
-    if isinstance(c, (t.LatencyConstraint, t.QuantityConstraint)):
-        if lo is None and hi is None:
-            r.error(ptr, f"{q.id}: a {c.kind} constraint needs 'min', 'max' or both")
-        elif lo is not None and hi is not None and lo > hi:
-            r.error(ptr + "/min", f"{q.id}: min is greater than max")
+    for i, (first, sid) in enumerate(names):
+        for key, other in names[i + 1:]:
+            if other == sid:
+                r.error(f"{ptr}/{key}", f"{q.id}: '{first}' and '{key}' are the same step {sid!r}")
+    for key, message in k.check(c):
+        r.error(f"{ptr}/{key}" if key else ptr, f"{q.id}: {message}")

@@ -2,12 +2,11 @@
 integration over the phases (derivation: docs/analytic.md).
 
 The reference structure, found in the model by the roles its behaviors declare
-(:mod:`.roles`): a periodic sampler (the range source, e.g.
-``sensor.truncated_exponential``; its detection profile must have a range of
-certain detection) feeds, through triggered functions only, a periodic predictor
-(the prediction, horizon ``h``) whose output triggers the warning and
-brake-request decisions; the brake request reaches the actuation through any
-stages. Every periodic phase is uniform over its period and independent; the ego
+(:mod:`.roles`): a periodic sampler (the range source, e.g. the paper's truncated
+exponential sensor; its detection profile must have a range of certain
+detection) feeds, through triggered functions only, a periodic predictor (the
+prediction, horizon ``h``) whose output triggers the warning and brake-request
+decisions; the brake request reaches the actuation through any stages. Every periodic phase is uniform over its period and independent; the ego
 speed is fixed or a discrete choice; execution and link times on these paths are
 fixed.
 
