@@ -32,6 +32,10 @@ def check_model(path: str | os.PathLike, overrides: Mapping[str, object] | None 
     problem, including ``info`` findings such as the budget sums."""
     path = os.fspath(path)
     try:
+        registry.current()  # every later stage asks it (the schema, --set, the checks)
+    except registry.PluginError as exc:  # installed plugins clash: no behavior name is unambiguous
+        return None, [Problem(path, 0, 0, "", str(exc))]
+    try:
         tree, sources = compose_file(path)
     except ModelError as exc:
         return None, exc.problems
@@ -39,10 +43,7 @@ def check_model(path: str | os.PathLike, overrides: Mapping[str, object] | None 
     problems = apply_overrides(tree, overrides or {}, top)
     if problems:
         return None, problems
-    try:
-        problems = validate(tree)
-    except registry.PluginError as exc:  # installed plugins clash: no behavior name is unambiguous
-        return None, [Problem(path, 0, 0, "", str(exc))]
+    problems = validate(tree)
     if problems:
         return None, problems
     doc = tree.data

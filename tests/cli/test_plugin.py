@@ -124,7 +124,8 @@ def test_a_misnamed_or_clashing_plugin(plugins):
     assert ("warning: behavior plugin 'sensor.truncated_exponential' (aebcheck.behaviors.forward_detection:"
             "DECLARATION) declares behavior 'detection.forward'; name the entry point after the behavior") in res.stderr
     plugins(_ep("detection.forward", "aebcheck.behaviors.forward_detection:DECLARATION"))
-    for args in (("behaviors",), ("validate", "models/aeb_highway_baseline.yaml"), ("schema",)):
+    for args in (("behaviors",), ("validate", "models/aeb_highway_baseline.yaml"), ("schema",),
+                 ("validate", "models/aeb_highway_baseline.yaml", "--set", "functions.data_acquisition.params.r_gg=1 m")):
         res = CliRunner().invoke(app, list(args))
         assert res.exit_code == 2, args
         assert ("behavior 'detection.forward' of plugin detection.forward = aebcheck.behaviors.forward_detection:"
