@@ -49,6 +49,10 @@ def check_architecture(model: t.Model, r: "Report") -> None:
             if links_ok and a != b and a in cids and b in cids and (a, b) not in linked:
                 r.error(f"{base}/inputs/{i}", f"function {f.id!r} on {b!r} reads {src!r} on {a!r}, but no link "
                         f"goes from {a!r} to {b!r}")
+            elif a != b and _quiet_over_latency(model, f, i, a, b):
+                r.error(f"{base}/inputs/{i}", f"function {f.id!r} reads {src!r} through an input that does not "
+                        f"trigger it, over a link with latency ({a!r} -> {b!r}): the engine supports such an "
+                        "input only on one component or over a link without latency")
         _input_count(f, base, r)
         if isinstance(f.activation, t.Triggered) and not f.inputs:
             r.error(base + "/activation", f"function {f.id!r} is triggered but has no inputs, so it never runs")
@@ -81,6 +85,17 @@ def _triggering(f: t.Function) -> bool:
     """Some input of its behavior activates it when it is triggered (unknown behavior: assume so)."""
     spec = registry.current().get(f.behavior)
     return spec is None or any(i.triggers for i in spec.inputs[:len(f.inputs)])
+
+
+def _quiet_over_latency(model: t.Model, f: t.Function, slot: int, a: str, b: str) -> bool:
+    """Input ``slot`` of triggered ``f`` does not trigger it and crosses a link ``a -> b``
+    with latency (the engine activates every triggered reader at the end of a link)."""
+    spec = registry.current().get(f.behavior)
+    if not isinstance(f.activation, t.Triggered) or spec is None or slot >= len(spec.inputs) \
+            or spec.inputs[slot].triggers:
+        return False
+    lat = next((lk.latency for lk in model.links if (lk.source, lk.target) == (a, b)), None)
+    return lat is not None and not (isinstance(lat, t.Fixed) and lat.value_ns == 0)
 
 
 def _params(f: t.Function, base: str, r: "Report") -> None:

@@ -152,3 +152,20 @@ def test_a_failing_check_of_a_plugin_is_reported_with_its_name(variant):
     assert [p.message for p in problems] == [
         "the checks of behavior test.fragile (plugin registered in-process) failed: ZeroDivisionError: division by "
         "zero"]
+
+
+def test_an_input_that_does_not_trigger_may_not_cross_a_latent_link(variant):
+    # echo on the ADAS ECU reads the radar's object detection (triggers) and the prediction (does not)
+    with registry.registered(ECHO):
+        _, _, model, problems = variant(
+            "\nscenario:\n", "\n  echo:\n    component: brake_ecu\n    behavior: test.echo\n"
+            "    activation: triggered\n    inputs: [object_detection, trajectory_prediction]\n\nscenario:\n",
+            "radar_to_adas: {from: radar, to: adas_ecu, latency: 0 ms}",
+            "radar_to_adas: {from: radar, to: adas_ecu, latency: 0 ms}\n  radar_to_brake: {from: radar, to: brake_ecu, "
+            "latency: 1 ms}",
+            "adas_to_brake: {from: adas_ecu, to: brake_ecu, latency: 0 ms}",
+            "adas_to_brake: {from: adas_ecu, to: brake_ecu, latency: 2 ms}")
+    assert [p.message for p in problems] == [
+        "function 'echo' reads 'trajectory_prediction' through an input that does not trigger it, over a link with "
+        "latency ('adas_ecu' -> 'brake_ecu'): the engine supports such an input only on one component or over a "
+        "link without latency"]
