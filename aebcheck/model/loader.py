@@ -12,7 +12,7 @@ import json
 import os
 from typing import Mapping
 
-from aebcheck.model import semantics
+from aebcheck.model import registry, semantics
 from aebcheck.model.build import BuildError, build_model
 from aebcheck.model.compose import apply_overrides, compose_file, origins
 from aebcheck.model.problems import ModelError, Problem
@@ -31,6 +31,10 @@ def check_model(path: str | os.PathLike, overrides: Mapping[str, object] | None 
     """Load and check ``path``; return the model (None if any error) and every
     problem, including ``info`` findings such as the budget sums."""
     path = os.fspath(path)
+    try:
+        registry.current()  # every later stage asks it (the schema, --set, the checks)
+    except registry.PluginError as exc:  # installed plugins clash: no behavior name is unambiguous
+        return None, [Problem(path, 0, 0, "", str(exc))]
     try:
         tree, sources = compose_file(path)
     except ModelError as exc:

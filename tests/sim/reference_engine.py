@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 from aebcheck import physics
 from aebcheck.model import types as t
-from aebcheck.model.behaviors import SCENARIO_EVENT_SOURCES
-from aebcheck.sim import behaviors as library
+from aebcheck.behaviors.declaration import RangeSource
+from aebcheck.model import registry
 from aebcheck.sim import draws
 from aebcheck.sim.trace import NEVER
 from aebcheck.sim.world import World
@@ -68,12 +68,14 @@ class ReferenceEngine:
         # section 2: T_pre = max over periodic functions of max(P_f, phase_f max); t0 = T_pre
         t_pre = max((max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
                      for p in periodic), default=0)
-        sensor = SCENARIO_EVENT_SOURCES["object_in_range"]
-        r_max = max((float(f.params["r_max"]) for f in functions if f.behavior == sensor), default=0.0)
+        # section 2: the object is at the largest maximum range of the range sources at t0
+        decls = [registry.current()[f.behavior] for f in functions]
+        d0 = max((d.role.profile(f.params).max_range for f, d in zip(functions, decls)
+                  if isinstance(d.role, RangeSource)), default=0.0)
         ego = model.scenario.ego_speed
         self.v0 = draws.draw_value(ego, draws.stream(seed, run_index, draws.SCENARIO) if draws.is_random(ego) else None)
         braking = model.vehicle.braking
-        self.world = World(t_pre, r_max, self.v0, braking.a_const, braking.t_response_ns)
+        self.world = World(t_pre, d0, self.v0, braking.a_const, braking.t_response_ns)
         # section 4: one phase word per periodic function with a random phase, in model order
         random_phases = [k for k, f in enumerate(functions)
                          if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.UniformTime)]
@@ -90,7 +92,7 @@ class ReferenceEngine:
                 self.phase.append(draws.phase_from_word(words[random_phases.index(k)], phase.min_ns, phase.max_ns))
         self.behaviors = []
         for k, f in enumerate(functions):
-            cls = library.LIBRARY[f.behavior]
+            cls = decls[k].simulation
             rng = draws.Stream(seed, run_index, draws.BEHAVIOR, k) if cls.random else None
             behavior = cls(f.params, self.world, rng)
             behavior.engine = self

@@ -15,8 +15,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from aebcheck.model import types as t
-from aebcheck.model.behaviors import BEHAVIORS, GENERIC_EVENTS, SCENARIO_EVENT_SOURCES
-from aebcheck.sim import behaviors as library
+from aebcheck.behaviors.declaration import RangeSource
+from aebcheck.model.behaviors import BEHAVIORS, GENERIC_EVENTS
 from aebcheck.sim.montecarlo import simulate_chunk
 from aebcheck.sim.run import plan_for, run_row
 from reference_engine import simulate_reference
@@ -58,19 +58,21 @@ def models(draw) -> dict:
     """The parts of a random model (the vehicle and the rest come from the baseline)."""
     unit = draw(st.sampled_from(UNITS))
     names = sorted(BEHAVIORS)
-    sources = [b for b in names if BEHAVIORS[b].inputs == 0]
+    sources = [b for b in names if not BEHAVIORS[b].inputs]
     n = draw(st.integers(2, 7))
     n_components = draw(st.integers(1, 3))
     built: list[t.Function] = []
+
+    def feeders(kind: str) -> list[str]:
+        return [g.id for g in built if BEHAVIORS[g.behavior].publishes == kind]
+
     for k in range(n):
-        # a behavior whose inputs some earlier function can feed (the value kinds match)
-        feedable = [b for b in names if BEHAVIORS[b].inputs == 0 or any(
-            BEHAVIORS[g.behavior].emits == BEHAVIORS[b].reads for g in built)]
+        # a behavior each of whose inputs some earlier function can feed (the value kinds match)
+        feedable = [b for b in names if all(feeders(i.reads) for i in BEHAVIORS[b].inputs)]
         behavior = draw(st.sampled_from(sources if k == 0 else feedable))
         spec = BEHAVIORS[behavior]
-        feeders = [g.id for g in built if BEHAVIORS[g.behavior].emits == spec.reads]
-        inputs = tuple(draw(st.sampled_from(feeders)) for _ in range(spec.inputs))
-        if spec.inputs and draw(st.booleans()):
+        inputs = tuple(draw(st.sampled_from(feeders(i.reads))) for i in spec.inputs)
+        if any(i.triggers for i in spec.inputs) and draw(st.booleans()):
             activation: t.Periodic | t.Triggered = t.Triggered()
         else:
             period = draw(st.integers(1, 12)) * unit
@@ -88,9 +90,9 @@ def models(draw) -> dict:
     links = tuple(t.Link(f"l_{a}_{b}", a, b, draw(times(unit, 0, 6))) for a, b in pairs)
     functions = draw(st.permutations(built))  # model order differs from the data-flow order
     steps = [t.Step(f"{f.id}.{event}.{at}", "c", "", (), t.Observation(event, f.id, at))
-             for f in functions for event in GENERIC_EVENTS + BEHAVIORS[f.behavior].events
+             for f in functions for event in GENERIC_EVENTS + BEHAVIORS[f.behavior].event_names
              for at in ("activation", "output") if at == "output" or draw(st.booleans())]
-    if any(f.behavior == SCENARIO_EVENT_SOURCES["object_in_range"] for f in functions):
+    if any(isinstance(BEHAVIORS[f.behavior].role, RangeSource) for f in functions):
         steps.append(t.Step("in_range", "c", "", (), t.Observation("object_in_range")))
     chain = t.EventChain("c", "c", "white-box", tuple(steps))
     periodic = [f.activation for f in functions if isinstance(f.activation, t.Periodic)]
@@ -107,7 +109,7 @@ def jobs_read():
     """Every job of every behavior as ``(behavior class, activation, inputs)``, in the
     order they ran, into the list this yields."""
     seen: list = []
-    originals = {cls: cls.job for cls in set(library.LIBRARY.values())}
+    originals = {cls: cls.job for cls in {d.simulation for d in BEHAVIORS.values()}}
 
     def wrap(cls, job):
         def recorded(self, t):
