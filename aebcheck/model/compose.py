@@ -18,6 +18,7 @@ from __future__ import annotations
 import os
 from typing import Mapping
 
+from aebcheck.model.chars import bad_character, printable
 from aebcheck.model.problems import Mark, ModelError, Problem, did_you_mean, pointer
 from aebcheck.model.schema import allowed_keys
 from aebcheck.model.yamlsafe import Tree, load_file, parse_text
@@ -119,10 +120,15 @@ def apply_overrides(tree: Tree, overrides: Mapping[str, object], path: str) -> l
     (unknown path, unreadable value), each naming the assignment."""
     problems: list[Problem] = []
     for dotted_path, raw in overrides.items():
-        note = f"--set {dotted_path}={raw}"
+        note = f"--set {printable(dotted_path)}={printable(raw) if isinstance(raw, str) else raw}"
+        bad = _bad_override(dotted_path, raw)
+        if bad:
+            problems.append(Problem(path, 0, 0, "", f"{note}: {bad}"))
+            continue
         if isinstance(raw, str):
-            try:
-                value = parse_text(raw, note, require_mapping=False).data
+            try:  # the base names the key assigned to: it decides whether the value may span lines
+                value = parse_text(raw, note, base=pointer(dotted_path.rsplit(".", 1)[-1]),
+                                   require_mapping=False).data
             except ModelError as exc:
                 problems.append(Problem(path, 0, 0, "", f"{note}: cannot read the value: {exc.problems[0].message}"))
                 continue
@@ -141,6 +147,16 @@ def apply_overrides(tree: Tree, overrides: Mapping[str, object], path: str) -> l
         tree.keymarks[ptr] = mark
         _mark_all(value, ptr, mark, tree.marks)
     return problems
+
+
+def _bad_override(dotted_path: str, raw: object) -> str | None:
+    """A character that no model string may hold, in the path or the raw value of
+    an assignment (argv can carry any, and a message must not echo them)."""
+    why = bad_character(dotted_path)
+    if why:
+        return f"{why} of the path"
+    why = bad_character(raw, lines=True) if isinstance(raw, str) else None
+    return f"{why} of the value" if why else None
 
 
 def _mark_all(value: object, ptr: str, mark: Mark, marks: dict[str, Mark]) -> None:

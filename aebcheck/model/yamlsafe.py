@@ -8,6 +8,8 @@ is built from it here, so that:
 * aliases are never expanded beyond :data:`MAX_NODES` nodes (a "billion laughs"
   file is refused after a few milliseconds) and a recursive alias is an error,
 * duplicate keys, merge keys, custom tags, NaN/inf and huge numbers are errors,
+* a string or key holding a control character, a lone surrogate or a
+  non-character after unescaping is an error (:mod:`aebcheck.model.chars`),
 * binary content and non-UTF-8 bytes are refused with a position.
 
 Every failure is a :class:`~aebcheck.model.problems.Problem` with line and column.
@@ -25,6 +27,7 @@ import yaml
 from yaml.constructor import SafeConstructor
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
+from aebcheck.model.chars import bad_character, is_prose, printable
 from aebcheck.model.problems import Mark, ModelError, Problem, pointer
 
 MAX_BYTES = 10 * 1024 * 1024  #: larger files are refused unread
@@ -235,6 +238,10 @@ class _Builder:
                 continue
             key = key_node.value  # the text as written: 'no:' stays "no", not False
             child = ptr + pointer(key)
+            bad = bad_character(key)
+            if bad:
+                self._error(key_node, ptr, f"key '{printable(key)}': {bad}")
+                continue
             if key in out:
                 first = self.keymarks[child]
                 self._error(key_node, child, f"duplicate key {key!r} (first at line {first.line})")
@@ -246,6 +253,9 @@ class _Builder:
     def _scalar(self, node: ScalarNode, ptr: str) -> object:
         tag, text = node.tag, node.value
         if tag in (_T + "str", _T + "timestamp"):
+            bad = bad_character(text, lines=is_prose(ptr))
+            if bad:
+                self._error(node, ptr, bad)
             return text  # dates stay text: a model has no date fields
         if tag == _T + "null":
             return None

@@ -142,3 +142,31 @@ def test_end_to_end_python_m(args, code, needle):
     assert proc.returncode == code
     assert needle in proc.stdout + proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+FREQ = "functions.data_acquisition.activation.periodic.frequency"
+
+
+@pytest.mark.parametrize("title, message", [
+    (r'"\ud800"', "lone surrogate U+D800 at character 1"),
+    (r'"warn\0lead\x0b\x1b[2J"', "control character U+0000 (NUL) at character 5"),
+])
+@pytest.mark.parametrize("command", [
+    ["validate"], ["run", "--runs", "10", "--jobs", "1", "--json", "-"], ["analyze"], ["replay", "--run", "0"],
+    ["sweep", "--vary", f"{FREQ}=10Hz,20Hz", "--runs", "10", "--jobs", "1", "--json", "-"],
+    ["optimize", "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", "10", "--jobs", "1"],
+])
+def test_a_string_that_no_output_can_hold_is_refused_at_its_line_by_every_command(tmp_path, command, title, message):
+    """A lone surrogate crashed run/analyze/replay/sweep/optimize with UnicodeEncodeError and made
+    validate say "internal error"; NUL and ESC reached junit.xml, HTML and Markdown."""
+    text = MODELS[0].read_text(encoding="utf-8")
+    assert MODELS[0].name == "aeb_highway_20hz.yaml" and "\ntitle: " in text
+    line = text[: text.index("\ntitle: ")].count("\n") + 2
+    head, _, tail = text.partition("\ntitle: ")
+    path = tmp_path / "hostile.yaml"
+    path.write_text(head + "\ntitle: " + title + tail[tail.index("\n"):], encoding="utf-8")
+    result = runner.invoke(app, [command[0], str(path), *command[1:]], env={"SOURCE_DATE_EPOCH": "0"})
+    assert result.exit_code == 2, result.output
+    (shown,) = result.stderr.strip().splitlines()
+    assert shown.startswith(f"{path}:{line}:8: error: {message}") and shown.endswith("(at /title)")
+    assert result.stdout == "" and "Traceback" not in result.output

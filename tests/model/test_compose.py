@@ -182,3 +182,23 @@ def test_model_origins_name_the_file_and_line_or_the_override_of_each_value():
     # one entry per scalar of the document, none for mappings or lists
     assert "/functions" not in origins and "/functions/data_acquisition" not in origins
     assert all(ptr.startswith("/") for ptr in origins)
+
+
+@pytest.mark.parametrize("path, raw, fragment", [
+    ("b", "\x1b[2J", "--set b=\\x1b[2J: control character U+001B (ESC) at character 1 of the value"),
+    ("b", "\udcff", "--set b=\\udcff: lone surrogate U+DCFF at character 1"),  # argv bytes not in UTF-8
+    ("b", '"a\\x1bb"', "cannot read the value: control character U+001B (ESC) at character 2"),
+    ("b", '"\\ud800"', "cannot read the value: lone surrogate U+D800"),
+    ("b", '"a\\nb"', "cannot read the value: line break at character 2 in a one-line value"),
+    ("a.x\x1b", "1", "--set a.x\\x1b=1: control character U+001B (ESC) at character 4 of the path"),
+])
+def test_override_with_a_control_character_or_surrogate_is_refused_without_echoing_it(path, raw, fragment):
+    (p,) = apply_overrides(_tree(), {path: raw}, "m.yaml")
+    assert fragment in str(p)
+    assert not any(c in str(p) for c in "\x1b\udcff\ud800")
+
+
+def test_override_of_prose_may_span_lines():
+    tree = _tree()
+    assert apply_overrides(tree, {"description": '"one\\ntwo"', "a.text": '"x\\ty"'}, "m.yaml") == []
+    assert tree.data["description"] == "one\ntwo" and tree.data["a"]["text"] == "x\ty"

@@ -66,3 +66,39 @@ def test_non_mapping_value_parse_for_overrides():
     assert parse_text("[a, b]", "--set x", require_mapping=False).data == ["a", "b"]
     assert parse_text("20 Hz", "--set x", require_mapping=False).data == "20 Hz"
     assert parse_text("", "--set x", require_mapping=False).data is None
+
+
+@pytest.mark.parametrize("value, fragment", [
+    (r'"warn\0lead\x0b\x1b[2J"', "control character U+0000 (NUL) at character 5"),
+    (r'"a\x1b[2Jb"', "control character U+001B (ESC) at character 2"),
+    (r'"\x9b31m"', "control character U+009B (CSI) at character 1"),
+    (r'"\x7f"', "control character U+007F (DEL)"),
+    (r'"a\rb"', "control character U+000D (carriage return)"),
+    (r'"\ud800"', "lone surrogate U+D800 at character 1"),
+    (r'"ok \udfff"', "lone surrogate U+DFFF at character 4"),
+    (r'"\uffff"', "non-character U+FFFF"),
+    (r'"a\tb"', "tab at character 2 in a one-line value"),
+    (r'"two\nlines"', "line break at character 4 in a one-line value"),
+    ("|\n  two\n  lines\n", "line break at character 4 in a one-line value"),
+])
+def test_strings_are_checked_after_unescaping(value, fragment):
+    """Escapes pass the raw-text filter; the string they make is refused at its position."""
+    (msg,) = problems(f"name: ok\ntitle: {value}\n")
+    assert msg.startswith("m.yaml:2:8: error: ") and msg.endswith("(at /title)") and fragment in msg
+    assert "\x1b" not in msg and "\x00" not in msg
+
+
+def test_prose_may_hold_tabs_and_line_breaks_but_no_other_control_character():
+    text = 'text: "a\\tb\\nc"\ndescription: |\n  one\n  two\nrationale: >\n  folded\n'
+    assert parse_text(text, "m.yaml").data == {"text": "a\tb\nc", "description": "one\ntwo\n", "rationale": "folded\n"}
+    (msg,) = problems('r:\n  text: "a\\0b"\n')
+    assert msg == "m.yaml:2:9: error: control character U+0000 (NUL) at character 2 (at /r/text)"
+
+
+def test_keys_are_checked_and_not_echoed_raw():
+    (msg,) = problems('a:\n  "x\\x1by": 1\n')
+    assert msg == "m.yaml:2:3: error: key 'x\\x1by': control character U+001B (ESC) at character 2 (at /a)"
+    (msg,) = problems('"\\ud800": 1\n')
+    assert "lone surrogate U+D800" in msg and "\ud800" not in msg
+    (msg,) = problems('"a\\tb": 1\n')
+    assert "tab at character 2" in msg  # a key is one line, even under a prose-like name
