@@ -15,17 +15,11 @@ from typing import Any, Mapping
 
 from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import Quantity
+from aebcheck.analysis.resultscheck import FORMAT, ResultsError, check, parse  # noqa: F401 (FORMAT: re-exported)
 from aebcheck.analysis.rootcause import RootCause
 from aebcheck.analysis.summary import Histogram, Summary
 from aebcheck.analysis.verdicts import compliant
 from aebcheck.model import constraints
-
-FORMAT = 1
-
-
-class ResultsError(ValueError):
-    """A results document that is not format 1 of results.json."""
-
 
 @dataclass(frozen=True)
 class ToolInfo:
@@ -189,21 +183,20 @@ class Results:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "Results":
-        if not isinstance(data, Mapping) or data.get("format") != FORMAT:
-            found = data.get("format") if isinstance(data, Mapping) else type(data).__name__
-            raise ResultsError(f"not a results.json of format {FORMAT} (format: {found!r})")
+        """The results of JSON data; raises :class:`ResultsError` (with the JSON
+        pointer of every bad value) unless the data passes
+        :func:`aebcheck.analysis.resultscheck.check`."""
+        check(data)
         try:
             return _results(data)
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError) as exc:  # a gap in the check: still no traceback
             raise ResultsError(f"malformed results.json: {exc!r}") from None
 
     @classmethod
     def from_json(cls, text: str) -> "Results":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ResultsError(f"not JSON: {exc}") from None
-        return cls.from_dict(data)
+        """The results of a results.json text: :func:`~aebcheck.analysis.resultscheck.parse`
+        (strict JSON), then :meth:`from_dict`."""
+        return cls.from_dict(parse(text))
 
 
 # --- serialisation -------------------------------------------------------------------

@@ -32,8 +32,12 @@ def report(
         chosen = parse_formats(formats)
         text = results.read_text(encoding="utf-8")
         data = Results.from_json(text)
-    except (ReportError, ResultsError) as exc:
+    except ReportError as exc:
         typer.echo(f"error: {exc}", err=True)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except ResultsError as exc:  # one line per problem: "error: FILE: /json/pointer: message"
+        for line in str(exc).splitlines():
+            typer.echo(f"error: {results}: {line}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     except (OSError, UnicodeDecodeError) as exc:
         typer.echo(f"error: cannot read {results}: {exc}", err=True)

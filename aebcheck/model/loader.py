@@ -14,10 +14,12 @@ from typing import Mapping
 
 from aebcheck.model import semantics
 from aebcheck.model.build import BuildError, build_model
+from aebcheck.model.chars import string_problems
 from aebcheck.model.compose import apply_overrides, compose_file, origins
 from aebcheck.model.problems import ModelError, Problem
 from aebcheck.model.schema import validate
 from aebcheck.model.types import Model
+from aebcheck.model.yamlsafe import Tree
 
 
 def canonical_sha256(document: object) -> str:
@@ -39,13 +41,32 @@ def check_model(path: str | os.PathLike, overrides: Mapping[str, object] | None 
     problems = apply_overrides(tree, overrides or {}, top)
     if problems:
         return None, problems
+    return _judge(tree, source=path, sources=tuple(sources), origins=origins(tree))
+
+
+def check_document(doc: object) -> list[Problem]:
+    """The errors of a composed model given as plain data, e.g. the snapshot in
+    results.json (``model.document``): the characters of every string and key
+    (:mod:`aebcheck.model.chars`), the schema, normalisation and the semantic
+    checks, as for a model file. No file is read; a problem has its JSON pointer
+    but no path or line."""
+    found = string_problems(doc)
+    if found:
+        return [Problem("", 0, 0, ptr, why) for ptr, why in found]
+    _, problems = _judge(Tree(doc))
+    return [p for p in problems if p.severity == "error"]
+
+
+def _judge(tree: Tree, **info: object) -> tuple[Model | None, list[Problem]]:
+    """Schema, normalisation (``info``: the :func:`build_model` keywords besides the
+    document and its sha256) and semantic checks of a composed tree."""
     problems = validate(tree)
     if problems:
         return None, problems
     doc = tree.data
-    assert isinstance(doc, dict)
+    assert isinstance(doc, dict)  # the schema demands a mapping
     try:
-        model = build_model(doc, source=path, sha256=canonical_sha256(doc), sources=tuple(sources), origins=origins(tree))
+        model = build_model(doc, sha256=canonical_sha256(doc), **info)  # type: ignore[arg-type]
     except BuildError as exc:
         return None, [Problem.at(tree.mark(exc.pointer), exc.pointer, exc.message)]
     problems = semantics.check(model, tree)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 from functools import lru_cache
+from typing import Mapping
 from importlib import resources
 
 from jsonschema import Draft7Validator, ValidationError, validators
@@ -47,13 +48,13 @@ _KIND = {"string": "a string", "object": "a mapping", "array": "a list", "number
          "integer": "a whole number", "boolean": "true or false", "null": "empty"}
 
 
-def _kind_of(value: object) -> str:
-    if value is None:
-        return "empty"
-    if isinstance(value, bool):
-        return "true/false"
-    return {str: "a string", dict: "a mapping", list: "a list", int: "a number", float: "a number"}.get(
-        type(value), type(value).__name__)
+#: a value's type in a message, in YAML's words (results.json's reader uses JSON's)
+KINDS = {type(None): "empty", bool: "true/false", str: "a string", dict: "a mapping", list: "a list",
+         int: "a number", float: "a number"}
+
+
+def kind_of(value: object, kinds: Mapping[type, str] = KINDS) -> str:
+    return kinds.get(type(value), type(value).__name__)
 
 
 def _message(err: ValidationError, where: str) -> str:
@@ -73,7 +74,7 @@ def _message(err: ValidationError, where: str) -> str:
         if hint:
             return f"{where} {hint}"
         expected = " or ".join(_KIND.get(t, t) for t in ([value] if isinstance(value, str) else value))
-        return f"{where} must be {expected}, not {_kind_of(inst)}"
+        return f"{where} must be {expected}, not {kind_of(inst)}"
     if v == "enum":
         hint = did_you_mean(inst, value)
         return f"{where}: {inst!r} is not allowed{hint}" + ("" if hint else f" (one of {', '.join(map(repr, value))})")

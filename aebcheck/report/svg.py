@@ -10,6 +10,7 @@ are drawn as polygons, not markers) lets any number of figures sit together.
 from __future__ import annotations
 
 import math
+import sys
 from typing import Iterable
 
 #: palette of the dossier (colour-blind safe blue/orange pair, neutral greys)
@@ -100,7 +101,7 @@ def nice_ticks(lo: float, hi: float, target: int = 6) -> list[float]:
     """Round tick values covering ``[lo, hi]`` with steps of 1, 2 or 5 x 10^k."""
     if not (math.isfinite(lo) and math.isfinite(hi)):
         raise ValueError("non-finite axis range")
-    if hi <= lo:
+    if hi <= lo or (hi - lo) / max(target, 1) < sys.float_info.min:  # empty, or too narrow for a log10
         hi = lo + (abs(lo) or 1.0)
     raw = (hi - lo) / max(target, 1)
     mag = 10 ** math.floor(math.log10(raw))

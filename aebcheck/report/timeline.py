@@ -13,6 +13,7 @@ the top. The time axis is in ms after the first black-box step that occurred
 
 from __future__ import annotations
 
+import math
 from typing import Any, Mapping
 
 from aebcheck.report.figures import fmt_value
@@ -52,6 +53,7 @@ def counterexample_figure(cx: Mapping[str, Any], doc: Mapping[str, Any], title: 
     start, stop = (int(x) for x in cx["window"])
     first, origin = time_origin(steps, black, ("the window start", start))
     lo, hi = (start - origin) / 1e6, (stop - origin) / 1e6
+    hi = max(hi, math.nextafter(lo, math.inf))  # a window narrower than a float's step this far from t0
     ticks = nice_ticks(lo, hi, 10)
     lanes = cx["lanes"]
     plot_w = WIDTH - LEFT - 20

@@ -96,11 +96,11 @@ def test_from_json_rejects_other_documents(results):
         Results.from_json("[]")
     data = json.loads(results.to_json())
     del data["requirements"][0]["verdict"]
-    with pytest.raises(ResultsError, match="malformed"):
+    with pytest.raises(ResultsError, match="^/requirements/0: missing key 'verdict'$"):
         Results.from_dict(data)
     data = json.loads(results.to_json())
     data["surprise"] = 1
-    with pytest.raises(ResultsError, match="unknown"):
+    with pytest.raises(ResultsError, match="^unknown key 'surprise'$"):
         Results.from_dict(data)
 
 

@@ -41,6 +41,12 @@ def test_figure_draws_lanes_jobs_steps_and_escapes_text():
     assert "time after t0 [ms]" in svg
 
 
+def test_a_window_too_narrow_for_float_ms_far_from_t0_is_drawn():
+    """A 1 ns window 2^62 ns after t0 (a results.json can hold it) divided by zero."""
+    far = {**CX, "steps": {**CX["steps"], "t0": 0}, "window": [2**62, 2**62 + 1]}
+    assert counterexample_figure(far, DOC, "far").startswith("<svg")
+
+
 def test_figure_bytes_are_deterministic():
     assert counterexample_figure(CX, DOC, "x") == counterexample_figure(CX, DOC, "x")
 

@@ -29,6 +29,12 @@ def test_nice_ticks_and_labels():
     assert svg.tick_label(-2, [-2, 0, 2]) == "\u22122"
 
 
+def test_a_range_too_narrow_for_a_tick_step_gets_ticks():
+    """A histogram of edges [0, 5e-324] (a results.json can hold it) raised 'math domain error'."""
+    assert svg.nice_ticks(0.0, 5e-324, 8) == svg.nice_ticks(0.0, 0.0, 8) == [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+    ET.fromstring(figures.histogram([0.0, 5e-324], [3], quantity="q", unit="ms", title="t", lower=0.0))
+
+
 def _hist(**kw):
     edges = [700.0, 750.0, 800.0, 850.0, 900.0]
     return figures.histogram(edges, [5, 10, 20, 3], quantity="latency t2 \u2212 t1", unit="ms",
