@@ -25,13 +25,18 @@ from aebcheck.analysis.rootcause import root_causes
 from aebcheck.analysis.stats import clopper_pearson
 from aebcheck.analysis.summary import histogram, summarize
 from aebcheck.analysis.verdicts import Decision, decide, decides, roll_up
+from aebcheck.model.chars import printable
 from aebcheck.model.constraints import Constraint, kind_of
 from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import Batch
 
 
 class CreatedError(ValueError):
-    """SOURCE_DATE_EPOCH is set but not a non-negative integer."""
+    """SOURCE_DATE_EPOCH is set but not an integer from 0 to :data:`MAX_EPOCH`."""
+
+
+#: 9999-12-31T23:59:59Z, the last instant that ``created``'s four-digit year can hold
+MAX_EPOCH = 253_402_300_799
 
 
 def created_timestamp(environ: Mapping[str, str] | None = None) -> str:
@@ -42,9 +47,12 @@ def created_timestamp(environ: Mapping[str, str] | None = None) -> str:
     if raw is None or raw == "":
         when = _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0)
     else:
-        if not raw.strip().isdigit():
-            raise CreatedError(f"SOURCE_DATE_EPOCH must be a non-negative integer, got {raw!r}")
-        when = _dt.datetime.fromtimestamp(int(raw), _dt.timezone.utc)
+        digits = raw.strip()
+        # ASCII digits only: str.isdigit() also accepts '²', which int() refuses
+        if not (digits.isascii() and digits.isdigit() and len(digits) <= 12 and int(digits) <= MAX_EPOCH):
+            raise CreatedError(f"SOURCE_DATE_EPOCH must be an integer number of seconds from 0 to {MAX_EPOCH} "
+                               f"(9999-12-31T23:59:59Z), got '{printable(raw[:40])}'")
+        when = _dt.datetime.fromtimestamp(int(digits), _dt.timezone.utc)
     return when.strftime("%Y-%m-%dT%H:%M:%SZ")
 
 

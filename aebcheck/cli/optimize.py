@@ -20,6 +20,7 @@ from rich.console import Console
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
 from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell, write_output)
+from aebcheck.model.types import MAX_SEED
 
 
 def evidence_table(opt, title: str):
@@ -66,7 +67,7 @@ def optimize(
     runs: int = typer.Option(2000, "--runs", "-n", min=1, help="Runs of a first evaluation at a value."),
     max_runs: Optional[int] = typer.Option(None, "--max-runs", min=1, help="Cap of the adaptive runs at an inconclusive value [default: 16 x --runs]."),
     tolerance: Optional[str] = typer.Option(None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."),
-    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed of every evaluation [default: the model's]."),
+    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every evaluation [default: the model's]."),
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers [default: all cores]."),
     executor: str = typer.Option("local", "--executor", help="local or dask."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address."),

@@ -17,12 +17,13 @@ import typer
 from rich.table import Table
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_OK
+from aebcheck.model.types import MAX_RUN_INDEX, MAX_SEED
 
 
 def replay(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file."),
-    run: int = typer.Option(..., "--run", "-r", min=0, help="Run index (as in the dossier's counterexample)."),
-    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed [default: the model's]."),
+    run: int = typer.Option(..., "--run", "-r", min=0, max=MAX_RUN_INDEX, help="Run index (as in the dossier's counterexample)."),
+    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed [default: the model's]."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value (repeatable), as for the run being replayed."),
     btf: Optional[str] = typer.Option(None, "--btf", metavar="FILE|-", help="Write the run as a BTF 2.1.3 trace ('-': stdout, then the tables go to stderr)."),
 ) -> None:

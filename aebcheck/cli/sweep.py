@@ -21,6 +21,7 @@ from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, interrupted_
 from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, open_executor,
                                  parse_sets, prepare_or_exit, stderr_console, verdict_cell)
 from aebcheck.files import write_file
+from aebcheck.model.types import MAX_SEED
 
 if TYPE_CHECKING:
     from aebcheck.levers.sweep import ConfigurationResult
@@ -57,7 +58,7 @@ def sweep(
                                         "functions.data_acquisition.activation.periodic.frequency=10Hz..20Hz:2.5Hz "
                                         "(repeatable: the grid of every combination)."),
     runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, help="Runs per configuration [default: the model's simulation.runs]."),
-    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed of every configuration [default: the model's]."),
+    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every configuration [default: the model's]."),
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers (local processes, or LocalCluster workers) [default: all cores]."),
     executor: str = typer.Option("local", "--executor", help="local (worker processes) or dask (needs aebcheck[dask])."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address; without it a LocalCluster on 127.0.0.1 is started."),

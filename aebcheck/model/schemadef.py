@@ -20,7 +20,7 @@ from aebcheck.model import constraints
 from aebcheck.model.behaviors import BEHAVIORS, SCENARIO_EVENTS
 from aebcheck.model.constraints.base import Field, Value
 from aebcheck.model.names import ID_MAX
-from aebcheck.model.types import LEVELS
+from aebcheck.model.types import LEVELS, MAX_SEED
 
 SCHEMA_ID = "urn:aebcheck:schema:model:1"
 
@@ -288,7 +288,7 @@ def _document() -> dict:
             }, ("a_const", "t_response"))}, ("braking",)),
             "simulation": obj("Monte Carlo settings", {
                 "runs": {"type": "integer", "description": "number of runs", "minimum": 1, "maximum": 10**8},
-                "seed": {"type": "integer", "description": "random seed", "minimum": 0, "maximum": 2**63 - 1},
+                "seed": {"type": "integer", "description": "random seed", "minimum": 0, "maximum": MAX_SEED},
                 "horizon": qty("simulated time per run", "time", True, "30 s"),
             }),
         },

@@ -269,6 +269,11 @@ class Vehicle:
     braking: Braking
 
 
+#: the largest seed (``simulation.seed``, ``--seed``) and run index (``replay --run``):
+#: signed 64-bit integers, as numpy's run columns and every JSON reader hold them
+MAX_SEED = MAX_RUN_INDEX = 2**63 - 1
+
+
 @dataclass(frozen=True)
 class Simulation:
     runs: int = 10_000

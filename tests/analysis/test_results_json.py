@@ -118,3 +118,10 @@ def test_created_timestamp():
     assert len(now) == 20 and now.endswith("Z")
     with pytest.raises(CreatedError):
         created_timestamp({"SOURCE_DATE_EPOCH": "yesterday"})
+
+
+def test_created_timestamp_bounds():
+    assert created_timestamp({"SOURCE_DATE_EPOCH": "253402300799"}) == "9999-12-31T23:59:59Z"
+    for bad in ("253402300800", "1" + "0" * 5000, "\u00b2", "\u0661\u0662", "-1", "1.5"):
+        with pytest.raises(CreatedError, match="from 0 to 253402300799"):
+            created_timestamp({"SOURCE_DATE_EPOCH": bad})

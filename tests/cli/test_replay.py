@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 from aebcheck.cli import app
@@ -51,3 +52,37 @@ def test_replay_bad_input_exits_2_without_traceback(tmp_path):
         res = invoke("replay", BASELINE, *args)
         assert res.exit_code == 2, (args, res.output)
         assert "Traceback" not in res.output
+
+
+FREQ = "functions.data_acquisition.activation.periodic.frequency"
+TOO_BIG = str(2**63)  # one past the largest int64
+
+
+@pytest.mark.parametrize("args, option", [
+    (["replay", BASELINE, "--run", TOO_BIG], "--run"),
+    (["replay", BASELINE, "--run", "0", "--seed", TOO_BIG], "--seed"),
+    (["run", BASELINE, "--runs", "10", "--seed", str(2**64), "--json", "-"], "--seed"),
+    (["sweep", BASELINE, "--vary", f"{FREQ}=10Hz", "--runs", "10", "--seed", TOO_BIG, "--json", "-"], "--seed"),
+    (["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--seed", TOO_BIG], "--seed"),
+])
+def test_a_number_beyond_64_bits_is_a_usage_error(args, option):
+    """``replay --run 9223372036854775808`` raised OverflowError; a seed of 2^64 ran and wrote a
+    results.json that JSON readers (and ``aebcheck report``) cannot hold as an integer."""
+    res = invoke(*args)
+    assert res.exit_code == 2 and option in res.output and "9223372036854775807" in res.output
+    assert "Traceback" not in res.output and res.stdout == ""
+
+
+@pytest.mark.parametrize("epoch", ["253402300800", "99999999999999999999999", "1" + "0" * 5000, "\u00b2", "-1"])
+def test_source_date_epoch_beyond_year_9999_is_a_usage_error(epoch):
+    """``SOURCE_DATE_EPOCH=253402300800`` raised ValueError (year 10000); '²' passed isdigit()."""
+    res = CliRunner().invoke(app, ["replay", BASELINE, "--run", "0", "--btf", "-"], env={**EPOCH, "SOURCE_DATE_EPOCH": epoch})
+    assert res.stderr.startswith("error: SOURCE_DATE_EPOCH must be an integer number of seconds from 0 to 253402300799")
+    assert res.stdout == ""
+
+
+def test_the_largest_run_index_and_epoch_still_work():
+    res = CliRunner().invoke(app, ["replay", BASELINE, "--run", str(2**63 - 1), "--seed", str(2**63 - 1), "--btf", "-"],
+                             env={**EPOCH, "SOURCE_DATE_EPOCH": "253402300799"})
+    assert res.exit_code == 0, res.output
+    assert "#creationDate 9999-12-31T23:59:59Z" in res.stdout
