@@ -111,10 +111,13 @@ def _lines_allowed(ptr: str) -> bool:
 def check(data: Any) -> None:
     """Raise :class:`ResultsError` unless ``data`` (from :func:`parse`) is a valid
     results.json of format 1; see the module docstring for what is checked."""
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        found = data.get("format") if isinstance(data, dict) else type(data).__name__
-        found = found.why if isinstance(found, _Refused) else found
-        raise ResultsError(f"not a results.json of format {FORMAT} (format: {_short(found)})")
+    if not isinstance(data, dict):
+        raise ResultsError(f"not a results.json: {kind_of(data, _KINDS)}, not an object with 'format': {FORMAT}")
+    if type(data.get("format")) is not int or data["format"] != FORMAT:  # True and 1.0 are not 1
+        found = data.get("format")
+        shown = ("no 'format' key" if "format" not in data else
+                 f"format: {'a refused number' if isinstance(found, _Refused) else _short(found)}")
+        raise ResultsError(f"not a results.json of format {FORMAT} ({shown})")
     found = string_problems(data, lines=_lines_allowed)
     if not found:  # the pointers are clean now: say where the refused numbers are
         found = [(ptr, value.why) for ptr, value in nodes(data) if isinstance(value, _Refused)]

@@ -146,6 +146,7 @@ HOSTILE_RESULTS = [
     ("key-escape", _set("/model/overrides", {"a\x1b[2J": "1"}), "/model/overrides", "key 'a\\x1b[2J'"),
     ("verdict-maybe", _set("/requirements/0/verdict", "maybe"), "/requirements/0/verdict", "must be one of"),
     ("unknown-key", _set("/requirements/0/surprise", 1), "/requirements/0", "unknown key 'surprise'"),
+    ("format-true", _set("/format", True), "", "not a results.json of format 1 (format: True)"),
     ("deep-nesting", _text('"analytic": ', '"analytic": ' + "[" * 100_000 + "]" * 100_000 + ', "x": '), "",
      "nested too deeply"),
 ]
