@@ -32,6 +32,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 from jsonschema import Draft202012Validator, ValidationError, validators
 
+from aebcheck.model import constraints
 from aebcheck.model.chars import is_prose, nodes, string_problems
 from aebcheck.model.loader import check_document
 from aebcheck.model.problems import pointer
@@ -206,7 +207,7 @@ def _message(err: ValidationError) -> str:
 
 def value_problems(data: Mapping[str, Any]) -> list[tuple[str, str]]:
     """Relations between values of schema-valid ``data`` whose model snapshot is a
-    valid model: counts within their runs,
+    valid model: registered constraint kinds, counts within their runs,
     ordered intervals and windows, histograms whose edges fit their counts,
     summaries that are all numbers or all null, and every id that an entry names
     present in the model snapshot (the dossier looks them up there)."""
@@ -227,6 +228,10 @@ def value_problems(data: Mapping[str, Any]) -> list[tuple[str, str]]:
         for i, e in enumerate(data[group]):
             ptr = f"/{group}/{i}"
             known(ptr + "/id", e["id"], reqs, "requirement")
+            try:  # the dossier shows a constraint through its kind (a registry, so not in the schema)
+                constraints.kind(e["constraint"]["kind"])
+            except constraints.UnknownKind as exc:
+                out.append((ptr + "/constraint/kind", str(exc)))
             _counts(out, ptr, e["runs"], e["violations"], e["missing"])
             _interval(out, ptr + "/interval", e["interval"])
             _summary(out, ptr + "/summary", e["summary"], e["runs"])

@@ -17,6 +17,7 @@ import pytest
 from typer.testing import CliRunner
 
 from aebcheck.cli import app
+from aebcheck.report import write_dossier
 
 ROOT = Path(__file__).resolve().parents[2]
 BASELINE = str(ROOT / "models" / "aeb_highway_baseline.yaml")
@@ -100,8 +101,11 @@ def test_a_chain_id_with_a_path_writes_nothing_outside_out(tmp_path):
     src = results_with(tmp_path, evil)
     out = tmp_path / "o" / "deeper"
     before = set(Path("/tmp").iterdir())
-    res = cli("report", str(src), "--out", str(out))
-    assert res.exit_code == 0, res.output
+    res = cli("report", str(src), "--out", str(out))  # refused: the snapshot is not a valid model
+    assert res.exit_code == 2 and "/model/document/chains/x~1..~1..~1..~1..~1tmp~1PWNED: the model snapshot: invalid id" in res.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["edited.json"]
+    # and should a caller hand such data to the report layer itself, its file names stay inside --out
+    write_dossier(json.loads(src.read_text(encoding="utf-8")), out)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["edited.json", "o"]
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["deeper"]
     assert not any("PWNED" in p.name for p in set(Path("/tmp").iterdir()) - before)
@@ -115,8 +119,10 @@ def test_a_chain_id_too_long_for_a_file_name_gives_a_cut_unique_name(tmp_path):
         chains["W" * 1000] = chains.pop("ec_white_box")
 
     out = tmp_path / "o"
-    res = cli("report", str(results_with(tmp_path, long)), "--out", str(out))
-    assert res.exit_code == 0, res.output
+    src = results_with(tmp_path, long)
+    res = cli("report", str(src), "--out", str(out))  # refused: longer than an id may be
+    assert res.exit_code == 2 and "more than the 128 allowed" in res.stderr and not out.exists()
+    write_dossier(json.loads(src.read_text(encoding="utf-8")), out)  # the report layer cuts it anyway
     chain = [p.name for p in (out / "figures").iterdir() if p.name.startswith("chain-")]
     assert len(chain) == 1 and len(chain[0]) <= 255 and chain[0].startswith("chain-WWWW")
 

@@ -123,10 +123,10 @@ def test_every_schema_pattern_matches_whole_strings_under_python_re(name):
                 assert not re.search(pattern, bad), (pattern, bad)
 
 
-@pytest.mark.parametrize("old, new, message", [
-    ("  ECREQ-2:\n", '  "ECREQ-2\\n":\n', "invalid id 'ECREQ-2\\n' in requirements"),
-    ("name: aeb_highway_baseline", 'name: "aeb_highway_baseline\\n"', "must start with a letter or digit and have only"),
-    ("activation: triggered", 'activation: "triggered\\n"', "must be 'triggered' or {periodic"),
+@pytest.mark.parametrize("old, new, message", [  # refused when read (model/chars.py), before the patterns above
+    ("  ECREQ-2:\n", '  "ECREQ-2\\n":\n', "key 'ECREQ-2\\n': line break at character 8"),
+    ("name: aeb_highway_baseline", 'name: "aeb_highway_baseline\\n"', "line break at character 21 in a one-line value"),
+    ("activation: triggered", 'activation: "triggered\\n"', "line break at character 10 in a one-line value"),
 ])
 def test_a_trailing_newline_does_not_make_a_valid_id_or_name(variant, old, new, message):
     path, text, model, problems = variant(old, new)
