@@ -96,18 +96,19 @@ def test_from_json_rejects_other_documents(results):
         Results.from_json("[]")
     data = json.loads(results.to_json())
     del data["requirements"][0]["verdict"]
-    with pytest.raises(ResultsError, match="malformed"):
+    with pytest.raises(ResultsError, match="^/requirements/0: missing key 'verdict'$"):
         Results.from_dict(data)
     data = json.loads(results.to_json())
     data["surprise"] = 1
-    with pytest.raises(ResultsError, match="unknown"):
+    with pytest.raises(ResultsError, match="^unknown key 'surprise'$"):
         Results.from_dict(data)
 
 
 def test_from_json_rejects_a_constraint_kind_it_cannot_show(results):
     data = json.loads(results.to_json())
     data["requirements"][0]["constraint"]["kind"] = "latncy"
-    with pytest.raises(ResultsError, match=r"malformed.*unknown constraint kind 'latncy'.*'latency'"):
+    with pytest.raises(ResultsError, match=r"^/requirements/0/constraint/kind: unknown constraint kind 'latncy'; "
+                                           r"did you mean 'latency'\?"):
         Results.from_dict(data)
 
 
@@ -118,3 +119,10 @@ def test_created_timestamp():
     assert len(now) == 20 and now.endswith("Z")
     with pytest.raises(CreatedError):
         created_timestamp({"SOURCE_DATE_EPOCH": "yesterday"})
+
+
+def test_created_timestamp_bounds():
+    assert created_timestamp({"SOURCE_DATE_EPOCH": "253402300799"}) == "9999-12-31T23:59:59Z"
+    for bad in ("253402300800", "1" + "0" * 5000, "\u00b2", "\u0661\u0662", "-1", "1.5"):
+        with pytest.raises(CreatedError, match="from 0 to 253402300799"):
+            created_timestamp({"SOURCE_DATE_EPOCH": bad})
