@@ -38,8 +38,8 @@ import signal
 import sys
 import tempfile
 import threading
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
-from typing import Callable, Iterator, Mapping
 
 try:
     import fcntl

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 
+
 def response_distance(v: float, a: float, t_r: float) -> float:
     """Distance in the response phase: ``s_r = v t_r - a t_r^2 / 6``.
 

@@ -31,10 +31,10 @@ def paths(data: Any, prefix: tuple = ()) -> list[tuple]:
     out = [prefix]
     if isinstance(data, dict):
         for key, value in data.items():
-            out += paths(value, prefix + (key,))
+            out += paths(value, (*prefix, key))
     elif isinstance(data, list):
         for i, value in enumerate(data):
-            out += paths(value, prefix + (i,))
+            out += paths(value, (*prefix, i))
     return out
 
 
@@ -46,8 +46,8 @@ def _resolve(data: Any, path: tuple) -> tuple[Any, Any] | None:
             node = node[part]
         except (KeyError, IndexError, TypeError):
             return None
-    if isinstance(node, dict) and path[-1] in node or isinstance(node, list) and isinstance(path[-1], int) \
-            and path[-1] < len(node):
+    if (isinstance(node, dict) and path[-1] in node) or (isinstance(node, list) and isinstance(path[-1], int) \
+            and path[-1] < len(node)):
         return node, path[-1]
     return None
 

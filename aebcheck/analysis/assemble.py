@@ -5,7 +5,8 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-from typing import Any, Iterable, Mapping
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 from aebcheck import __version__
 from aebcheck.analysis.counterexample import counterexample
@@ -45,14 +46,14 @@ def created_timestamp(environ: Mapping[str, str] | None = None) -> str:
     env = os.environ if environ is None else environ
     raw = env.get("SOURCE_DATE_EPOCH")
     if raw is None or raw == "":
-        when = _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0)
+        when = _dt.datetime.now(_dt.UTC).replace(microsecond=0)
     else:
         digits = raw.strip()
         # ASCII digits only: str.isdigit() also accepts '²', which int() refuses
         if not (digits.isascii() and digits.isdigit() and len(digits) <= 12 and int(digits) <= MAX_EPOCH):
             raise CreatedError(f"SOURCE_DATE_EPOCH must be an integer number of seconds from 0 to {MAX_EPOCH} "
                                f"(9999-12-31T23:59:59Z), got '{printable(raw[:40])}'")
-        when = _dt.datetime.fromtimestamp(int(digits), _dt.timezone.utc)
+        when = _dt.datetime.fromtimestamp(int(digits), _dt.UTC)
     return when.strftime("%Y-%m-%dT%H:%M:%SZ")
 
 

@@ -16,8 +16,8 @@ worst-case gap of exactly 0 m) does not flip on rounding.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

@@ -10,8 +10,9 @@ round-tripping repr, no wall-clock time except ``created``.
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any, Mapping
+from typing import Any
 
 from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import Quantity
@@ -20,6 +21,7 @@ from aebcheck.analysis.rootcause import RootCause
 from aebcheck.analysis.summary import Histogram, Summary
 from aebcheck.analysis.verdicts import compliant
 from aebcheck.model import constraints
+
 
 @dataclass(frozen=True)
 class ToolInfo:
@@ -182,7 +184,7 @@ class Results:
         return json.dumps(self.to_dict(), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> "Results":
+    def from_dict(cls, data: Mapping[str, Any]) -> Results:
         """The results of JSON data; raises :class:`ResultsError` (with the JSON
         pointer of every bad value) unless the data passes
         :func:`aebcheck.analysis.resultscheck.check`."""
@@ -193,7 +195,7 @@ class Results:
             raise ResultsError(f"malformed results.json: {exc!r}") from None
 
     @classmethod
-    def from_json(cls, text: str) -> "Results":
+    def from_json(cls, text: str) -> Results:
         """The results of a results.json text: :func:`~aebcheck.analysis.resultscheck.parse`
         (strict JSON), then :meth:`from_dict`."""
         return cls.from_dict(parse(text))

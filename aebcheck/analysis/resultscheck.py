@@ -25,10 +25,11 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from functools import lru_cache
 from importlib import resources
-from itertools import islice
-from typing import Any, Iterable, Mapping, Sequence
+from itertools import islice, pairwise
+from typing import Any
 
 from jsonschema import Draft202012Validator, ValidationError, validators
 
@@ -289,7 +290,7 @@ def _histogram(out: list, ptr: str, hist: Mapping[str, Any], runs: int) -> None:
     if len(edges) != (len(counts) + 1 if counts else 0):
         out.append((ptr + "/edges", f"{len(edges)} edges for {len(counts)} counts "
                                     "(one more than the counts, or none without counts)"))
-    elif any(a >= b for a, b in zip(edges, edges[1:])):
+    elif any(a >= b for a, b in pairwise(edges)):
         out.append((ptr + "/edges", "edges must increase"))
     if sum(counts) > runs:
         out.append((ptr + "/counts", f"{sum(counts)} values counted in {runs} runs"))

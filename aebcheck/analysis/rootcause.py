@@ -15,8 +15,8 @@ a co-occurring budget a candidate cause, so each finding says whether B derives
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 

@@ -11,8 +11,9 @@ verdicts but take no part in the roll-up or the exit code.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal, Mapping
+from typing import Literal
 
 from aebcheck.analysis.evaluate import Evaluation
 from aebcheck.analysis.rootcause import derivation_depths

@@ -13,10 +13,32 @@ layer can read the declarations and the simulation can run the classes
 (``docs/architecture.md``). A plugin imports its vocabulary from here.
 """
 
-from aebcheck.behaviors.declaration import (DIMENSIONS, GENERIC_EVENTS, NON_NEGATIVE, POSITIVE, PROBABILITY,
-                                            UNIT_INTERVAL, VALUES, Actuation, Decides, Decision, Declaration,
-                                            DeclarationError, DetectionProfile, Event, Forward, Input, Param, Params,
-                                            Prediction, Range, RangeSource, Role, RoleInterface, Timing)
+from aebcheck.behaviors.declaration import (
+                                            DIMENSIONS,
+                                            GENERIC_EVENTS,
+                                            NON_NEGATIVE,
+                                            POSITIVE,
+                                            PROBABILITY,
+                                            UNIT_INTERVAL,
+                                            VALUES,
+                                            Actuation,
+                                            Decides,
+                                            Decision,
+                                            Declaration,
+                                            DeclarationError,
+                                            DetectionProfile,
+                                            Event,
+                                            Forward,
+                                            Input,
+                                            Param,
+                                            Params,
+                                            Prediction,
+                                            Range,
+                                            RangeSource,
+                                            Role,
+                                            RoleInterface,
+                                            Timing,
+)
 from aebcheck.behaviors.runtime import Behavior, Engine, Stream, Uniforms, World
 
 __all__ = [

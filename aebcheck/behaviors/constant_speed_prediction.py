@@ -7,8 +7,7 @@ import math
 from collections.abc import Mapping
 
 from aebcheck import physics
-from aebcheck.behaviors.declaration import (NON_NEGATIVE, Declaration, Event, Input, Param, Params, Prediction,
-                                            Timing)
+from aebcheck.behaviors.declaration import NON_NEGATIVE, Declaration, Event, Input, Param, Params, Prediction, Timing
 from aebcheck.behaviors.runtime import Behavior, Stream, World
 
 

@@ -13,8 +13,19 @@ import math
 from collections.abc import Iterable, Mapping
 
 from aebcheck import physics
-from aebcheck.behaviors.declaration import (NON_NEGATIVE, POSITIVE, PROBABILITY, Declaration, DetectionProfile,
-                                            Event, FloatArray, Param, Params, RangeSource, Timing)
+from aebcheck.behaviors.declaration import (
+    NON_NEGATIVE,
+    POSITIVE,
+    PROBABILITY,
+    Declaration,
+    DetectionProfile,
+    Event,
+    FloatArray,
+    Param,
+    Params,
+    RangeSource,
+    Timing,
+)
 from aebcheck.behaviors.runtime import Behavior, Stream, World
 
 

@@ -13,7 +13,7 @@ import functools
 import importlib
 import sys
 import warnings
-from typing import Callable, Iterator
+from collections.abc import Callable, Iterator
 
 import typer
 
@@ -46,7 +46,7 @@ def _plugin_warnings() -> None:
     if getattr(shown, "aebcheck", False):
         return
 
-    def show(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001 - warnings' signature
+    def show(message, category, filename, lineno, file=None, line=None):  # warnings.showwarning's signature
         from aebcheck.model.registry import PluginWarning
 
         if issubclass(category, PluginWarning):

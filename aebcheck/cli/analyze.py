@@ -67,7 +67,8 @@ def probability_table(report) -> Table:
 def analyze(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file."),
     json_out: str = typer.Option(None, "--json", metavar="FILE|-", help="Write the analysis as JSON ('-': stdout)."),
-    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. functions.data_acquisition.activation.periodic.frequency=20Hz (repeatable)."),
+    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. "
+                            "functions.data_acquisition.activation.periodic.frequency=20Hz (repeatable)."),
 ) -> None:
     """Analytic bounds, design quantities and exact violation probabilities."""
     from aebcheck.analysis.analytic import analyze as run_analysis

@@ -11,7 +11,6 @@ about on stderr. Exit 0; 2 for an unknown name or clashing plugins.
 from __future__ import annotations
 
 import json
-from typing import List
 
 import typer
 
@@ -60,7 +59,7 @@ def _text(d: dict) -> list[str]:
              f"  inputs: {inputs or 'none'} -> publishes: {d['publishes']}",
              f"  events: {', '.join(e['name'] for e in d['events'])} (and activation, output)"]
     if not d["parameters"]:
-        return lines + ["  parameters: none"]
+        return [*lines, "  parameters: none"]
     lines.append("  parameters:")
     for p in d["parameters"]:
         unit = f" [{p['unit']}]" if p["unit"] else ""
@@ -72,7 +71,7 @@ def _text(d: dict) -> list[str]:
 
 
 def behaviors(
-    names: List[str] = typer.Argument(None, metavar="[NAME...]", help="Only these behaviors."),
+    names: list[str] = typer.Argument(None, metavar="[NAME...]", help="Only these behaviors."),
     as_json: bool = typer.Option(False, "--json", help="Print the list as JSON on stdout."),
 ) -> None:
     """List the installed behaviors: parameters, inputs, events and role."""

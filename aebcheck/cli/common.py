@@ -7,8 +7,9 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, NoReturn, TypeVar
+from typing import TYPE_CHECKING, NoReturn, TypeVar
 
 import typer
 from rich.console import Console
@@ -74,13 +75,13 @@ def created_or_exit(err: Console) -> str:
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
-def _problems_exit(exc: "ModelError", err: Console) -> NoReturn:
+def _problems_exit(exc: ModelError, err: Console) -> NoReturn:
     for problem in exc.problems:
         err.print(str(problem), markup=False, highlight=False)
     raise typer.Exit(EXIT_BAD_INPUT)
 
 
-def load_or_exit(path: Path, overrides: dict[str, str], err: Console) -> "Model":
+def load_or_exit(path: Path, overrides: dict[str, str], err: Console) -> Model:
     """The loaded model, or the problems on stderr and exit 2 (exit 130 on Ctrl-C)."""
     from aebcheck.model import ModelError, load_model
 
@@ -134,7 +135,7 @@ def dossier_dir_or_exit(out: str, err: Console, owned: Callable[[str], bool] | N
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
-def write_dossier_or_exit(results: "Results", out: str, formats: "tuple[str, ...] | None", err: Console) -> list:
+def write_dossier_or_exit(results: Results, out: str, formats: tuple[str, ...] | None, err: Console) -> list:
     """The dossier as the directory ``out`` (every file rendered first, the whole
     directory swapped in at once); its Reproduce section names ``out`` as typed.
     Returns the paths written; an unusable or busy directory exits 2."""
@@ -155,7 +156,7 @@ def write_dossier_or_exit(results: "Results", out: str, formats: "tuple[str, ...
     raise typer.Exit(EXIT_BAD_INPUT)
 
 
-def open_executor(kind: str, jobs: int | None, scheduler: str | None, err: Console) -> "cf.Executor":
+def open_executor(kind: str, jobs: int | None, scheduler: str | None, err: Console) -> cf.Executor:
     """The executor of ``--executor``/``--scheduler``, or the error on stderr and exit 2."""
     from aebcheck.levers.executors import ExecutorError, make_executor
 

@@ -12,14 +12,22 @@ input, 130 interrupted.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
 
 import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
-from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
-                                 prepare_or_exit, stderr_console, verdict_cell, write_output)
+from aebcheck.cli.common import (
+    console,
+    created_or_exit,
+    fmt_rate,
+    open_executor,
+    parse_sets,
+    prepare_or_exit,
+    stderr_console,
+    verdict_cell,
+    write_output,
+)
 from aebcheck.model.types import MAX_SEED
 
 
@@ -65,21 +73,22 @@ def optimize(
     range_: str = typer.Option(..., "--range", metavar="LO..HI", help="The values to search, e.g. 10Hz..20Hz (or LO..HI:STEP)."),
     goal: str = typer.Option("min", "--goal", help="min: the smallest passing value (the lever helps as it grows); max: the largest."),
     runs: int = typer.Option(2000, "--runs", "-n", min=1, help="Runs of a first evaluation at a value."),
-    max_runs: Optional[int] = typer.Option(None, "--max-runs", min=1, help="Cap of the adaptive runs at an inconclusive value [default: 16 x --runs]."),
-    tolerance: Optional[str] = typer.Option(None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."),
-    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every evaluation [default: the model's]."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers [default: all cores]."),
+    max_runs: int | None = typer.Option(None, "--max-runs", min=1, help="Cap of the adaptive runs at an inconclusive value [default: 16 x --runs]."),
+    tolerance: str | None = typer.Option(None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."),
+    seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every evaluation [default: the model's]."),
+    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help="Workers [default: all cores]."),
     executor: str = typer.Option("local", "--executor", help="local or dask."),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address."),
+    scheduler: str | None = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value at every evaluation (repeatable)."),
-    json_out: Optional[str] = typer.Option(None, "--json", metavar="FILE", help="Write the search as JSON; '-' for stdout."),
+    json_out: str | None = typer.Option(None, "--json", metavar="FILE", help="Write the search as JSON; '-' for stdout."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Only the answer."),
 ) -> None:
     """Find the smallest (--goal min) or largest (--goal max) value of a lever for
     which every ECREQ of MODEL passes."""
     from aebcheck.levers.document import dumps, optimize_document
     from aebcheck.levers.grid import LeverError, parse_lever
-    from aebcheck.levers.optimize import candidates, optimize as search
+    from aebcheck.levers.optimize import candidates
+    from aebcheck.levers.optimize import optimize as search
     from aebcheck.sim import Interrupted
     from aebcheck.sim.montecarlo import shutdown_pool
 

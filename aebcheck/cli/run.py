@@ -12,14 +12,25 @@ The command is a pipeline of reusable steps: :func:`load_or_exit` (model),
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING
 
 import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
-from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, load_or_exit, parse_sets,
-                                 show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
+from aebcheck.cli.common import (
+    console,
+    created_or_exit,
+    dossier_dir_or_exit,
+    fmt_rate,
+    load_or_exit,
+    parse_sets,
+    show_progress,
+    stderr_console,
+    verdict_cell,
+    write_dossier_or_exit,
+    write_output,
+)
 from aebcheck.model.types import MAX_SEED
 
 if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --help
@@ -27,9 +38,9 @@ if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --hel
     from aebcheck.model.types import Model
 
 
-def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
+def execute(model: Model, *, runs: int, seed: int, jobs: int | None = None,
             progress: bool = False, err: Console | None = None, overrides: dict[str, str] | None = None,
-            created: str | None = None) -> "Results":
+            created: str | None = None) -> Results:
     """Simulate ``runs`` runs, analyse them and add the analytic evaluation (cheap,
     no simulation) with its cross-check. ``jobs`` changes only the speed: the
     runs' random streams depend on the seed and the run index alone, so the
@@ -58,7 +69,7 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
     return _judge(model, batch, err, opts)
 
 
-def _judge(model: "Model", batch, err: Console, opts: dict) -> "Results":
+def _judge(model: Model, batch, err: Console, opts: dict) -> Results:
     """The simulated runs analysed, with the analytic evaluation beside them; a Ctrl-C
     in either step exits 130 saying which (nothing is written yet)."""
     from aebcheck.analysis import analyse
@@ -69,7 +80,7 @@ def _judge(model: "Model", batch, err: Console, opts: dict) -> "Results":
         return analyse(model, batch, analytic=analytic, **opts)
 
 
-def _analytic(model: "Model", err: Console) -> dict | None:
+def _analytic(model: Model, err: Console) -> dict | None:
     """The analytic evaluation as JSON data; None (with a warning) if it fails, since it
     only cross-checks the simulation and must not keep the verdicts from being written."""
     from aebcheck.analysis.assemble import analytic_data
@@ -82,7 +93,7 @@ def _analytic(model: "Model", err: Console) -> dict | None:
         return None
 
 
-def _partial(model: "Model", exc, opts: dict) -> "Results | None":
+def _partial(model: Model, exc, opts: dict) -> Results | None:
     from aebcheck.analysis import analyse
 
     batch = getattr(exc, "partial", None)
@@ -92,20 +103,21 @@ def _partial(model: "Model", exc, opts: dict) -> "Results | None":
         return analyse(model, batch, partial=True, **opts)
 
 
-def exit_code(results: "Results", allow_inconclusive: bool) -> int:
+def exit_code(results: Results, allow_inconclusive: bool) -> int:
     """0 when every requirement passes (inconclusive too with ``allow_inconclusive``), else 1."""
     return EXIT_OK if results.compliant(allow_inconclusive) else EXIT_FAIL
 
 
 def run(
     model: Path = typer.Argument(..., help="The model YAML file."),
-    runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, help="Monte Carlo runs (default: the model's simulation.runs)."),
-    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed (default: the model's simulation.seed)."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Worker processes (default: all cores); the results are the same for any number."),
+    runs: int | None = typer.Option(None, "--runs", "-n", min=1, help="Monte Carlo runs (default: the model's simulation.runs)."),
+    seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed (default: the model's simulation.seed)."),
+    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help="Worker processes (default: all cores); the results are the same for any number."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
-    json_out: Optional[str] = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
-    out: Optional[str] = typer.Option(None, "--out", metavar="DIR", help="Write the dossier into DIR: dossier.html, dossier.md (+ figures/), results.json, junit.xml (default without --json: reports/<model name>)."),
-    formats: Optional[str] = typer.Option(None, "--format", metavar="LIST", help="With --out: comma-separated outputs among html, md, json, junit (default: all)."),
+    json_out: str | None = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
+    out: str | None = typer.Option(None, "--out", metavar="DIR", help="Write the dossier into DIR: dossier.html, dossier.md (+ figures/), results.json, "
+                              "junit.xml (default without --json: reports/<model name>)."),
+    formats: str | None = typer.Option(None, "--format", metavar="LIST", help="With --out: comma-separated outputs among html, md, json, junit (default: all)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no verdict table (errors only)."),
     allow_inconclusive: bool = typer.Option(False, "--allow-inconclusive", help="Count inconclusive verdicts as passing for the exit code."),
 ) -> None:
@@ -180,7 +192,7 @@ def _table(title: str, rows, caption: str | None = None):
     return table
 
 
-def root_cause_lines(results: "Results", top: int = 3) -> list[str]:
+def root_cause_lines(results: Results, top: int = 3) -> list[str]:
     """One line per requirement that did not pass and each of its ``top``
     positively associated budgets."""
     lines = []
@@ -198,7 +210,7 @@ def root_cause_lines(results: "Results", top: int = 3) -> list[str]:
     return lines
 
 
-def crosscheck_lines(results: "Results") -> list[str]:
+def crosscheck_lines(results: Results) -> list[str]:
     """The analytic cross-check: one summary line, and one error line (red) per exact
     probability outside the simulated rate's interval."""
     checks = results.crosscheck
@@ -215,7 +227,7 @@ def crosscheck_lines(results: "Results") -> list[str]:
     return lines
 
 
-def print_results(results: "Results", console: Console) -> None:
+def print_results(results: Results, console: Console) -> None:
     """The verdict tables (requirements, then budgets), the paragraphs, the root causes,
     the cross-check and the counterexamples."""
     from aebcheck.report.commands import replay_command

@@ -12,14 +12,23 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING
 
 import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
-from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, open_executor,
-                                 parse_sets, prepare_or_exit, stderr_console, verdict_cell)
+from aebcheck.cli.common import (
+    console,
+    created_or_exit,
+    dossier_dir_or_exit,
+    fmt_rate,
+    open_executor,
+    parse_sets,
+    prepare_or_exit,
+    stderr_console,
+    verdict_cell,
+)
 from aebcheck.files import write_file
 from aebcheck.model.types import MAX_SEED
 
@@ -27,7 +36,7 @@ if TYPE_CHECKING:
     from aebcheck.levers.sweep import ConfigurationResult
 
 
-def sweep_table(results: "list[ConfigurationResult]", paths: list[str], title: str):
+def sweep_table(results: list[ConfigurationResult], paths: list[str], title: str):
     """Rows per configuration: lever values, each ECREQ's rate, interval and verdict, the overall verdict."""
     from rich.table import Table
 
@@ -57,14 +66,14 @@ def sweep(
                                    help="A lever and its values: PATH=V1,V2,... or ranges LO..HI:STEP, e.g. "
                                         "functions.data_acquisition.activation.periodic.frequency=10Hz..20Hz:2.5Hz "
                                         "(repeatable: the grid of every combination)."),
-    runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, help="Runs per configuration [default: the model's simulation.runs]."),
-    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every configuration [default: the model's]."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers (local processes, or LocalCluster workers) [default: all cores]."),
+    runs: int | None = typer.Option(None, "--runs", "-n", min=1, help="Runs per configuration [default: the model's simulation.runs]."),
+    seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every configuration [default: the model's]."),
+    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help="Workers (local processes, or LocalCluster workers) [default: all cores]."),
     executor: str = typer.Option("local", "--executor", help="local (worker processes) or dask (needs aebcheck[dask])."),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address; without it a LocalCluster on 127.0.0.1 is started."),
+    scheduler: str | None = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address; without it a LocalCluster on 127.0.0.1 is started."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value in every configuration (repeatable)."),
     out: Path = typer.Option(Path("sweep"), "--out", "-o", help="Directory of sweep.json and the sweep dossier."),
-    json_out: Optional[str] = typer.Option(None, "--json", metavar="FILE", help="Where to write sweep.json instead of OUT/sweep.json; '-' for stdout."),
+    json_out: str | None = typer.Option(None, "--json", metavar="FILE", help="Where to write sweep.json instead of OUT/sweep.json; '-' for stdout."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress lines and no table."),
 ) -> None:
     """Run MODEL for every combination of the lever values and judge each configuration.

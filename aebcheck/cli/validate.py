@@ -10,7 +10,6 @@ every model is valid, 2 when any is invalid or unreadable.
 from __future__ import annotations
 
 import json
-from typing import List
 
 import typer
 
@@ -23,7 +22,7 @@ from aebcheck.model.schema import schema_text
 def _check(path: str, overrides: dict[str, str]) -> list[Problem]:
     try:
         model, problems = check_model(path, overrides)
-    except Exception as exc:  # a bug must still not print a traceback at the user
+    except Exception as exc:  # noqa: BLE001 - a bug must still not print a traceback at the user
         return [Problem(path, 0, 0, "", f"internal error while loading ({type(exc).__name__}: {exc}); please report")]
     if model is None and not any(p.severity == "error" for p in problems):
         problems.append(Problem(path, 0, 0, "", "the model could not be loaded"))
@@ -31,9 +30,9 @@ def _check(path: str, overrides: dict[str, str]) -> list[Problem]:
 
 
 def validate(
-    models: List[str] = typer.Argument(..., metavar="MODEL...", help="Model files to check."),
+    models: list[str] = typer.Argument(..., metavar="MODEL...", help="Model files to check."),
     fmt: str = typer.Option("text", "--format", help="Output format: text or json."),
-    sets: List[str] = typer.Option([], "--set", metavar="PATH=VALUE",
+    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE",
                                    help="Override a value after 'extends', e.g. --set simulation.runs=1000."),
 ) -> None:
     """Check model files: YAML, schema, units and semantics, with line-accurate messages."""

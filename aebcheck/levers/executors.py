@@ -20,7 +20,8 @@ import concurrent.futures as cf
 import logging
 import os
 import threading
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 #: the Dask extra's import error, turned into this message for the user
 DASK_MISSING = ("--executor dask needs the optional extra: pip install 'aebcheck[dask]' "

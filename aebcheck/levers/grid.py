@@ -214,4 +214,4 @@ def grid(levers: list[Lever] | tuple[Lever, ...]) -> tuple[Configuration, ...]:
     if size > MAX_CONFIGURATIONS:
         raise LeverError(f"the grid has {size} configurations (at most {MAX_CONFIGURATIONS})")
     combos = itertools.product(*(lever.values for lever in levers))
-    return tuple(Configuration(i, tuple(zip(paths, combo))) for i, combo in enumerate(combos))
+    return tuple(Configuration(i, tuple(zip(paths, combo, strict=True))) for i, combo in enumerate(combos))

@@ -11,8 +11,10 @@ runs at a point extends the same runs ``0..n-1``: only the new runs are simulate
 from __future__ import annotations
 
 import concurrent.futures as cf
+import itertools
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Callable, Literal, Mapping
+from typing import Literal
 
 from aebcheck.analysis.verdicts import decides
 from aebcheck.levers.grid import Configuration, LeverError, Value, format_value, parse_range, parse_value, unit_of
@@ -119,7 +121,7 @@ def candidates(range_text: str, tolerance: str | None = None) -> tuple[Value, ..
         values = tuple(Value(format_value(lo.si + k * width, units), lo.si + k * width, lo.dimension)
                        for k in range(DEFAULT_DIVISIONS + 1))
     if values[-1].si != hi.si:
-        values = values + (Value(hi.text, hi.si, hi.dimension),)
+        values = (*values, Value(hi.text, hi.si, hi.dimension))
     return values
 
 
@@ -137,7 +139,7 @@ def optimize(path: str, lever_path: str, values: tuple[Value, ...], *, goal: Lit
              on_point: Callable[[Value, ConfigurationResult], None] | None = None) -> Optimum:
     """Find the extreme value of ``lever_path`` among ``values`` (ascending) for
     which every ECREQ of the model at ``path`` passes."""
-    if any(b.si <= a.si for a, b in zip(values, values[1:])):
+    if any(b.si <= a.si for a, b in itertools.pairwise(values)):
         raise LeverError("candidate values must be strictly ascending")
     base_overrides = dict(base_overrides or {})
     base = load_model(path, overrides=base_overrides)

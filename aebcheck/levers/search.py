@@ -21,8 +21,10 @@ the result is then only the best reading of the evidence.
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Literal, Sequence
+from typing import Literal
 
 from aebcheck.analysis.stats import Verdict
 
@@ -89,7 +91,7 @@ def is_monotone(points: Sequence[Point], order: Sequence[int]) -> bool:
         latest[p.index] = p
     position = {idx: k for k, idx in enumerate(order)}
     ranks = [_RANK[latest[i].verdict] for i in sorted(latest, key=position.__getitem__)]
-    return all(a <= b for a, b in zip(ranks, ranks[1:]))
+    return all(a <= b for a, b in itertools.pairwise(ranks))
 
 
 def find_boundary(

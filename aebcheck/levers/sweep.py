@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
-from typing import Callable, Iterator, Mapping
 
 import numpy as np
 
@@ -31,6 +31,7 @@ from aebcheck.model.types import Model
 from aebcheck.sim import Interrupted, interrupt, simulate
 from aebcheck.sim.montecarlo import PendingBatch, shutdown_pool, submit_batch
 from aebcheck.sim.trace import Batch
+
 
 class RunAccountingError(RuntimeError):
     """A batch that lost or duplicated runs (an executor bug; never silently accepted)."""
@@ -191,7 +192,7 @@ def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None 
         with interrupt.deferred_sigint(), \
                 contextlib.closing(_batches(plan.models, runs, seed, pool, jobs, chunk_size)) as batches:
             # a Ctrl-C between configurations stops at the next checkpoint
-            for configuration, model, batch in zip(plan.configurations, plan.models, batches):
+            for configuration, model, batch in zip(plan.configurations, plan.models, batches, strict=True):
                 results.append(judge_configuration(model, configuration, batch, runs))
                 if on_result is not None:
                     on_result(results[-1], len(plan.configurations))

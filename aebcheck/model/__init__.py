@@ -11,4 +11,4 @@ from aebcheck.model.loader import canonical_sha256, check_model, load_model
 from aebcheck.model.problems import ModelError, Problem
 from aebcheck.model.types import Model
 
-__all__ = ["load_model", "check_model", "canonical_sha256", "ModelError", "Problem", "Model"]
+__all__ = ["Model", "ModelError", "Problem", "canonical_sha256", "check_model", "load_model"]

@@ -42,7 +42,7 @@ class BudgetPath:
 
     @property
     def steps(self) -> tuple[str, ...]:
-        return (self.from_step,) + tuple(s.to_step for s in self.segments)
+        return (self.from_step, *(s.to_step for s in self.segments))
 
     @property
     def sum_ns(self) -> int:

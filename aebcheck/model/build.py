@@ -173,8 +173,8 @@ def build_model(doc: dict, source: str = "", sha256: str = "", sources: tuple[st
             _time_dist(f.get("execution", "0 ms"), p + "/execution"),
             tuple(f.get("inputs", ()))))
     links = tuple(
-        t.Link(lid, l["from"], l["to"], _time_dist(l.get("latency", "0 ms"), _ptr("links", lid, "latency")))
-        for lid, l in doc.get("links", {}).items())
+        t.Link(lid, lk["from"], lk["to"], _time_dist(lk.get("latency", "0 ms"), _ptr("links", lid, "latency")))
+        for lid, lk in doc.get("links", {}).items())
     sc = doc["scenario"]
     scenario = t.Scenario(_value_dist(sc["ego"]["speed"], "/scenario/ego/speed", "speed"),
                           sc.get("object", {}).get("kind", "stationary"), sc.get("description", ""))

@@ -21,7 +21,7 @@ can only come from an escape).
 from __future__ import annotations
 
 import re
-from typing import Callable, Iterator
+from collections.abc import Callable, Iterator
 
 from aebcheck.model.problems import pointer
 

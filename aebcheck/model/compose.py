@@ -16,7 +16,7 @@ YAML scalar or flow value. Their nodes are marked with the ``--set`` text.
 from __future__ import annotations
 
 import os
-from typing import Mapping
+from collections.abc import Mapping
 
 from aebcheck.model.chars import bad_character, printable
 from aebcheck.model.problems import Mark, ModelError, Problem, did_you_mean, pointer
@@ -81,11 +81,11 @@ def _compose(path: str, chain: tuple[str, ...]) -> tuple[Tree, list[str]]:
     if not isinstance(ext, str) or not ext.strip():
         raise ModelError([Problem.at(mark, "/extends", "'extends' must name a model file, e.g. 'extends: base.yaml'")])
     base_path = os.path.normpath(os.path.join(os.path.dirname(path), ext))
-    here = chain + (path,)
+    here = (*chain, path)
     reals = [os.path.realpath(p) for p in here]
     if os.path.realpath(base_path) in reals:
         start = reals.index(os.path.realpath(base_path))
-        cycle = " -> ".join(list(here[start:]) + [base_path])
+        cycle = " -> ".join([*here[start:], base_path])
         raise ModelError([Problem.at(mark, "/extends", f"extends cycle: {cycle}")])
     if len(here) >= MAX_EXTENDS:
         raise ModelError([Problem.at(mark, "/extends", f"'extends' nested deeper than {MAX_EXTENDS} files")])
@@ -98,7 +98,7 @@ def _compose(path: str, chain: tuple[str, ...]) -> tuple[Tree, list[str]]:
         raise ModelError(problems) from None
     merged = Tree(deep_merge(base.data, tree.data))
     _remark(merged.data, "", tree, base, merged)
-    return merged, sources + [path]
+    return merged, [*sources, path]
 
 
 def _remark(value: object, ptr: str, child: Tree, base: Tree, out: Tree) -> None:

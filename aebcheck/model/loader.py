@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from typing import Mapping
+from collections.abc import Mapping
 
 from aebcheck.model import registry, semantics
 from aebcheck.model.build import BuildError, build_model

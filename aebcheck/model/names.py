@@ -18,7 +18,8 @@ check and the report layer apply the same rule.
 from __future__ import annotations
 
 import re
-from typing import Any, Iterator, Mapping
+from collections.abc import Iterator, Mapping
+from typing import Any
 
 from aebcheck.model.problems import pointer
 

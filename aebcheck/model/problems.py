@@ -8,8 +8,9 @@ YAML node, the JSON pointer into the composed document and a one-line message.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass
-from typing import Iterable, Literal
+from typing import Literal
 
 Severity = Literal["error", "info"]
 
@@ -46,7 +47,7 @@ class Problem:
         return asdict(self)
 
     @classmethod
-    def at(cls, mark: Mark, pointer: str, message: str, severity: Severity = "error") -> "Problem":
+    def at(cls, mark: Mark, pointer: str, message: str, severity: Severity = "error") -> Problem:
         """A problem at ``mark``; a mark's note (an override) is appended to the message."""
         if mark.note:
             message = f"{message} (from {mark.note})"

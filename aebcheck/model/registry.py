@@ -26,8 +26,13 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from importlib import metadata
 
-from aebcheck.behaviors import (assessment, constant_speed_prediction, forward_detection, truncated_exponential,
-                                two_phase_brake)
+from aebcheck.behaviors import (
+    assessment,
+    constant_speed_prediction,
+    forward_detection,
+    truncated_exponential,
+    two_phase_brake,
+)
 from aebcheck.behaviors.declaration import Declaration, Role
 from aebcheck.model.problems import did_you_mean
 

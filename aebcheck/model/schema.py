@@ -8,7 +8,7 @@ their position, together with every other schema error.
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from jsonschema import Draft7Validator, ValidationError, validators
 
@@ -182,7 +182,7 @@ def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
     node = doc
     for key in path:
         below = []
-        for s in (a for s in schemas for a in _applicable(s, node)):
+        for s in (a for schema in schemas for a in _applicable(schema, node)):
             if isinstance(key, int):
                 below.append(s.get("items"))
             elif key in s.get("properties", {}):
@@ -192,7 +192,7 @@ def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
         schemas = [s for s in below if isinstance(s, dict)]
         node = node[key]  # type: ignore[index]
     closed = []  # each applicable schema that closes the mapping: its keys
-    for s in (a for s in schemas for a in _applicable(s, node)):
+    for s in (a for schema in schemas for a in _applicable(schema, node)):
         if s.get("additionalProperties") is False:
             closed.append(frozenset(s.get("properties", {})))
         if "enum" in s.get("propertyNames", {}):

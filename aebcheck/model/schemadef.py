@@ -99,7 +99,8 @@ def value_dist(desc: str, dim: str, example: str) -> dict:
             }, ("values",)),
         },
         "additionalProperties": False,
-        "x-message": f"must be a value such as '{example}' or one of {{uniform: ...}}, {{normal: ...}}, {{choice: ...}}",
+        "x-message": f"must be a value such as '{example}' or one of "
+                     "{uniform: ...}, {normal: ...}, {choice: ...}",
     }
 
 

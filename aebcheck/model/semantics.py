@@ -7,11 +7,11 @@ names (:mod:`aebcheck.model.names`), and the budget sums.
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping
+from collections.abc import Iterable, Mapping
 
-from aebcheck.model import types as t
 from aebcheck.behaviors.declaration import GENERIC_EVENTS, Role
 from aebcheck.model import registry
+from aebcheck.model import types as t
 from aebcheck.model.budgets import BudgetPath, Segment, budget_paths
 from aebcheck.model.constraints import kind_of
 from aebcheck.model.names import slug_collisions
@@ -19,7 +19,7 @@ from aebcheck.model.problems import Problem, did_you_mean, pointer
 from aebcheck.model.semantics_arch import check_architecture
 from aebcheck.model.yamlsafe import Tree
 
-__all__ = ["check", "budget_paths", "BudgetPath", "Segment", "find_cycle"]
+__all__ = ["BudgetPath", "Segment", "budget_paths", "check", "find_cycle"]
 
 #: level -> levels its parents may have ("paragraph" = a regulation paragraph)
 PARENT_LEVELS: dict[str, tuple[str, ...]] = {
@@ -55,7 +55,7 @@ def find_cycle(graph: Mapping[str, Iterable[str]]) -> list[str] | None:
                 stack.pop()
             elif state.get(nxt) == 1:
                 path = [n for n, _ in stack]
-                return path[path.index(nxt):] + [nxt]
+                return [*path[path.index(nxt):], nxt]
             elif not state.get(nxt):
                 state[nxt] = 1
                 stack.append((nxt, iter(graph.get(nxt, ()))))
@@ -254,7 +254,7 @@ def _constraint(model: t.Model, q: t.Requirement, ptr: str, r: Report) -> None:
     c = q.constraint
     k = kind_of(c)
     view = {s.id: ch.view for ch in model.chains for s in ch.steps}
-    names = list(zip(k.step_fields, k.steps(c)))
+    names = list(zip(k.step_fields, k.steps(c), strict=True))
     for key, sid in names:
         if sid not in view:
             r.error(f"{ptr}/{key}", f"{q.id} constrains unknown step {sid!r}{did_you_mean(sid, view)}")

@@ -7,8 +7,9 @@ helpers to find an element by id.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Literal, Mapping, Union
+from typing import Literal
 
 from aebcheck.model.constraints import (  # noqa: F401 (re-exported)
     QUANTITIES,
@@ -156,7 +157,7 @@ class UniformTime:
     max_ns: int
 
 
-TimeDistribution = Union[Fixed, UniformTime]
+TimeDistribution = Fixed | UniformTime
 
 
 @dataclass(frozen=True)
@@ -176,7 +177,7 @@ class Triggered:
     kind: Literal["triggered"] = "triggered"
 
 
-Activation = Union[Periodic, Triggered]
+Activation = Periodic | Triggered
 
 
 @dataclass(frozen=True)
@@ -244,7 +245,7 @@ class Choice:
     weights: tuple[float, ...] | None = None
 
 
-ValueDistribution = Union[FixedValue, Uniform, Normal, Choice]
+ValueDistribution = FixedValue | Uniform | Normal | Choice
 
 
 @dataclass(frozen=True)

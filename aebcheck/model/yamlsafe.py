@@ -79,7 +79,7 @@ class _BoundedLoader(yaml.SafeLoader):
         self._depth = 0
         self._path = path
 
-    def compose_node(self, parent, index):  # noqa: D401 (PyYAML API)
+    def compose_node(self, parent, index):  # PyYAML's API
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
@@ -221,7 +221,7 @@ class _Builder:
         self.marks[ptr] = self._mark(node)
         if isinstance(node, ScalarNode):
             return self._scalar(node, ptr)
-        inner = stack + (id(node),)
+        inner = (*stack, id(node))
         if isinstance(node, SequenceNode):
             if node.tag != _T + "seq":
                 self._error(node, ptr, f"unsupported YAML tag {node.tag!r}")

@@ -10,7 +10,8 @@ equations. Latencies are shown in ms as the analysis gives them in ns.
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from aebcheck.report.figures import fmt_value
 from aebcheck.report.ids import anchor

@@ -30,7 +30,7 @@ Mapping (aebcheck semantics, docs/semantics.md):
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 from aebcheck import __version__
 from aebcheck.model import types as t
@@ -93,8 +93,8 @@ def btf_lines(model: t.Model, timeline: Timeline) -> list[tuple[tuple, str]]:
             out.append(((a, 1, n, 2), f"{a},{core},0,T,{task},{k},start"))
             at_end = (a, 1, n) if end == a else (end, 0, n)
             if job.published:
-                out.append((at_end + (3,), f"{end},{task},{k},SIG,{task}_out,0,write"))
-            out.append((at_end + (4,), f"{end},{core},0,T,{task},{k},terminate"))
+                out.append(((*at_end, 3), f"{end},{task},{k},SIG,{task}_out,0,write"))
+            out.append(((*at_end, 4), f"{end},{core},0,T,{task},{k},terminate"))
     steps = _names(timeline.steps, "step")
     for sid, at in timeline.steps.items():
         if at != NEVER:

@@ -7,7 +7,8 @@ from __future__ import annotations
 import calendar
 import shlex
 import time
-from typing import Any, Iterable, Mapping
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 
 def _set_args(overrides: Mapping[str, str]) -> list[str]:

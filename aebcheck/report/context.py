@@ -11,7 +11,8 @@ reproduce command. Nothing is recomputed here except presentation
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Mapping
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 from aebcheck.model import constraints
 from aebcheck.report import diagrams, figures

@@ -14,12 +14,25 @@ distance from a root; rows are assigned in document order.
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from aebcheck.model.units import UnitError, format_ns, period_ns
 from aebcheck.report.ids import anchor
 from aebcheck.report.svg import (
-    ACCENT, GRID, INK, MUTED, OK_FILL, arrow, el, line, num, rect, svg, text_el, text_width,
+    ACCENT,
+    GRID,
+    INK,
+    MUTED,
+    OK_FILL,
+    arrow,
+    el,
+    line,
+    num,
+    rect,
+    svg,
+    text_el,
+    text_width,
 )
 
 BOX_W, BOX_H, COL_W, ROW_H = 108.0, 46.0, 132.0, 66.0

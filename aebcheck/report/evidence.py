@@ -8,7 +8,8 @@ unit); nothing is recomputed here.
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from aebcheck.model import constraints
 from aebcheck.model.units import format_ns

@@ -13,11 +13,25 @@ All inputs are plain numbers; all outputs are deterministic bytes.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 from aebcheck.report.svg import (
-    ACCENT, BAD_FILL, BAD_ZONE, GRID, INK, MUTED, OK_FILL, line, nice_ticks, num, polygon,
-    rect, svg, text_el, text_width, tick_label,
+    ACCENT,
+    BAD_FILL,
+    BAD_ZONE,
+    GRID,
+    INK,
+    MUTED,
+    OK_FILL,
+    line,
+    nice_ticks,
+    num,
+    polygon,
+    rect,
+    svg,
+    text_el,
+    text_width,
+    tick_label,
 )
 
 #: display units for a quantity in SI: (unit, factor, applies when max |x| below)
@@ -78,7 +92,7 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
     lo_v, hi_v = min([edges[0], *limits]), max([edges[-1], *limits])
     shown_unit, f = display_unit(unit, max(abs(lo_v), abs(hi_v)))
     lo_v, hi_v = lo_v * f, hi_v * f
-    if 0 <= lo_v and hi_v - lo_v < 0.1 * hi_v:  # a narrow spread far from 0 reads best from 0
+    if lo_v >= 0 and hi_v - lo_v < 0.1 * hi_v:  # a narrow spread far from 0 reads best from 0
         lo_v = 0.0
     span = hi_v - lo_v or (abs(hi_v) or 1.0)
     lo_v, hi_v = lo_v - 0.04 * span, hi_v + 0.04 * span
@@ -91,7 +105,7 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
     # a log axis when a linear one would flatten the tail (where violations usually sit)
     logy = ymax >= 100 and min(positive) * 50 < ymax
     if logy:
-        yt = [0.0] + [10.0 ** k for k in range(0, int(math.ceil(math.log10(ymax * 1.05))) + 1)]
+        yt = [0.0] + [10.0 ** k for k in range(0, math.ceil(math.log10(ymax * 1.05)) + 1)]
         ys = lambda c: T + ph - math.log10(1 + c) / math.log10(1 + yt[-1]) * ph  # noqa: E731
     else:
         yt = nice_ticks(0, ymax * 1.08, 5)
@@ -110,7 +124,7 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
         body.append(line(L, ys(c), L + pw, ys(c), stroke=GRID, stroke_width="1"))
         label = f"{c:g}" if logy else tick_label(c, yt)
         body.append(text_el(L - 8, ys(c) + 4, label, text_anchor="end", fill=MUTED, font_size="11"))
-    for a, b, c in zip(edges[:-1], edges[1:], counts):
+    for a, b, c in zip(edges[:-1], edges[1:], counts, strict=True):
         if c <= 0:
             continue
         centre = (a + b) / 2
@@ -225,7 +239,7 @@ def bar_chart(labels: Sequence[str], values: Sequence[float], *, title: str, axi
         body.append(line(xs(v), T - 4, xs(v), T + rowh * len(labels), stroke=GRID, stroke_width="1"))
         body.append(text_el(xs(v), T + rowh * len(labels) + 16, tick_label(v, xt), text_anchor="middle",
                             fill=INK, font_size="11"))
-    for i, (label, value) in enumerate(zip(labels, values)):
+    for i, (label, value) in enumerate(zip(labels, values, strict=True)):
         y = T + i * rowh
         body.append(text_el(L - 10, y + rowh / 2 + 4, label, text_anchor="end", fill=INK, font_size="11.5"))
         if reference is not None:
@@ -244,4 +258,4 @@ def bar_chart(labels: Sequence[str], values: Sequence[float], *, title: str, axi
     return svg(W, H, title, "".join(body), axis)
 
 
-__all__ = ["histogram", "rate_chart", "bar_chart", "display_unit", "fmt_value"]
+__all__ = ["bar_chart", "display_unit", "fmt_value", "histogram", "rate_chart"]

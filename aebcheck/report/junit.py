@@ -20,7 +20,8 @@ so every text and attribute is escaped.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from aebcheck.report.render import interval, percent
 

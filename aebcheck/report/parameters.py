@@ -10,8 +10,9 @@ extends, or the ``--set`` assignment), its unit and its SI value.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any, Iterator, Mapping
+from typing import Any
 
 from aebcheck.model import registry
 from aebcheck.model.units import SI_UNIT, UNITS, UnitError, format_value, parse_quantity
@@ -53,10 +54,10 @@ def _leaves(node: Any, path: tuple[str, ...]) -> Iterator[tuple[tuple[str, ...],
         for key, value in node.items():
             if str(key) in _NOT_PARAMETERS:
                 continue
-            yield from _leaves(value, path + (str(key),))
+            yield from _leaves(value, (*path, str(key)))
     elif isinstance(node, list):
         for i, value in enumerate(node):
-            yield from _leaves(value, path + (str(i),))
+            yield from _leaves(value, (*path, str(i)))
     else:
         yield path, node
 

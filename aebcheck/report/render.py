@@ -18,7 +18,8 @@ fence verbatim text (:func:`md_code_block`) and encode link targets
 from __future__ import annotations
 
 import re
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 from urllib.parse import quote
 
 import jinja2

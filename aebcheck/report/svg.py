@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import sys
-from typing import Iterable
+from collections.abc import Iterable
 
 #: palette of the dossier (colour-blind safe blue/orange pair, neutral greys)
 INK, GRID, MUTED = "#1f2933", "#d9dee3", "#5f6b76"

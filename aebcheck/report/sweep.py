@@ -12,16 +12,31 @@ from __future__ import annotations
 
 import itertools
 import re
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from aebcheck.outdir import replace_directory
 from aebcheck.report.figures import fmt_value, legend
 from aebcheck.report.ids import anchor, figure_file
 from aebcheck.report.render import environment
+from aebcheck.report.svg import (
+    ACCENT,
+    BAD_FILL,
+    GRID,
+    INK,
+    MUTED,
+    OK_FILL,
+    el,
+    line,
+    nice_ticks,
+    polygon,
+    svg,
+    text_el,
+    text_width,
+    tick_label,
+)
 from aebcheck.report.write import owned_by
-from aebcheck.report.svg import (ACCENT, BAD_FILL, GRID, INK, MUTED, OK_FILL, el, line, nice_ticks,
-                                 polygon, svg, text_el, text_width, tick_label)
 
 #: series colours (the first is the dossier's blue); marker fills show the verdict
 SERIES = (OK_FILL, ACCENT, "#009e73", "#cc79a7", MUTED, "#56b4e9")
@@ -127,7 +142,7 @@ def figures(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
     for req in doc["requirements"]:
         series = []
         for combo in itertools.product(*([v["text"] for v in lv["values"]] for lv in others)):
-            fixed = dict(zip((lv["path"] for lv in others), combo))
+            fixed = dict(zip((lv["path"] for lv in others), combo, strict=True))
             pts = []
             for c in doc["configurations"]:
                 if all(c["values"][p] == v for p, v in fixed.items()):

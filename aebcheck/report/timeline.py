@@ -14,12 +14,25 @@ the top. The time axis is in ms after the first black-box step that occurred
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from aebcheck.report.figures import fmt_value
 from aebcheck.report.svg import (
-    ACCENT, BAD_FILL, GRID, INK, MUTED, OK_FILL, line, nice_ticks, polygon, rect, svg, text_el,
-    text_width, tick_label,
+    ACCENT,
+    BAD_FILL,
+    GRID,
+    INK,
+    MUTED,
+    OK_FILL,
+    line,
+    nice_ticks,
+    polygon,
+    rect,
+    svg,
+    text_el,
+    text_width,
+    tick_label,
 )
 
 NEVER = -1
@@ -135,4 +148,4 @@ def _legend(x: float, y: float) -> str:
     return "".join(out)
 
 
-__all__ = ["counterexample_figure", "chain_steps", "time_origin"]
+__all__ = ["chain_steps", "counterexample_figure", "time_origin"]

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
 from aebcheck.model.names import slug_collisions
 from aebcheck.outdir import OutDirError, check_target, replace_directory
@@ -95,7 +96,7 @@ def render_dossier(results: Any, out_dir: Path, formats: Iterable[str] = FORMATS
 
 
 def _figures(ctx: dict[str, Any]) -> list[dict[str, str]]:
-    figs = list(ctx["chain_figures"]) + [ctx["swimlanes"]]
+    figs = [*ctx["chain_figures"], ctx["swimlanes"]]
     if ctx["rates"]:
         figs.append(ctx["rates"])
     figs += [b["histogram"] for b in ctx["budgets"]["rows"] if b["histogram"]]

@@ -10,4 +10,4 @@ from aebcheck.sim.montecarlo import Interrupted, simulate, simulate_chunk
 from aebcheck.sim.plan import SimulationError
 from aebcheck.sim.run import simulate_run
 
-__all__ = ["simulate_run", "simulate", "simulate_chunk", "Interrupted", "SimulationError"]
+__all__ = ["Interrupted", "SimulationError", "simulate", "simulate_chunk", "simulate_run"]

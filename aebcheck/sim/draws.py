@@ -116,7 +116,7 @@ class Stream:
     """Stream ``(purpose, index)`` of one run, created on first use; ``head`` holds
     its first uniforms when prefetched (``len(head)`` a multiple of 4)."""
 
-    __slots__ = ("seed", "run", "purpose", "index", "head")
+    __slots__ = ("head", "index", "purpose", "run", "seed")
 
     def __init__(self, seed: int, run: int, purpose: int, index: int = 0, head: list[float] | None = None):
         self.seed, self.run, self.purpose, self.index, self.head = seed, run, purpose, index, head
@@ -124,7 +124,7 @@ class Stream:
     def bits(self, block: int = 0):
         return bits(self.seed, self.run, self.purpose, self.index, block)
 
-    def uniforms(self) -> "UniformBlock":
+    def uniforms(self) -> UniformBlock:
         """Its uniform doubles on [0, 1), in order (what a behavior draws)."""
         return UniformBlock(self)
 
@@ -134,7 +134,7 @@ class UniformBlock:
     a bit generator created at the next counter, ``size`` at a time. Each double
     consumes one word in order, so the sequence is that of ``Generator.random``."""
 
-    __slots__ = ("_stream", "_rng", "_buf", "_k", "_size")
+    __slots__ = ("_buf", "_k", "_rng", "_size", "_stream")
 
     def __init__(self, source: Stream, size: int = 16):
         self._stream, self._rng, self._size = source, None, size

@@ -70,10 +70,39 @@ class Engine:
     drawn phases (None for triggered functions); ``exec_time(f)`` and
     ``latency(link)`` draw durations in ns."""
 
-    __slots__ = ("plan", "behaviors", "phases", "exec_time", "latency", "shortcuts", "times", "pending",
-                 "observers", "fixed_exec", "events", "job_f", "job_t", "job_out", "log", "heap",
-                 "seq", "nxt", "period", "prio", "fanout", "jobs", "slots", "wakes", "stays_awake",
-                 "obs_act", "obs_out", "dormant", "next_min", "stamps", "handlers")
+    __slots__ = (
+        "behaviors",
+        "dormant",
+        "events",
+        "exec_time",
+        "fanout",
+        "fixed_exec",
+        "handlers",
+        "heap",
+        "job_f",
+        "job_out",
+        "job_t",
+        "jobs",
+        "latency",
+        "log",
+        "next_min",
+        "nxt",
+        "obs_act",
+        "obs_out",
+        "observers",
+        "pending",
+        "period",
+        "phases",
+        "plan",
+        "prio",
+        "seq",
+        "shortcuts",
+        "slots",
+        "stamps",
+        "stays_awake",
+        "times",
+        "wakes",
+    )
 
     def __init__(self, plan, behaviors, phases, exec_time, latency, shortcuts: bool = True):
         self.plan, self.behaviors, self.phases = plan, behaviors, phases
@@ -221,7 +250,7 @@ class Engine:
         heap, handlers = self.heap, self.handlers
         done = 0
         try:
-            for done in range(limit):
+            for done in range(limit):  # noqa: B007 - the count, read in finally
                 nxt = self.nxt
                 if nxt is None:
                     t, _, _, kind, f, payload = heappop(heap)
@@ -248,7 +277,7 @@ class Engine:
         self.jobs = [b.job for b in behaviors]
         self.slots = [b.inputs for b in behaviors]
         # periodic: wake() consulted after each job; triggered: on each arrival
-        self.wakes = [b.wake if c else None for b, c in zip(behaviors, plan.consult)] if self.shortcuts else [None] * n
+        self.wakes = [b.wake if c else None for b, c in zip(behaviors, plan.consult, strict=True)] if self.shortcuts else [None] * n
         self.stays_awake = plan.stays_awake
         self.obs_act, self.obs_out = list(plan.obs_activation), list(plan.obs_output)  # None once recorded
         self.dormant, self.next_min = [False] * n, [0] * n

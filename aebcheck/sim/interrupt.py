@@ -21,7 +21,7 @@ import contextlib
 import os
 import signal
 import threading
-from typing import Iterator
+from collections.abc import Iterator
 
 # A plain flag, not a threading.Event: the handler runs in the main thread between
 # bytecodes, possibly inside Event.clear(), whose lock is not reentrant.
@@ -37,10 +37,8 @@ def _on_sigint(signum, frame) -> None:
     if _requested:
         raise KeyboardInterrupt
     _requested = True
-    try:
+    with contextlib.suppress(OSError):  # stderr closed: the request still counts
         os.write(2, NOTICE)
-    except OSError:  # stderr closed: the request still counts
-        pass
 
 
 @contextlib.contextmanager

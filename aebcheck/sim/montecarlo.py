@@ -140,7 +140,7 @@ class _Gathered:
     def batch(self) -> Batch:
         return Batch.concat(self.batches) if self.batches else empty_batch(self.model)
 
-    def interrupted(self) -> "Interrupted":
+    def interrupted(self) -> Interrupted:
         return Interrupted(self.batch(), self.runs)
 
 

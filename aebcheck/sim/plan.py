@@ -86,7 +86,7 @@ def compile_plan(model: t.Model) -> Plan:
             raise SimulationError(f"function {f.id!r} is triggered but has no input that triggers it")
         decls.append(decl)
     types = [d.simulation for d in decls]
-    links = {(l.source, l.target): k for k, l in enumerate(model.links)}
+    links = {(lk.source, lk.target): k for k, lk in enumerate(model.links)}
     readers: list[list] = [[] for _ in functions]
     for r, f in enumerate(functions):
         for slot, src in enumerate(f.inputs):
@@ -122,7 +122,7 @@ def compile_plan(model: t.Model) -> Plan:
     periodic = [f.activation for f in functions if isinstance(f.activation, t.Periodic)]
     t_pre = max((max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
                  for p in periodic), default=0)
-    ranges = [d.role.profile(f.params).max_range for f, d in zip(functions, decls) if isinstance(d.role, RangeSource)]
+    ranges = [d.role.profile(f.params).max_range for f, d in zip(functions, decls, strict=True) if isinstance(d.role, RangeSource)]
     if scenario_columns and not ranges:
         raise SimulationError("the scenario event object_in_range needs a range-source function (its maximum range)")
     step_ids = tuple(s.id for s in model.steps)

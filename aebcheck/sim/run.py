@@ -71,11 +71,11 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     else:
         words, heads = drawn
     if words:  # one word per random phase, in function order
-        for (f, lo, hi), word in zip(plan.random_phases, words):
+        for (f, lo, hi), word in zip(plan.random_phases, words, strict=True):
             phases[f] = lo + ((word * (hi - lo + 1)) >> 64)  # draws.phase_from_word, inline
-    Stream = draws.Stream  # noqa: N806
+    Stream = draws.Stream  # looked up once, not once per function
     behaviors = [cls(f.params, world, Stream(seed, run_index, draws.BEHAVIOR, k, heads.get(k)) if random else None)
-                 for k, (f, cls, random) in enumerate(zip(plan.functions, plan.behavior_types, plan.random))]
+                 for k, (f, cls, random) in enumerate(zip(plan.functions, plan.behavior_types, plan.random, strict=True))]
     # samplers only where something is random (fixed times never reach them)
     exec_time = _exec_sampler(plan, seed, run_index) if None in plan.fixed_exec else None
     latency = _latency_sampler(plan, seed, run_index) if plan.latent_links else None
@@ -95,7 +95,7 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     if not expand:
         return v0, white, speed, gap, engine.events
     # black-box steps repeat their realization's record; step_source -1 (none) reads the extra NEVER
-    white, speed, gap = white + [NEVER], speed + [NAN], gap + [NAN]
+    white, speed, gap = [*white, NEVER], [*speed, NAN], [*gap, NAN]
     src = plan.step_source
     return v0, [white[k] for k in src], [speed[k] for k in src], [gap[k] for k in src], engine.events
 
@@ -119,7 +119,7 @@ def simulate_run(model: t.Model, run_index: int, seed: int, *, shortcuts: bool =
     plan = plan_for(model)
     v0, times, speed, gap, events = run_row(plan, seed, run_index, shortcuts)
     return Trace(run_index, v0, {sid: StepRecord(tm, v, d) for sid, tm, v, d in
-                                 zip(plan.step_ids, times, speed, gap)}, events)
+                                 zip(plan.step_ids, times, speed, gap, strict=True)}, events)
 
 
-__all__ = ["simulate_run", "run_row", "plan_for", "SimulationError"]
+__all__ = ["SimulationError", "plan_for", "run_row", "simulate_run"]

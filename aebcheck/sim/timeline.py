@@ -39,7 +39,7 @@ class Timeline:
     steps: dict[str, int]
     jobs: dict[str, tuple[Job, ...]]
 
-    def window(self, start_ns: int, stop_ns: int) -> "Timeline":
+    def window(self, start_ns: int, stop_ns: int) -> Timeline:
         """The same timeline with only the jobs activated in ``[start_ns, stop_ns]``."""
         kept = {fid: tuple(j for j in jobs if start_ns <= j.activation_ns <= stop_ns)
                 for fid, jobs in self.jobs.items()}
@@ -54,5 +54,5 @@ def replay(model: t.Model, run_index: int, seed: int) -> Timeline:
     per_function: dict[str, list[Job]] = {f.id: [] for f in plan.functions}
     for k, (f, activation, output, published) in enumerate(log):
         per_function[plan.functions[f].id].append(Job(activation, output, published, k))
-    steps = {sid: int(tm) if tm != NEVER else NEVER for sid, tm in zip(plan.step_ids, times)}
+    steps = {sid: int(tm) if tm != NEVER else NEVER for sid, tm in zip(plan.step_ids, times, strict=True)}
     return Timeline(run_index, seed, float(v0), steps, {fid: tuple(js) for fid, js in per_function.items()})

@@ -65,7 +65,7 @@ class Batch:
         return self.time(step_id) != NEVER
 
     @classmethod
-    def concat(cls, batches: list["Batch"]) -> "Batch":
+    def concat(cls, batches: list[Batch]) -> Batch:
         """Join batches and order rows by run index (so results do not depend on
         which worker ran which chunk)."""
         first = batches[0]

@@ -19,7 +19,7 @@ from aebcheck import physics
 class World:
     """Ego state over time; :meth:`brake` starts the two-phase profile once."""
 
-    __slots__ = ("t0", "d0", "v0", "a", "t_r_ns", "t_r", "onset", "t3", "t4", "gap_onset")
+    __slots__ = ("a", "d0", "gap_onset", "onset", "t0", "t3", "t4", "t_r", "t_r_ns", "v0")
 
     def __init__(self, t0_ns: int, d0: float, v0: float, a_const: float, t_response_ns: int):
         self.t0, self.d0, self.v0, self.a = t0_ns, d0, v0, a_const

@@ -20,7 +20,7 @@ MS = 1_000_000
 
 def test_latency_is_exact_on_integer_ns(batch_of):
     lead = [800 * MS, 800 * MS - 1, 800 * MS + 1, NEVER]
-    b = batch_of({"t1": [0, 0, 0, 0], "t2": lead[:3] + [NEVER]})
+    b = batch_of({"t1": [0, 0, 0, 0], "t2": [*lead[:3], NEVER]})
     ev = evaluate(LatencyConstraint("t1", "t2", min_ns=800 * MS), b)
     assert ev.violated.tolist() == [False, True, False, True]
     assert ev.missing.tolist() == [False, False, False, True]

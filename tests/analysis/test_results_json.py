@@ -32,7 +32,7 @@ def test_baseline_shape_verdicts_and_root_cause(results, baseline_runs):
     assert reqs["ECREQ-1.1"].verdict == "pass" == reqs["ECREQ-1.2"].verdict
     assert reqs["ECREQ-2"].constraint.formal == "t2 - t1 >= 800 ms"
     assert reqs["ECREQ-2"].quantity.unit == "ms" and reqs["ECREQ-2"].derives_from == ("TREQ-2",)
-    top = [rc for rc in results.root_causes if rc.requirement == "ECREQ-2"][0]
+    top = next(rc for rc in results.root_causes if rc.requirement == "ECREQ-2")
     assert top.budget == "ACQ-BUDGET" and top.p_budget_given_no_violation == 0.0
     assert {rc.requirement for rc in results.root_causes} == {"ECREQ-2"}  # passing ones get none
     paragraphs = {p.id: p.verdict for p in results.paragraphs}
@@ -96,11 +96,11 @@ def test_from_json_rejects_other_documents(results):
         Results.from_json("[]")
     data = json.loads(results.to_json())
     del data["requirements"][0]["verdict"]
-    with pytest.raises(ResultsError, match="^/requirements/0: missing key 'verdict'$"):
+    with pytest.raises(ResultsError, match=r"^/requirements/0: missing key 'verdict'$"):
         Results.from_dict(data)
     data = json.loads(results.to_json())
     data["surprise"] = 1
-    with pytest.raises(ResultsError, match="^unknown key 'surprise'$"):
+    with pytest.raises(ResultsError, match=r"^unknown key 'surprise'$"):
         Results.from_dict(data)
 
 

@@ -105,7 +105,7 @@ def test_runs_to_decide_zero_violations_closed_form():
     # at rate 0 the upper bound 1 - (alpha/2)^(1/N) reaches 1 % at N = ln(0.025)/ln(0.99)
     expected = math.ceil(math.log(0.025) / math.log(0.99))
     assert runs_to_decide(0, 100, 0.95, 0.01) == expected
-    lo, hi = clopper_pearson(0, expected, 0.95)
+    _lo, hi = clopper_pearson(0, expected, 0.95)
     assert hi <= 0.01 < clopper_pearson(0, expected - 1, 0.95)[1]
 
 

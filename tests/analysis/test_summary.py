@@ -51,7 +51,7 @@ def test_lower_limit_histogram_violating_side_is_clean(batch_of):
     assert 800.0 in h.edges and h.closed == "left" and h.threshold == 800.0
     assert len(h.edges) == len(h.counts) + 1 and sum(h.counts) == 507
     assert np.all(np.diff(edges) > 0)
-    below = sum(c for c, right in zip(h.counts, edges[1:]) if right <= 800.0)
+    below = sum(c for c, right in zip(h.counts, edges[1:], strict=True) if right <= 800.0)
     assert below == ev.violations - ev.missing_count  # bins under the limit hold exactly the violations
     assert edges[0] <= 300 and edges[-1] > 999
 
@@ -62,7 +62,7 @@ def test_upper_limit_histogram_is_closed_right(batch_of):
     ev = evaluate(LatencyConstraint("a", "b", max_ns=450 * MS), b)
     h = histogram(ev)
     assert h.closed == "right" and 450.0 in h.edges
-    above = sum(c for c, left in zip(h.counts, h.edges[:-1]) if left >= 450.0)
+    above = sum(c for c, left in zip(h.counts, h.edges[:-1], strict=True) if left >= 450.0)
     assert above == 2 == ev.violations
 
 

@@ -10,9 +10,23 @@ import numpy as np
 import pytest
 
 from aebcheck import physics
-from aebcheck.behaviors import (DIMENSIONS, GENERIC_EVENTS, NON_NEGATIVE, PROBABILITY, Behavior, Declaration,
-                                DeclarationError, Event, Forward, Input, Param, Range, RangeSource, Timing,
-                                truncated_exponential)
+from aebcheck.behaviors import (
+    DIMENSIONS,
+    GENERIC_EVENTS,
+    NON_NEGATIVE,
+    PROBABILITY,
+    Behavior,
+    Declaration,
+    DeclarationError,
+    Event,
+    Forward,
+    Input,
+    Param,
+    Range,
+    RangeSource,
+    Timing,
+    truncated_exponential,
+)
 from aebcheck.model import registry
 from aebcheck.model.units import UNITS
 

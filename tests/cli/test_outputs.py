@@ -56,7 +56,7 @@ def test_json_and_btf_into_a_fifo_are_streamed(tmp_path):
                  ("replay", HZ20, "--run", "3", "--btf", str(fifo))):
         os.mkfifo(fifo)
         got = []
-        reader = threading.Thread(target=lambda: got.append(fifo.read_bytes()), daemon=True)
+        reader = threading.Thread(target=lambda got=got: got.append(fifo.read_bytes()), daemon=True)
         reader.start()
         res = cli(*args)
         reader.join(timeout=30)
@@ -241,13 +241,13 @@ def test_two_reports_at_once_never_mix(tmp_path):
     refs = [report(src, tmp_path / f"ref{k}") for k, src in enumerate(sources)]
     assert [p.wait(timeout=120) for p in refs] == [0, 0]
     expected = [files(tmp_path / f"ref{k}" / "d") for k in range(2)]
-    for attempt in range(2):
+    for _attempt in range(2):
         both = [report(src, tmp_path / "race") for src in sources]
         codes = [p.wait(timeout=120) for p in both]
         errors = [p.stderr.read() for p in both]
         for p in both:
             p.stderr.close()
         assert sorted(codes) in ([0, 0], [0, 2]), errors
-        assert all(c == 0 or "in use by another aebcheck process" in e for c, e in zip(codes, errors)), errors
+        assert all(c == 0 or "in use by another aebcheck process" in e for c, e in zip(codes, errors, strict=True)), errors
         assert files(tmp_path / "race" / "d") in expected
         assert sorted(p.name for p in (tmp_path / "race").iterdir()) == ["d"]

@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 from aebcheck.cli import app
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "report"))
-from synthetic import synthetic_results  # noqa: E402
+from synthetic import synthetic_results
 
 runner = CliRunner()
 

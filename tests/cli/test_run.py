@@ -41,7 +41,7 @@ def test_baseline_fails_on_the_warning_lead_time(baseline_json):
     reqs = _by_id(data["requirements"])
     assert reqs["ECREQ-2"]["verdict"] == "fail" and reqs["ECREQ-2"]["interval"][0] > 0.01
     assert reqs["ECREQ-1.1"]["verdict"] == "pass" and reqs["ECREQ-1.2"]["verdict"] == "pass"
-    top = [rc for rc in data["root_causes"] if rc["requirement"] == "ECREQ-2"][0]
+    top = next(rc for rc in data["root_causes"] if rc["requirement"] == "ECREQ-2")
     assert top["budget"] == "ACQ-BUDGET" and top["lift"] > 1.0
     assert _by_id(data["paragraphs"])["UN-R131 5.2.1.1"]["verdict"] == "does-not-comply"
     assert data["runs"] == 3000 and data["seed"] == 20251001 and data["created"] == "2025-10-01T00:00:00Z"

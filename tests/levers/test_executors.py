@@ -11,13 +11,13 @@ import pytest
 from aebcheck.levers.executors import ExecutorError, dask_executor, make_executor
 
 if os.environ.get("AEBCHECK_REQUIRE_DASK"):  # CI installs the extra: a missing one must fail
-    import distributed  # noqa: F401
+    import distributed
 else:
     distributed = pytest.importorskip("distributed")
-import cloudpickle  # noqa: E402  (a dependency of distributed)
+import cloudpickle  # a dependency of distributed
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
-import dask_faults  # noqa: E402
+import dask_faults
 
 cloudpickle.register_pickle_by_value(dask_faults)
 

@@ -4,8 +4,16 @@ from fractions import Fraction
 
 import pytest
 
-from aebcheck.levers.grid import (LeverError, Value, decimal_text, format_value, grid, parse_lever,
-                                  parse_range, parse_value)
+from aebcheck.levers.grid import (
+    LeverError,
+    Value,
+    decimal_text,
+    format_value,
+    grid,
+    parse_lever,
+    parse_range,
+    parse_value,
+)
 
 FREQ = "functions.data_acquisition.activation.periodic.frequency"
 

@@ -57,7 +57,7 @@ def test_least_compliant_sensor_frequency_lies_between_10_and_20_hz(baseline_opt
     assert opt.evidence[0].verdict == "fail"  # 10 Hz: the paper's finding
     assert max(p.runs for p in opt.boundary.points) <= 4000
     statement = opt.statement()
-    assert opt.found.text in statement and "between 10 Hz and 20 Hz" in statement or "between" in statement
+    assert (opt.found.text in statement and "between 10 Hz and 20 Hz" in statement) or "between" in statement
 
 
 def test_optimize_document_is_valid(baseline_optimum, monkeypatch):

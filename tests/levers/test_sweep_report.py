@@ -19,12 +19,12 @@ def decision(rid, level, rate, lo, hi, verdict):
 def document(values=("10 Hz", "20 Hz"), si=(10.0, 20.0)):
     rates = [(0.06, 0.05, 0.07, "fail"), (0.004, 0.002, 0.008, "pass")]
     configs = []
-    for k, (text, (rate, lo, hi, verdict)) in enumerate(zip(values, rates)):
+    for k, (text, (rate, lo, hi, verdict)) in enumerate(zip(values, rates, strict=True)):
         configs.append({"index": k, "values": {LEVER: text}, "model_sha256": f"{k}" * 64, "runs": 1000,
                         "verdict": verdict, "requirements": [decision("ECREQ-2", "ECREQ", rate, lo, hi, verdict),
                                                              decision("ACQ-BUDGET", "budget", rate, lo, hi, verdict)]})
     vals = [{"text": t, "si": x, "dimension": "frequency"} if x is not None else {"text": t}
-            for t, x in zip(values, si)]
+            for t, x in zip(values, si, strict=True)]
     return {"format": 1, "kind": "sweep", "tool": {"name": "aebcheck", "version": "0.1.0"},
             "created": "1970-01-01T00:00:00Z", "model": {"path": "models/m.yaml", "sha256": "ab" * 32},
             "seed": 1, "common_random_numbers": True, "runs": 1000,

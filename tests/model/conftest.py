@@ -22,7 +22,7 @@ def variant(tmp_path):
     """``variant(old, new, ...)`` -> (path, text, model, problems) of the baseline with replacements."""
     def make(*pairs: str, overrides=None):
         text = BASELINE.read_text(encoding="utf-8")
-        for old, new in zip(pairs[::2], pairs[1::2]):
+        for old, new in zip(pairs[::2], pairs[1::2], strict=True):
             assert old in text, old
             text = text.replace(old, new, 1)
         path = tmp_path / "variant.yaml"

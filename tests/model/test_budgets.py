@@ -31,7 +31,7 @@ def test_black_box_endpoints_resolve_to_their_realization(variant):
 
 
 def test_exceeding_sum_is_an_error(variant):
-    path, text, model, problems = variant("max: 450 ms}", "max: 800 ms}")
+    _path, text, model, problems = variant("max: 450 ms}", "max: 800 ms}")
     assert model is None
     (p,) = problems
     assert "sum 840 ms of 800 ms (slack -40 ms)" in p.message and "exceed the end-to-end max by 40 ms" in p.message

@@ -35,7 +35,7 @@ def test_variant_overrides_only_what_it_names():
 
 
 def test_marks_follow_the_file_that_supplied_the_value():
-    tree, sources = compose_file(str(ROOT / "models" / "aeb_highway_20hz.yaml"))
+    tree, _sources = compose_file(str(ROOT / "models" / "aeb_highway_20hz.yaml"))
     child = (ROOT / "models" / "aeb_highway_20hz.yaml").read_text()
     base = BASELINE.read_text()
     freq = tree.marks["/functions/data_acquisition/activation/periodic/frequency"]
@@ -89,7 +89,7 @@ def test_extends_never_shows_the_content_of_a_file_that_is_not_a_model(tmp_path,
     assert problems[0].message.endswith("its content is not shown")
     for args in (["validate"], ["validate", "--format", "json"], ["run", "--runs", "10", "--out"]):
         args = args + ([str(tmp_path / "out")] if args[-1] == "--out" else [])
-        result = CliRunner().invoke(app, args[:1] + [str(tmp_path / "m.yaml")] + args[1:])
+        result = CliRunner().invoke(app, [*args[:1], str(tmp_path / "m.yaml"), *args[1:]])
         assert result.exit_code == 2, result.output
         shown = result.output.replace(str(tmp_path), "DIR")  # the path may hold any word ("pytest-of-root")
         for word in ("SECRET", "ALICE", "alice", "root", "db_password", "token"):

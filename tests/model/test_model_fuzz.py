@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from aebcheck.model import ModelError, load_model
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from fuzz import HOSTILE_TEXT, mutated, paths, scalars  # noqa: E402
+from fuzz import HOSTILE_TEXT, mutated, paths, scalars
 
 ROOT = Path(__file__).resolve().parents[2]
 BASE = yaml.safe_load((ROOT / "models" / "aeb_highway_baseline.yaml").read_text(encoding="utf-8"))
@@ -50,6 +50,6 @@ def test_mutated_model_gives_a_model_or_problems(tmp_path, data):
 
 @FAST
 @given(path=st.sampled_from(DOTTED) | st.sampled_from(HOSTILE_TEXT), value=scalars.map(str) | st.sampled_from(
-    HOSTILE_TEXT + ["[1, 2]", "{a: 1}", '"\\ud800"', '"\\x1b"', "&a [*a]", "!!python/object:os.system x", "- ["]))
+    [*HOSTILE_TEXT, "[1, 2]", "{a: 1}", '"\\ud800"', '"\\x1b"', "&a [*a]", "!!python/object:os.system x", "- ["]))
 def test_mutated_override_gives_a_model_or_problems(tmp_path, path, value):
     _check(ROOT / "models" / "aeb_highway_baseline.yaml", {path: value})

@@ -9,6 +9,7 @@ import pytest
 from aebcheck.model.names import ID_MAX, slug, slug_collisions
 from aebcheck.report.ids import figure_file
 
+
 def line_of(text: str, needle: str) -> int:
     return text[: text.index(needle)].count("\n") + 1
 
@@ -23,7 +24,7 @@ def test_slug():
 
 @pytest.mark.parametrize("name", ['".."', '"."', ".hidden", '""'])
 def test_a_model_name_that_is_no_directory_name_is_an_error(variant, name):
-    path, text, model, problems = variant("name: aeb_highway_baseline", f"name: {name}")
+    _path, text, model, problems = variant("name: aeb_highway_baseline", f"name: {name}")
     assert model is None and len(problems) == 1
     p = problems[0]
     assert (p.line, p.pointer) == (line_of(text, f"name: {name}"), "/name")
@@ -39,7 +40,7 @@ def test_a_name_set_on_the_command_line_is_checked_too(variant, name):
 
 def test_an_id_longer_than_the_limit_is_an_error_at_its_line(variant):
     long = "L" * 240
-    path, text, model, problems = variant(ACQ, f"  {long}:\n    level: budget\n")
+    _path, text, model, problems = variant(ACQ, f"  {long}:\n    level: budget\n")
     assert model is None
     mine = [p for p in problems if p.pointer == f"/requirements/{long}"]
     assert mine and mine[0].line == line_of(text, long)
@@ -57,7 +58,7 @@ def test_the_longest_valid_id_gives_file_names_the_file_system_holds(variant):
 def test_two_ids_with_one_slug_are_an_error_at_the_second(variant):
     extra = ("  acq budget:\n    level: budget\n    text: again.\n    derives_from: [WRN-BUDGET]\n"
              "    constraint: {kind: latency, from: in_range, to: acquired, max: 450 ms}\n")
-    path, text, model, problems = variant("  DET-BUDGET:\n", extra + "  DET-BUDGET:\n")
+    _path, text, model, problems = variant("  DET-BUDGET:\n", extra + "  DET-BUDGET:\n")
     assert model is None and len(problems) == 1
     p = problems[0]
     assert (p.line, p.col, p.pointer) == (line_of(text, "acq budget:"), 3, "/requirements/acq budget")

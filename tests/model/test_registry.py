@@ -157,7 +157,7 @@ def test_a_failing_check_of_a_plugin_is_reported_with_its_name(variant):
 def test_an_input_that_does_not_trigger_may_not_cross_a_latent_link(variant):
     # echo on the ADAS ECU reads the radar's object detection (triggers) and the prediction (does not)
     with registry.registered(ECHO):
-        _, _, model, problems = variant(
+        _, _, _model, problems = variant(
             "\nscenario:\n", "\n  echo:\n    component: brake_ecu\n    behavior: test.echo\n"
             "    activation: triggered\n    inputs: [object_detection, trajectory_prediction]\n\nscenario:\n",
             "radar_to_adas: {from: radar, to: adas_ecu, latency: 0 ms}",

@@ -129,6 +129,6 @@ def test_every_schema_pattern_matches_whole_strings_under_python_re(name):
     ("activation: triggered", 'activation: "triggered\\n"', "line break at character 10 in a one-line value"),
 ])
 def test_a_trailing_newline_does_not_make_a_valid_id_or_name(variant, old, new, message):
-    path, text, model, problems = variant(old, new)
+    _path, _text, model, problems = variant(old, new)
     assert model is None
     assert any(message in p.message for p in problems), [str(p) for p in problems]

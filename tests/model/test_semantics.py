@@ -96,14 +96,14 @@ def test_semantic_error(variant, old, new, needle, message):
 
 
 def test_derives_from_cycle_is_printed(variant):
-    _, text, model, problems = variant("derives_from: [WRN-BUDGET]\n    constraint: {kind: latency, from: in_range, to: acquired",
+    _, _text, model, problems = variant("derives_from: [WRN-BUDGET]\n    constraint: {kind: latency, from: in_range, to: acquired",
                                        "derives_from: [DET-ERROR-RATE]\n    constraint: {kind: latency, from: in_range, to: acquired")
     assert model is None
     assert any("derives_from cycle: ACQ-BUDGET -> DET-ERROR-RATE -> ACQ-BUDGET" in p.message for p in problems)
 
 
 def test_duplicate_step_ids_across_chains(variant):
-    _, _, model, problems = variant("      in_range:\n", "      t0:\n", "t0: in_range", "t0: t0")
+    _, _, _model, problems = variant("      in_range:\n", "      t0:\n", "t0: in_range", "t0: t0")
     assert any("step id 't0' is also a step of chain 'ec_black_box'" in p.message for p in problems)
 
 

@@ -141,9 +141,9 @@ SENSOR = "activation: {periodic: {frequency: 10 Hz, phase: random}}"
 @pytest.mark.parametrize("activation, needle, message", [
     # issue 15 item 9: a 1 ns sensor never finished one run
     ("activation: {periodic: {period: 1 ns, phase: random}}", "1 ns, phase",
-     "function 'data_acquisition' is activated every 1 ns: 30,000,000,001 activations within the horizon of 30 s "
-     "(the periodic functions together: 30,000,003,753), more than the 10,000,000 events a run may process; "
-     "lengthen the period or shorten simulation.horizon"),
+     "function 'data_acquisition' is activated every 1 ns: 30,000,000,001 activations within the horizon "
+     "of 30 s (the periodic functions together: 30,000,003,753), more than the 10,000,000 events a run may "
+     "process; lengthen the period or shorten simulation.horizon"),
     ("activation: {periodic: {frequency: 500 kHz, phase: random}}", "500 kHz",
      "function 'data_acquisition' is activated every 2 us: 15,000,001 activations"),
     # 3 us: 10,000,001 activations alone

@@ -8,9 +8,10 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
-from synthetic import synthetic_results  # noqa: E402
-
-from synthetic import HOSTILE  # noqa: E402,F401
+from synthetic import (
+    HOSTILE,
+    synthetic_results,
+)
 
 
 @pytest.fixture(scope="session")

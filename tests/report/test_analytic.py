@@ -12,6 +12,7 @@ from aebcheck.analysis.assemble import CROSSCHECK_CONFIDENCE, analytic_data, cro
 from aebcheck.model import load_model
 from aebcheck.report.analytic import analytic_section, limit, ms, quantity_value
 from aebcheck.report.write import render_dossier
+
 from synthetic import ROOT, synthetic_results
 
 

@@ -14,6 +14,7 @@ import subprocess
 import pytest
 
 from aebcheck.report.render import interval
+
 from png import distinct_colours
 from synthetic import ROOT
 

@@ -56,7 +56,7 @@ def test_steps_are_stimulus_triggers_at_their_instants(run):
 
 
 def test_same_run_same_bytes(run):
-    model, timeline, text = run
+    model, _timeline, text = run
     assert btf_text(model, replay(model, 4815, 20251001), created="2026-12-12T00:00:00Z") == text
 
 
@@ -83,7 +83,6 @@ def test_ids_that_would_become_one_btf_name_are_refused():
     model = load_model("models/aeb_highway_baseline.yaml")
     timeline = replay(model, 0, 1)
     a, b = model.functions[:2]
-    clash = dataclasses.replace(model, functions=(dataclasses.replace(a, id="x y"), dataclasses.replace(b, id="x_y"))
-                                + model.functions[2:])
+    clash = dataclasses.replace(model, functions=(dataclasses.replace(a, id="x y"), dataclasses.replace(b, id="x_y"), *model.functions[2:]))
     with pytest.raises(BTFError, match="'x y' and 'x_y'"):
         btf_text(clash, timeline, created="x")

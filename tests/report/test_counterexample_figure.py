@@ -56,6 +56,7 @@ def test_the_dossier_has_a_counterexample_for_a_failing_requirement_only(tmp_pat
     from aebcheck.model import load_model
     from aebcheck.report.write import render_dossier
     from aebcheck.sim import simulate
+
     from synthetic import synthetic_results
 
     assert synthetic_results(runs=300).counterexamples == ()  # a synthetic batch is no seed's: no replay

@@ -7,12 +7,12 @@ from html.parser import HTMLParser
 
 import pytest
 
-from aebcheck.report import write_dossier
 from aebcheck.report import write as write_mod
+from aebcheck.report import write_dossier
 from aebcheck.report.context import SECTIONS
 from aebcheck.report.write import ReportError, parse_formats, render_dossier
-from synthetic import HOSTILE, mask_date
-from synthetic import synthetic_results
+
+from synthetic import HOSTILE, mask_date, synthetic_results
 
 VOID = {"meta", "link", "br", "hr", "img", "input", "wbr", "source", "col", "area", "base", "embed", "track", "param"}
 SVG_VOID_OK = True  # self-closing SVG children (<rect/>) are allowed in HTML5 foreign content
@@ -89,7 +89,7 @@ def test_markdown_links_images_and_tables(dossier_dir):
     assert links and links <= targets, sorted(links - targets)
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
     assert len(images) >= 12 and all((dossier_dir / i).is_file() for i in images)
-    for sid, title in SECTIONS:
+    for _sid, title in SECTIONS:
         assert f"\n## {title}\n" in md
     for table in re.findall(r"(?:^\|.*\|\n)+", md, re.M):  # every table row has the header's column count
         rows = [r for r in table.splitlines()]

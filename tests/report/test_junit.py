@@ -56,7 +56,7 @@ def test_crosscheck_suite_has_a_case_per_exact_probability_and_disagreement_is_a
     assert suite.get("name") == "aeb_highway_baseline analytic cross-check"
     cases = suite.findall("testcase")
     assert [c.get("name") for c in cases] == [c["requirement"] for c in checks]
-    for case, check in zip(cases, checks):
+    for case, check in zip(cases, checks, strict=True):
         error = case.find("error")
         assert (error is None) == check["agrees"]
         if error is not None:

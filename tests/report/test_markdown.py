@@ -13,6 +13,7 @@ from markdown_it import MarkdownIt
 from aebcheck.report import sweep as sweep_report
 from aebcheck.report.render import environment, md_code_block, md_escape
 from aebcheck.report.write import render_dossier
+
 from synthetic import synthetic_results
 
 #: texts that try every Markdown construct; several open a block when they start a line

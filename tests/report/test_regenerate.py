@@ -12,6 +12,7 @@ from typer.testing import CliRunner
 
 from aebcheck.cli import app
 from aebcheck.report.regenerate import created_from, regenerate
+
 from synthetic import ROOT, mask_date
 
 REPORTS = ROOT / "reports"
@@ -51,7 +52,7 @@ def test_the_reproduce_command_regenerates_the_results(tmp_path, monkeypatch):
     assert argv[-2:] == ["--out", "reports/aeb_highway_baseline"]
     monkeypatch.chdir(ROOT)
     out = tmp_path / "again"
-    res = CliRunner().invoke(app, argv[1:-1] + [str(out), "-q"], env=dict([env.split("=", 1)]))
+    res = CliRunner().invoke(app, [*argv[1:-1], str(out), "-q"], env=dict([env.split("=", 1)]))
     assert res.exit_code == 1, res.output  # the baseline does not comply
     for rel in ("results.json", "junit.xml"):
         assert (out / rel).read_bytes() == (REPORTS / "aeb_highway_baseline" / rel).read_bytes(), rel

@@ -16,7 +16,7 @@ from aebcheck.analysis.results import Results, ResultsError
 from aebcheck.report.write import FORMATS, render_dossier
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from fuzz import mutated, paths  # noqa: E402
+from fuzz import mutated, paths
 
 ROOT = Path(__file__).resolve().parents[2]
 TEXT = (ROOT / "reports" / "aeb_highway_baseline" / "results.json").read_text(encoding="utf-8")

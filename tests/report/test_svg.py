@@ -8,6 +8,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from aebcheck.report import diagrams, figures, svg
+
 from synthetic import baseline_document
 
 NS = {"s": "http://www.w3.org/2000/svg"}

@@ -17,9 +17,9 @@ import math
 from dataclasses import dataclass
 
 from aebcheck import physics
-from aebcheck.model import types as t
 from aebcheck.behaviors.declaration import RangeSource
 from aebcheck.model import registry
+from aebcheck.model import types as t
 from aebcheck.sim import draws
 from aebcheck.sim.trace import NEVER
 from aebcheck.sim.world import World
@@ -70,7 +70,7 @@ class ReferenceEngine:
                      for p in periodic), default=0)
         # section 2: the object is at the largest maximum range of the range sources at t0
         decls = [registry.current()[f.behavior] for f in functions]
-        d0 = max((d.role.profile(f.params).max_range for f, d in zip(functions, decls)
+        d0 = max((d.role.profile(f.params).max_range for f, d in zip(functions, decls, strict=True)
                   if isinstance(d.role, RangeSource)), default=0.0)
         ego = model.scenario.ego_speed
         self.v0 = draws.draw_value(ego, draws.stream(seed, run_index, draws.SCENARIO) if draws.is_random(ego) else None)

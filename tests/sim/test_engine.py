@@ -210,8 +210,8 @@ def test_shortcuts_change_nothing_but_the_event_count(variant, request):
 
 
 def test_shortcuts_with_random_execution_times_and_latency(baseline):
-    m = dataclasses.replace(baseline, links=tuple(dataclasses.replace(l, latency=t.UniformTime(0, 3 * MS))
-                                                  for l in baseline.links))
+    m = dataclasses.replace(baseline, links=tuple(dataclasses.replace(lk, latency=t.UniformTime(0, 3 * MS))
+                                                  for lk in baseline.links))
     m = dataclasses.replace(m, functions=tuple(dataclasses.replace(f, execution=t.UniformTime(1 * MS, 5 * MS))
                                                if f.id in ("object_detection", "collision_assessment") else f
                                                for f in m.functions))
@@ -260,7 +260,7 @@ def test_a_triggered_activation_skipped_by_the_shortcut_still_counts_as_its_acti
     # collision_assessment's first arrival has no effect (no TTR below the threshold yet),
     # so the shortcut path does not run it; its generic activation event is that arrival
     step = t.Step("assessment_activated", "ec_white_box", "", (), t.Observation("activation", "collision_assessment"))
-    chains = tuple(dataclasses.replace(c, steps=c.steps + (step,)) if c.id == "ec_white_box" else c
+    chains = tuple(dataclasses.replace(c, steps=(*c.steps, step)) if c.id == "ec_white_box" else c
                    for c in baseline.chains)
     m = dataclasses.replace(baseline, chains=chains)
     plan = plan_for(m)

@@ -66,7 +66,7 @@ def test_streams_follow_the_philox_counter_contract():
 def test_vectorised_philox_is_numpys_philox(seed):
     runs = np.array([0, 1, 99, 2**40 + 5], dtype=np.uint64)
     got = draws.words(seed, runs, draws.BEHAVIOR, 2, 12)
-    for row, i in zip(got, runs.tolist()):
+    for row, i in zip(got, runs.tolist(), strict=True):
         np.testing.assert_array_equal(row, draws.bits(seed, i, draws.BEHAVIOR, 2).random_raw(12))
         # a generator positioned at block 2 continues at word 8
         np.testing.assert_array_equal(row[8:], draws.bits(seed, i, draws.BEHAVIOR, 2, block=2).random_raw(4))
@@ -152,9 +152,8 @@ def test_interrupt_stops_own_pool_workers(baseline, own_pools):
 
 
 def test_interrupt_with_a_foreign_executor_cancels_pending_chunks(baseline):
-    with cf.ThreadPoolExecutor(1) as pool:
-        with pytest.raises(Interrupted) as info:
-            simulate(baseline, 50_000, 3, executor=pool, chunk_size=100, progress=_interrupt_after_first)
+    with cf.ThreadPoolExecutor(1) as pool, pytest.raises(Interrupted) as info:
+        simulate(baseline, 50_000, 3, executor=pool, chunk_size=100, progress=_interrupt_after_first)
     assert info.value.completed == 100
 
 

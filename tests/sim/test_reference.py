@@ -21,10 +21,10 @@ def grid(phase: int, period: int, t: int) -> int:
 
 def oracle(seed: int, i: int, sensor_period: int, h_ns: int) -> dict[str, int]:
     """The baseline's steps computed directly from run i's random streams."""
-    T0 = max(sensor_period, 40 * MS)  # noqa: N806 - t0 = T_pre = the largest period
+    T0 = max(sensor_period, 40 * MS)  # t0 = T_pre = the largest period
     words = draws.bits(seed, i, draws.PHASES).random_raw(3).tolist()
     ph_da, ph_tp, ph_bc = (draws.phase_from_word(w, 0, p - 1) for w, p in
-                           zip(words, (sensor_period, 40 * MS, 10 * MS)))
+                           zip(words, (sensor_period, 40 * MS, 10 * MS), strict=True))
     us = iter(draws.stream(seed, i, draws.BEHAVIOR, 0).random(400).tolist())
     v, a, t_r = 30.0, 4.0, 0.6
     t = grid(ph_da, sensor_period, T0)
@@ -82,6 +82,7 @@ def test_braking_profile_numbers(baseline):
 
 def test_mean_deceleration_is_a_const_for_other_speeds(baseline):
     import dataclasses
+
     from aebcheck.model import types as t
     model = dataclasses.replace(baseline, scenario=t.Scenario(t.Uniform(20.0, 30.0)))
     batch = simulate(model, 200, 5, jobs=1)

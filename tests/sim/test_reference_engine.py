@@ -14,11 +14,12 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from aebcheck.model import types as t
 from aebcheck.behaviors.declaration import RangeSource
+from aebcheck.model import types as t
 from aebcheck.model.behaviors import BEHAVIORS, GENERIC_EVENTS
 from aebcheck.sim.montecarlo import simulate_chunk
 from aebcheck.sim.run import plan_for, run_row
+
 from reference_engine import simulate_reference
 
 MS = 1_000_000

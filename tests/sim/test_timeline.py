@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 from aebcheck.sim import simulate
@@ -27,7 +29,7 @@ def test_jobs_follow_the_activation_grid_and_explain_the_steps(baseline):
         assert acts == sorted(acts)
         period = getattr(f.activation, "period_ns", None)
         if period:  # periodic: one job per period, none skipped on the plain path
-            assert {b - a for a, b in zip(acts, acts[1:])} == {period}
+            assert {b - a for a, b in itertools.pairwise(acts)} == {period}
         for j in jobs:
             assert j.output_ns is None or j.output_ns >= j.activation_ns
             assert not j.published or j.output_ns is not None

@@ -11,4 +11,4 @@ it, and the paper's design quantities. Modules: ``paths`` (steps -> functions),
 
 from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis, analyze
 
-__all__ = ["analyze", "AnalyticReport", "ConstraintAnalysis"]
+__all__ = ["AnalyticReport", "ConstraintAnalysis", "analyze"]

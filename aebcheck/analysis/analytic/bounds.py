@@ -23,8 +23,8 @@ every execution and link time at its lower (best) or upper (worst) bound.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
@@ -162,7 +162,7 @@ def chain_bounds(path: ChainPath, phases: Mapping[str, int] | None = None) -> Ch
         hyper = math.lcm(*(s.period_ns for s in periodic)) if periodic else 0
         used = tuple((s.function, _fixed_phase(s, phases)) for s in path.source + path.stages if s.periodic)
         enum = Enumeration(used, hyper, int(hi.size), int(lo.min()), int(hi.max()))
-    if phases_free(path) and not phases or enum is None:
+    if (phases_free(path) and not phases) or enum is None:
         best, worst = free_phase_bounds(path)
     else:
         best, worst = enum.best_ns, enum.worst_ns

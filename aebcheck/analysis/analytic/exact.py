@@ -6,8 +6,8 @@ The reference structure, found in the model by the roles its behaviors declare
 exponential sensor; its detection profile must have a range of certain
 detection) feeds, through triggered functions only, a periodic predictor (the
 prediction, horizon ``h``) whose output triggers the warning and brake-request
-decisions; the brake request reaches the actuation through any stages. Every periodic phase is uniform over its period and independent; the ego
-speed is fixed or a discrete choice; execution and link times on these paths are
+decisions; the brake request reaches the actuation through any stages. Every
+periodic phase is uniform over its period and independent; the ego speed is fixed or a discrete choice; execution and link times on these paths are
 fixed.
 
 With relative time ``x`` (0 at t0, the object at the sampler's maximum range
@@ -22,6 +22,7 @@ sample-to-register delay and ``F`` :func:`~.quadrature.no_detection`.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from typing import TypeVar
@@ -30,8 +31,13 @@ import numpy as np
 
 from aebcheck import physics
 from aebcheck.analysis.analytic.paths import bounds_of, data_paths, find_link
-from aebcheck.analysis.analytic.quadrature import (Sampler, no_detection, no_detection_kinks, piecewise_gauss,
-                                                   uniform_sum_cdf)
+from aebcheck.analysis.analytic.quadrature import (
+    Sampler,
+    no_detection,
+    no_detection_kinks,
+    piecewise_gauss,
+    uniform_sum_cdf,
+)
 from aebcheck.analysis.analytic.roles import roles, triggers_on
 from aebcheck.behaviors.declaration import Decides, DetectionProfile
 from aebcheck.model.types import Choice, FixedValue, Function, Model, Periodic
@@ -125,7 +131,7 @@ def _delay(model: Model, path: tuple[str, ...], allow_periodic: bool) -> tuple[f
     """Fixed delay from the output of ``path[0]`` to the output of ``path[-1]``, and
     the periods of the periodic stages on the way (uniform waits)."""
     delay, waits = 0.0, []
-    for prev, fid in zip(path, path[1:]):
+    for prev, fid in itertools.pairwise(path):
         fn = model.function(fid)
         delay += _link(model, prev, fid)
         if isinstance(fn.activation, Periodic):
@@ -159,7 +165,7 @@ def reference_chain(model: Model) -> ReferenceChain:
         speeds = ((sp.value, 1.0),)
     elif isinstance(sp, Choice):
         w = sp.weights or (1.0,) * len(sp.values)
-        speeds = tuple((v, wi / sum(w)) for v, wi in zip(sp.values, w))
+        speeds = tuple((v, wi / sum(w)) for v, wi in zip(sp.values, w, strict=True))
     else:
         raise NotExact("the ego speed must be fixed or a discrete choice")
     profile = source.profile(s.params)

@@ -19,12 +19,13 @@ without a condition. Otherwise the pair is classified by what gates it:
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 from aebcheck.analysis.analytic.roles import event_gating, passes_data, triggers_on
 from aebcheck.model import registry
-from aebcheck.model.types import (Fixed, Function, Link, Model, Observation, Periodic, TimeDistribution,
-                                  Triggered)
+from aebcheck.model.types import Fixed, Function, Link, Model, Observation, Periodic, TimeDistribution, Triggered
+
 
 def bounds_of(dist: TimeDistribution) -> tuple[int, int]:
     """``(min, max)`` ns of a fixed or uniform time."""
@@ -132,7 +133,7 @@ def data_paths(model: Model, start: str, end: str) -> list[tuple[str, ...]]:
             return
         for nxt in consumers.get(node, ()):
             if nxt not in trail:
-                walk(nxt, trail + (nxt,))
+                walk(nxt, (*trail, nxt))
 
     walk(start, (start,))
     return out
@@ -169,7 +170,7 @@ def _gating(model: Model, obs: Observation) -> str:
 def _quiet_hop(model: Model, fns: tuple[str, ...]) -> tuple[str, str] | None:
     """The first ``(reader, source)`` on the path where the data reaches a triggered
     function through an input that does not trigger it (it waits for another input)."""
-    for prev, fid in zip(fns, fns[1:]):
+    for prev, fid in itertools.pairwise(fns):
         if isinstance(model.function(fid).activation, Triggered) and not triggers_on(model, prev, fid):
             return fid, prev
     return None

@@ -74,7 +74,7 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
     out = np.empty_like(c)
     T = s.period
     nodes, weights = _gauss(n)
-    kmax = int(math.ceil(max(float(c.max()), 0.0) / T)) + 2
+    kmax = math.ceil(max(float(c.max()), 0.0) / T) + 2
     ks = np.arange(kmax) * T
     kinks = s.kink_times()
     for lo in range(0, c.size, 512):  # chunks bound the memory of the 4-d arrays

@@ -69,7 +69,7 @@ class AnalyticReport:
 
 
 def _ns(seconds: float) -> int:
-    return int(round(seconds * 1e9))
+    return int(round(seconds * 1e9))  # noqa: RUF046 - round() of a numpy float is a numpy float
 
 
 def _span(req: Requirement) -> Span:
@@ -147,4 +147,4 @@ def analyze(model: Model) -> AnalyticReport:
     return AnalyticReport(FORMAT, model.name, rows, derive(model), why_not)
 
 
-__all__ = ["analyze", "AnalyticReport", "ConstraintAnalysis"]
+__all__ = ["AnalyticReport", "ConstraintAnalysis", "analyze"]

@@ -8,8 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import assert_never
 
-from aebcheck.behaviors.declaration import (Actuation, Decides, Decision, Forward, Prediction, RangeSource, Role,
-                                            Timing)
+from aebcheck.behaviors.declaration import Actuation, Decides, Decision, Forward, Prediction, RangeSource, Role, Timing
 from aebcheck.model import registry
 from aebcheck.model.types import Function, Model
 

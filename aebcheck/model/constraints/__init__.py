@@ -19,7 +19,7 @@ the union) takes part in neither. Design: ``docs/architecture.md``.
 
 from __future__ import annotations
 
-from typing import Any, Union, assert_never, get_args
+from typing import Any, assert_never, get_args
 
 from aebcheck.model.constraints import deceleration, detection, latency, quantity
 from aebcheck.model.constraints.base import ConstraintKind, Quantity, Span
@@ -31,7 +31,7 @@ from aebcheck.model.problems import did_you_mean
 
 #: the shipped kinds' constraints; a new shipped kind adds its dataclass here and
 #: its module's KIND to _SHIPPED
-Constraint = Union[LatencyConstraint, DecelerationConstraint, QuantityConstraint, DetectionConstraint]
+Constraint = LatencyConstraint | DecelerationConstraint | QuantityConstraint | DetectionConstraint
 _SHIPPED: tuple[ConstraintKind[Any], ...] = (latency.KIND, deceleration.KIND, quantity.KIND, detection.KIND)
 
 _BY_NAME: dict[str, ConstraintKind[Any]] = {}
@@ -121,7 +121,22 @@ for _k in _SHIPPED:
     register(_k)
 
 __all__ = [
-    "Constraint", "ConstraintKind", "DecelerationConstraint", "DetectionConstraint", "LatencyConstraint",
-    "QUANTITIES", "QUANTITY_DIMENSIONS", "Quantity", "QuantityConstraint", "Span", "UnknownKind", "kind",
-    "kind_of", "kinds", "latency_span", "register", "timing_span", "unregister",
+    "QUANTITIES",
+    "QUANTITY_DIMENSIONS",
+    "Constraint",
+    "ConstraintKind",
+    "DecelerationConstraint",
+    "DetectionConstraint",
+    "LatencyConstraint",
+    "Quantity",
+    "QuantityConstraint",
+    "Span",
+    "UnknownKind",
+    "kind",
+    "kind_of",
+    "kinds",
+    "latency_span",
+    "register",
+    "timing_span",
+    "unregister",
 ]

@@ -12,8 +12,9 @@ only when a kind evaluates, so that loading a model stays light.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Generic, Literal, Mapping, Protocol, Sequence, TypedDict, TypeVar
+from typing import TYPE_CHECKING, Any, Generic, Literal, Protocol, TypedDict, TypeVar
 
 from aebcheck.physics import TOLERANCE
 

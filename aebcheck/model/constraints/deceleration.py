@@ -6,8 +6,9 @@ an interval of zero or negative length is not measurable (missing).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Literal
 
 from aebcheck.model.constraints.base import (
     FROM,

@@ -8,8 +8,9 @@ occurred (never detected) has the value +inf.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Literal
 
 from aebcheck.model.constraints.base import (
     FROM,

@@ -6,8 +6,9 @@ that enters a budget sum (:mod:`aebcheck.model.budgets`).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Literal
 
 from aebcheck.model.constraints.base import (
     FROM,

@@ -7,8 +7,9 @@ object (m) and the ego ``speed`` (m/s). Compared with the tolerance band of
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Literal
 
 from aebcheck.model.constraints.base import (
     ConstraintKind,

@@ -2,8 +2,14 @@
 
 import numpy as np
 
-from aebcheck.analysis.analytic.bounds import (chain_bounds, classify, davare_bound, duerr_bound,
-                                               enumerate_latencies, free_phase_bounds)
+from aebcheck.analysis.analytic.bounds import (
+    chain_bounds,
+    classify,
+    davare_bound,
+    duerr_bound,
+    enumerate_latencies,
+    free_phase_bounds,
+)
 from aebcheck.analysis.analytic.paths import ChainPath, Stage, resolve
 from aebcheck.model import types as t
 

@@ -93,8 +93,9 @@ def test_error_bound_detects_a_coarse_rule(baseline, monkeypatch):
 
 
 def test_not_exact_for_continuous_speed(baseline):
-    from aebcheck.model import types as t
     import dataclasses
+
+    from aebcheck.model import types as t
     m = dataclasses.replace(baseline, scenario=dataclasses.replace(baseline.scenario, ego_speed=t.Uniform(25, 30)))
     with pytest.raises(exact.NotExact, match="ego speed"):
         exact.reference_chain(m)

@@ -3,8 +3,7 @@
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aebcheck.analysis.analytic.bounds import (davare_bound, duerr_bound, enumerate_latencies,
-                                               free_phase_bounds)
+from aebcheck.analysis.analytic.bounds import davare_bound, duerr_bound, enumerate_latencies, free_phase_bounds
 from aebcheck.analysis.analytic.paths import ChainPath, Stage
 from aebcheck.model import types as t
 

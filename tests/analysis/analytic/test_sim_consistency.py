@@ -19,7 +19,7 @@ def case(request):
 
 
 def test_violation_rates_agree(case):
-    model, report, b = case
+    _model, report, b = case
     t1, t2 = b.time("t1"), b.time("t2")
     lead_bad = (t1 == NEVER) | (t2 == NEVER) | (t2 - t1 < 800_000_000)
     acq = b.time("acquired")
@@ -31,7 +31,7 @@ def test_violation_rates_agree(case):
 
 
 def test_simulated_latencies_within_bounds(case):
-    model, report, b = case
+    _model, report, b = case
     for c in report.constraints:
         if c.best_ns is None:
             continue

@@ -12,13 +12,26 @@ analysis integrates over its table (kinks at the table's distances).
 
 from __future__ import annotations
 
+import itertools
 from bisect import bisect_right
 from collections.abc import Iterable, Mapping
 
 import numpy as np
 
-from aebcheck.behaviors import (POSITIVE, UNIT_INTERVAL, Behavior, Declaration, DetectionProfile, Event, Param,
-                                Params, RangeSource, Stream, Timing, World)
+from aebcheck.behaviors import (
+    POSITIVE,
+    UNIT_INTERVAL,
+    Behavior,
+    Declaration,
+    DetectionProfile,
+    Event,
+    Param,
+    Params,
+    RangeSource,
+    Stream,
+    Timing,
+    World,
+)
 
 
 def _table(params: Params) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -78,7 +91,7 @@ def profile(params: Params) -> DetectionProfile:
     """The table for the analysis: certain up to the last of the leading 1s."""
     distances, probabilities = _table(params)
     certain = None
-    for d, p in zip(distances, probabilities):
+    for d, p in zip(distances, probabilities, strict=True):
         if p < 1.0:
             break
         certain = d
@@ -97,7 +110,7 @@ def check(params: Params) -> Iterable[tuple[str, str]]:
     distances, probabilities = _table(params)
     if len(distances) != len(probabilities):
         yield "probabilities", f"{len(probabilities)} probabilities for {len(distances)} distances"
-    if any(b <= a for a, b in zip(distances, distances[1:])):
+    if any(b <= a for a, b in itertools.pairwise(distances)):
         yield "distances", "the distances must increase strictly"
 
 
