@@ -81,7 +81,8 @@ def analytic_data(model: Model) -> dict[str, Any]:
     as JSON data, so that it survives results.json unchanged. No simulation: cheap."""
     from aebcheck.analysis.analytic import analyze
 
-    return json.loads(json.dumps(analyze(model).to_dict(), ensure_ascii=False, allow_nan=False))
+    data: dict[str, Any] = json.loads(json.dumps(analyze(model).to_dict(), ensure_ascii=False, allow_nan=False))
+    return data
 
 
 def crosscheck(analytic: Mapping[str, Any], entries: Iterable[RequirementResult],

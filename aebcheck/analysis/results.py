@@ -12,15 +12,22 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import Quantity
-from aebcheck.analysis.resultscheck import FORMAT, ResultsError, check, parse  # noqa: F401 (FORMAT: re-exported)
+from aebcheck.analysis.resultscheck import FORMAT as FORMAT  # re-exported: the format to_json writes
+from aebcheck.analysis.resultscheck import ResultsError as ResultsError  # re-exported: what from_json raises
+from aebcheck.analysis.resultscheck import check, parse
 from aebcheck.analysis.rootcause import RootCause
 from aebcheck.analysis.summary import Histogram, Summary
 from aebcheck.analysis.verdicts import compliant
 from aebcheck.model import constraints
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+    D = TypeVar("D", bound=DataclassInstance)
 
 
 @dataclass(frozen=True)
@@ -177,7 +184,8 @@ class Results:
         return compliant([r.verdict for r in self.requirements], allow_inconclusive)  # type: ignore[misc]
 
     def to_dict(self) -> dict[str, Any]:
-        return _plain(self)
+        data: dict[str, Any] = _plain(self)
+        return data
 
     def to_json(self) -> str:
         """The results.json text (UTF-8, 2-space indent, trailing newline)."""
@@ -218,10 +226,10 @@ def _plain(obj: Any) -> Any:
     return obj
 
 
-def _build(cls: type, data: Mapping[str, Any], **nested: Any) -> Any:
+def _build(cls: type[D], data: Mapping[str, Any], **nested: Any) -> D:
     """``cls(**data)`` with JSON keys mapped back, lists as tuples, and ``nested``
     overriding fields that hold dataclasses. A missing required key raises TypeError."""
-    kwargs = {}
+    kwargs: dict[str, Any] = {}
     for f in fields(cls):
         key = _RENAME.get(f.name, f.name)
         if f.name in nested:

@@ -29,7 +29,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from functools import lru_cache
 from importlib import resources
 from itertools import islice, pairwise
-from typing import Any
+from typing import Any, cast
 
 from jsonschema import Draft202012Validator, ValidationError, validators
 
@@ -143,7 +143,10 @@ def _validator() -> Draft202012Validator:
     # an integer is an int, not 1.0 (which the standard also counts): aebcheck writes ints as ints
     checker = Draft202012Validator.TYPE_CHECKER.redefine(
         "integer", lambda _, v: isinstance(v, int) and not isinstance(v, bool))
-    return validators.extend(Draft202012Validator, type_checker=checker)(schema)
+    # types-jsonschema leaves validators.extend unannotated
+    cls: type[Draft202012Validator] = validators.extend(  # type: ignore[no-untyped-call]
+        Draft202012Validator, type_checker=checker)
+    return cls(schema)
 
 
 def _schema_problems(data: Any) -> list[tuple[str, str]]:
@@ -177,7 +180,8 @@ def _short(value: object, width: int = 40) -> str:
 
 def _message(err: ValidationError) -> str:
     """One sentence for a schema error, never quoting more than :func:`_short` of the data."""
-    v, value, inst = err.validator, err.validator_value, err.instance
+    # the schema's keyword, its value there and the offending data: JSON of any shape
+    v, value, inst = err.validator, cast(Any, err.validator_value), cast(Any, err.instance)
     if v == "type":
         expected = " or ".join(_KIND.get(t, t) for t in ([value] if isinstance(value, str) else value))
         shown = "" if isinstance(inst, (dict, list)) or inst is None else f" ({_short(inst)})"
@@ -195,7 +199,8 @@ def _message(err: ValidationError) -> str:
         missing = [k for k in value if k not in inst]
         return f"missing key{'s' if len(missing) > 1 else ''} {', '.join(map(repr, missing))}"
     if v == "additionalProperties":
-        extra = [k for k in inst if k not in err.schema.get("properties", {})]
+        properties = err.schema.get("properties", {}) if isinstance(err.schema, Mapping) else {}
+        extra = [k for k in inst if k not in properties]
         return f"unknown key{'s' if len(extra) > 1 else ''} {', '.join(_short(k) for k in extra[:5])}" + \
             (f" and {len(extra) - 5} more" if len(extra) > 5 else "")
     if v == "pattern":
@@ -263,19 +268,19 @@ def value_problems(data: Mapping[str, Any]) -> list[tuple[str, str]]:
     return out
 
 
-def _counts(out: list, ptr: str, runs: int, violations: int, missing: int) -> None:
+def _counts(out: list[tuple[str, str]], ptr: str, runs: int, violations: int, missing: int) -> None:
     if violations > runs:
         out.append((ptr + "/violations", f"{violations} violations in {runs} runs"))
     if missing > violations:
         out.append((ptr + "/missing", f"{missing} missing runs but {violations} violations (missing ones count)"))
 
 
-def _interval(out: list, ptr: str, interval: Sequence[float]) -> None:
+def _interval(out: list[tuple[str, str]], ptr: str, interval: Sequence[float]) -> None:
     if interval[0] > interval[1]:
         out.append((ptr, f"lower end {interval[0]!r} above upper end {interval[1]!r}"))
 
 
-def _summary(out: list, ptr: str, summary: Mapping[str, Any], runs: int) -> None:
+def _summary(out: list[tuple[str, str]], ptr: str, summary: Mapping[str, Any], runs: int) -> None:
     if summary["count"] > runs:
         out.append((ptr + "/count", f"{summary['count']} values measured in {runs} runs"))
     values = [summary[k] for k in ("min", "p1", "p50", "p99", "max", "mean")]
@@ -285,7 +290,7 @@ def _summary(out: list, ptr: str, summary: Mapping[str, Any], runs: int) -> None
         out.append((ptr, f"count is {summary['count']} but a statistic is null"))
 
 
-def _histogram(out: list, ptr: str, hist: Mapping[str, Any], runs: int) -> None:
+def _histogram(out: list[tuple[str, str]], ptr: str, hist: Mapping[str, Any], runs: int) -> None:
     edges, counts = hist["edges"], hist["counts"]
     if len(edges) != (len(counts) + 1 if counts else 0):
         out.append((ptr + "/edges", f"{len(edges)} edges for {len(counts)} counts "

@@ -58,7 +58,7 @@ def co_violation(requirement: str, r_violated: np.ndarray, budget: str, b_violat
     return RootCause(requirement, budget, both, n_r, n_b, given, given_not, lift, depth is not None, depth)
 
 
-def _sort_key(rc: RootCause, order: int) -> tuple:
+def _sort_key(rc: RootCause, order: int) -> tuple[bool, float, float, int, int]:
     """Positively associated budgets first (lift > 1), then by the share of R's
     violations they accompany, then by lift, closeness in the budget tree,
     and file order."""

@@ -55,8 +55,9 @@ class Histogram:
 
 def measured(ev: Evaluation) -> np.ndarray:
     """The finite values of the runs where nothing was missing."""
-    v = ev.values[~ev.missing]
-    return v[np.isfinite(v)]
+    v: np.ndarray = ev.values[~ev.missing]
+    finite: np.ndarray = v[np.isfinite(v)]
+    return finite
 
 
 def summarize(ev: Evaluation) -> Summary:
@@ -120,7 +121,7 @@ def histogram(ev: Evaluation, bins: int = TARGET_BINS) -> Histogram:
     ks = np.arange(k_lo, k_hi + 1)
     edges = threshold + ks * width
     edges[ks == 0] = threshold  # exactly
-    side = "right" if closed == "left" else "left"
+    side: Literal["left", "right"] = "right" if closed == "left" else "left"
     idx = np.searchsorted(edges, v, side=side) - 1
     counts = np.bincount(idx, minlength=len(edges) - 1)[: len(edges) - 1]
     zero = int(-k_lo)  # index of the threshold edge

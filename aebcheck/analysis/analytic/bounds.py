@@ -58,7 +58,7 @@ class ChainBounds:
 
 
 def _fixed_phase(stage: Stage, phases: Mapping[str, int]) -> int:
-    if not stage.periodic:
+    if stage.phase is None:  # triggered
         return 0
     if stage.function in phases:
         return int(phases[stage.function])
@@ -68,12 +68,24 @@ def _fixed_phase(stage: Stage, phases: Mapping[str, int]) -> int:
 def _through(t: np.ndarray, stage: Stage, phase: int, bound: int) -> tuple[np.ndarray, np.ndarray]:
     """(activation, instant after the stage) for data leaving at ``t``; ``bound`` 0 min, 1 max."""
     arrival = t + (stage.link_min_ns, stage.link_max_ns)[bound]
-    if stage.periodic:
+    if stage.period_ns is not None:
         act = phase - ((phase - arrival) // stage.period_ns) * stage.period_ns  # first >= arrival
     else:
         act = arrival
     done = act + (stage.exec_min_ns, stage.exec_max_ns)[bound] if stage.include_exec else act
     return act, done
+
+
+def _period(stage: Stage) -> int:
+    """The period of a stage the path structure makes periodic."""
+    if stage.period_ns is None:
+        raise ValueError(f"stage {stage.function} is not periodic")
+    return stage.period_ns
+
+
+def _periods(path: ChainPath) -> list[int]:
+    """The periods of the periodic stages of the source and the path."""
+    return [s.period_ns for s in path.source + path.stages if s.period_ns is not None]
 
 
 def _downstream(t: np.ndarray, stages: tuple[Stage, ...], phases: Mapping[str, int], bound: int) -> np.ndarray:
@@ -92,19 +104,19 @@ def enumerate_latencies(path: ChainPath, phases: Mapping[str, int] | None = None
     after the previous one) are returned. None when the hyperperiod is too long.
     """
     phases = dict(phases or {})
-    periodic = [s for s in path.source + path.stages if s.periodic]
-    if not periodic:
+    periods = _periods(path)
+    if not periods:
         t0 = np.zeros(1, dtype=np.int64)
         return _downstream(t0, path.stages, phases, bound) - t0
-    hyper = math.lcm(*(s.period_ns for s in periodic))
+    hyper = math.lcm(*periods)
     src = path.source
     if src and src[-1].exec_min_ns != src[-1].exec_max_ns and path.source_at == "output":
         src = ()
     if src:
-        n = hyper // src[0].period_ns
+        n = hyper // _period(src[0])
         if n > MAX_JOBS:
             return None
-        t = _fixed_phase(src[0], phases) + np.arange(n, dtype=np.int64) * src[0].period_ns
+        t = _fixed_phase(src[0], phases) + np.arange(n, dtype=np.int64) * _period(src[0])
         act = t
         for i, s in enumerate(src):
             act, t = _through(t, s, _fixed_phase(s, phases), bound) if i else (t, t + s.exec_min_ns)
@@ -112,15 +124,15 @@ def enumerate_latencies(path: ChainPath, phases: Mapping[str, int] | None = None
         return _downstream(start, path.stages, phases, bound) - start
     k = next(i for i, s in enumerate(path.stages) if s.periodic)
     q = path.stages[k]
-    n = hyper // q.period_ns
+    n = hyper // _period(q)
     if n > MAX_JOBS:
         return None
     pre = _downstream(np.zeros(1, dtype=np.int64), path.stages[:k], phases, bound)[0]
     pre += (q.link_min_ns, q.link_max_ns)[bound]  # from-instant to arrival at q
-    act = _fixed_phase(q, phases) + np.arange(n, dtype=np.int64) * q.period_ns
+    act = _fixed_phase(q, phases) + np.arange(n, dtype=np.int64) * _period(q)
     done = act + ((q.exec_min_ns, q.exec_max_ns)[bound] if q.include_exec else 0)
     rest = _downstream(done, path.stages[k + 1:], phases, bound) - act
-    return np.concatenate([pre + rest, pre + q.period_ns - 1 + rest])
+    return np.concatenate([pre + rest, pre + _period(q) - 1 + rest])
 
 
 def davare_bound(path: ChainPath) -> int:
@@ -140,13 +152,14 @@ def _r(s: Stage, bound: int) -> int:
 def free_phase_bounds(path: ChainPath) -> tuple[int, int]:
     """Exact ``(best, worst)`` ns over all phases: waits 0, or ``T - 1 ns`` each."""
     best = sum(_r(s, 0) for s in path.stages)
-    worst = sum(_r(s, 1) + (s.period_ns - 1 if s.periodic else 0) for s in path.stages)
+    worst = sum(_r(s, 1) + (s.period_ns - 1 if s.period_ns is not None else 0) for s in path.stages)
     return best, worst
 
 
 def phases_free(path: ChainPath) -> bool:
     """True when some periodic stage's phase is drawn per run (not fixed)."""
-    return any(s.periodic and bounds_of(s.phase)[0] != bounds_of(s.phase)[1] for s in path.source + path.stages)
+    return any(s.phase is not None and bounds_of(s.phase)[0] != bounds_of(s.phase)[1]
+               for s in path.source + path.stages)
 
 
 def chain_bounds(path: ChainPath, phases: Mapping[str, int] | None = None) -> ChainBounds:
@@ -158,8 +171,8 @@ def chain_bounds(path: ChainPath, phases: Mapping[str, int] | None = None) -> Ch
     hi = enumerate_latencies(path, phases, 1)
     enum = None
     if lo is not None and hi is not None:
-        periodic = [s for s in path.source + path.stages if s.periodic]
-        hyper = math.lcm(*(s.period_ns for s in periodic)) if periodic else 0
+        periods = _periods(path)
+        hyper = math.lcm(*periods) if periods else 0
         used = tuple((s.function, _fixed_phase(s, phases)) for s in path.source + path.stages if s.periodic)
         enum = Enumeration(used, hyper, int(hi.size), int(lo.min()), int(hi.max()))
     if (phases_free(path) and not phases) or enum is None:

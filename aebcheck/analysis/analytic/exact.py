@@ -7,8 +7,8 @@ exponential sensor; its detection profile must have a range of certain
 detection) feeds, through triggered functions only, a periodic predictor (the
 prediction, horizon ``h``) whose output triggers the warning and brake-request
 decisions; the brake request reaches the actuation through any stages. Every
-periodic phase is uniform over its period and independent; the ego speed is fixed or a discrete choice; execution and link times on these paths are
-fixed.
+periodic phase is uniform over its period and independent; the ego speed is
+fixed or a discrete choice; execution and link times on these paths are fixed.
 
 With relative time ``x`` (0 at t0, the object at the sampler's maximum range
 ``r_max``) the predictor's activation at ``x`` sees
@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -39,13 +40,17 @@ from aebcheck.analysis.analytic.quadrature import (
     uniform_sum_cdf,
 )
 from aebcheck.analysis.analytic.roles import roles, triggers_on
-from aebcheck.behaviors.declaration import Decides, DetectionProfile
-from aebcheck.model.types import Choice, FixedValue, Function, Model, Periodic
+from aebcheck.behaviors.declaration import Decides, DetectionProfile, FloatArray
+from aebcheck.model.types import Choice, FixedValue, Function, Model, Periodic, TimeDistribution
 
 NS = 1e-9
 R = TypeVar("R")
 #: Gauss-Legendre points per piece: the result uses FINE, the error bound compares with COARSE
 COARSE, FINE = 16, 32
+#: ``g(k, u, x_w, v)``: what a warning ``k`` periods late at phase offsets ``u`` contributes
+Weight = Callable[[int, FloatArray, float, float], FloatArray]
+#: ``(x_w, kmax, v)`` -> the offsets ``u`` at which ``g`` jumps
+WeightBreaks = Callable[[float, int, float], list[float]]
 
 
 class NotExact(ValueError):
@@ -99,7 +104,7 @@ class ReferenceChain:
         return (self.profile.max_range - d_theta) / v - self.horizon
 
 
-def _fixed(dist, what: str) -> float:
+def _fixed(dist: TimeDistribution, what: str) -> float:
     lo, hi = bounds_of(dist)
     if lo != hi:
         raise NotExact(f"{what} must be fixed for the exact integration")
@@ -161,6 +166,7 @@ def reference_chain(model: Model) -> ReferenceChain:
     pred, prediction = predicting
     sampler, predictor = s.id, pred.id
     sp = model.scenario.ego_speed
+    speeds: tuple[tuple[float, float], ...]
     if isinstance(sp, FixedValue):
         speeds = ((sp.value, 1.0),)
     elif isinstance(sp, Choice):
@@ -185,7 +191,8 @@ def reference_chain(model: Model) -> ReferenceChain:
                                 or not triggers_on(model, predictor, fid)):
             raise NotExact(f"{fid} must be triggered by the predictor")
     wd = _delay(model, (predictor, warner), False)[0] if warner else 0.0
-    bd, bw = (0.0, ())
+    bd: float = 0.0
+    bw: tuple[float, ...] = ()
     if collider and brake:
         bd, bw = _delay(model, _path(model, predictor, brake), allow_periodic=True)
     b = model.vehicle.braking
@@ -212,7 +219,8 @@ def conditions(ref: ReferenceChain) -> tuple[str, ...]:
     )
 
 
-def _estimate(ref: ReferenceChain, compute, method: str, extra: tuple[str, ...] = ()) -> ExactProbability:
+def _estimate(ref: ReferenceChain, compute: Callable[[int], float], method: str,
+              extra: tuple[str, ...] = ()) -> ExactProbability:
     fine, coarse = compute(FINE), compute(COARSE)
     return ExactProbability(float(fine), float(max(abs(fine - coarse), 1e-15)), method, conditions(ref) + extra)
 
@@ -225,7 +233,7 @@ def acquisition_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
     return _estimate(ref, compute, "F(deadline), Gauss-Legendre over the sampler phase")
 
 
-def _lateness_integral(ref: ReferenceChain, v: float, n: int, g, g_breaks) -> float:
+def _lateness_integral(ref: ReferenceChain, v: float, n: int, g: Weight, g_breaks: WeightBreaks) -> float:
     """``(1/T) int_0^T sum_k P(K = k | u) g(k, u) du`` for one speed."""
     s, T = ref.sampler_at(v), ref.predictor_period
     xw = ref.crossing(ref.warn_threshold, v)
@@ -235,10 +243,11 @@ def _lateness_integral(ref: ReferenceChain, v: float, n: int, g, g_breaks) -> fl
         shift = xw + (k - 1) * T - ref.avail_delay
         breaks += [c - shift for c in no_detection_kinks(s, shift, shift + T)]
 
-    def integrand(u: np.ndarray) -> np.ndarray:
+    def integrand(u: FloatArray) -> FloatArray:
         c = np.concatenate([xw + u + (k - 1) * T - ref.avail_delay for k in range(1, kmax + 1)])
         surv = np.vstack([np.ones_like(u), no_detection(s, c, n).reshape(kmax, u.size), np.zeros_like(u)])
-        return sum((surv[k] - surv[k + 1]) * g(k, u, xw, v) for k in range(kmax + 1))
+        total: FloatArray = sum((surv[k] - surv[k + 1]) * g(k, u, xw, v) for k in range(kmax + 1))
+        return total
 
     return piecewise_gauss(integrand, 0.0, T, breaks, n) / T
 
@@ -247,10 +256,10 @@ def warning_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
     """``P(warning - t0 > deadline)``."""
     T = ref.predictor_period
 
-    def g(k, u, xw, v):
+    def g(k: int, u: FloatArray, xw: float, v: float) -> FloatArray:
         return (xw + u + k * T + ref.warn_delay > deadline).astype(float)
 
-    def g_breaks(xw, kmax, v):
+    def g_breaks(xw: float, kmax: int, v: float) -> list[float]:
         return [deadline - ref.warn_delay - xw - k * T for k in range(kmax + 1)]
 
     return _estimate(ref, lambda n: sum(w * _lateness_integral(ref, v, n, g, g_breaks) for v, w in ref.speeds),
@@ -272,12 +281,12 @@ def lead_short(ref: ReferenceChain, minimum: float) -> ExactProbability:
         if ref.crossing(ref.brake_threshold, v) < s.x_g + s.period + ref.avail_delay:
             raise NotExact("the brake decision may itself wait for a detection")
 
-    def g(k, u, xw, v):
+    def g(k: int, u: FloatArray, xw: float, v: float) -> FloatArray:
         lead0 = (_brake_periods(ref, u, xw, v) - k) * T + ref.brake_delay - ref.warn_delay
         # P(waits < minimum - lead0); constant in u between the jumps of n(u), so no extra breaks
         return uniform_sum_cdf(minimum - lead0, ref.brake_waits)
 
-    def g_breaks(xw, kmax, v):
+    def g_breaks(xw: float, kmax: int, v: float) -> list[float]:
         delta = ref.crossing(ref.brake_threshold, v) - xw
         return [delta - j * T for j in range(-1, int(delta / T) + 2)]
 

@@ -19,6 +19,7 @@ without a condition. Otherwise the pair is classified by what gates it:
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import dataclass
 
@@ -41,7 +42,8 @@ class Stage:
     (last-is-best register), a triggered one is activated by the arrival itself;
     the job outputs ``exec`` later (counted only if ``include_exec``).
     ``inherited_period_ns`` is the period of the stream that activates a
-    triggered stage (what Davare et al. charge it).
+    triggered stage (what Davare et al. charge it). ``phase`` is set exactly when
+    ``period_ns`` is.
     """
 
     function: str
@@ -53,6 +55,10 @@ class Stage:
     link_max_ns: int = 0
     include_exec: bool = True
     inherited_period_ns: int = 0
+
+    def __post_init__(self) -> None:
+        if (self.period_ns is None) != (self.phase is None):
+            raise ValueError(f"stage {self.function}: a phase exactly when there is a period")
 
     @property
     def periodic(self) -> bool:
@@ -105,12 +111,11 @@ def _stage(model: Model, fn: Function, prev: Function | None, include_exec: bool
     lo, hi = bounds_of(fn.execution)
     llo, lhi = _link(model, prev, fn) if prev is not None else (0, 0)
     act = fn.activation
-    periodic = isinstance(act, Periodic)
-    return Stage(fn.id, act.period_ns if periodic else None, act.phase if periodic else None,
-                 lo, hi, llo, lhi, include_exec, inherited_period(model, fn.id))
+    period, phase = (act.period_ns, act.phase) if isinstance(act, Periodic) else (None, None)
+    return Stage(fn.id, period, phase, lo, hi, llo, lhi, include_exec, inherited_period(model, fn.id))
 
 
-def inherited_period(model: Model, fid: str, _seen: frozenset = frozenset()) -> int:
+def inherited_period(model: Model, fid: str, _seen: frozenset[str] = frozenset()) -> int:
     """Period of a function, or of the nearest periodic function feeding it (0 if none)."""
     fn = model.function(fid)
     if isinstance(fn.activation, Periodic):
@@ -180,53 +185,53 @@ def resolve(model: Model, from_step: str, to_step: str) -> StepPair:
     """Classify the latency ``t(to_step) - t(from_step)`` (steps realised to white-box)."""
     fo = model.step(model.realization(from_step)).observes
     to = model.step(model.realization(to_step)).observes
-    pair = dict(from_step=from_step, to_step=to_step, from_obs=fo, to_obs=to)
+    pair = functools.partial(StepPair, from_step=from_step, to_step=to_step, from_obs=fo, to_obs=to)
     if fo is None or to is None:
-        return StepPair(kind="unobserved", reason="a step observes no event", **pair)
+        return pair(kind="unobserved", reason="a step observes no event")
     gf, gt = _gating(model, fo), _gating(model, to)
-    if gf == "scenario":
-        return StepPair(kind="scenario", reason=(
+    if fo.function is None:  # a scenario event (_gating: "scenario")
+        return pair(kind="scenario", reason=(
             "starts at a scenario event (t0): the latency includes the approach physics and "
-            "the sensor's random detection, not only timing"), **pair)
+            "the sensor's random detection, not only timing"))
     if "unconditioned" in (gf, gt):
-        return StepPair(kind="unconditioned", reason=(
+        return pair(kind="unconditioned", reason=(
             "a generic activation/output event occurs first at the start of the run, "
-            "unrelated to the data"), **pair)
+            "unrelated to the data"))
     given = gf == "probabilistic"
     if fo.function == to.function:
         if fo.event == to.event and fo.at == "activation" and to.at == "output":
             g0 = _stage(model, model.function(fo.function), None)
             job = Stage(g0.function, None, None, g0.exec_min_ns, g0.exec_max_ns)  # no wait: the same job
             path = ChainPath((fo.function,), (job,), _source(model, fo.function), "activation")
-            return StepPair(kind="timing", reason="activation to output of one job: its execution time",
-                            given_detection=given, path=path, **pair)
+            return pair(kind="timing", reason="activation to output of one job: its execution time",
+                            given_detection=given, path=path)
         if fo.event == to.event and fo.at == to.at:
             path = ChainPath((fo.function,), (), _source(model, fo.function), fo.at)
-            return StepPair(kind="timing", reason="the same instant", given_detection=given, path=path, **pair)
-        return StepPair(kind="physics", reason=(
+            return pair(kind="timing", reason="the same instant", given_detection=given, path=path)
+        return pair(kind="physics", reason=(
             "two events of one function separated by its behavior (e.g. the braking "
-            "profile), not by scheduling"), **pair)
-    paths = data_paths(model, fo.function, to.function)
+            "profile), not by scheduling"))
+    paths = data_paths(model, fo.function, to.function) if to.function is not None else []
     if not paths:
-        return StepPair(kind="no-path", reason=(
+        return pair(kind="no-path", reason=(
             f"{fo.function} does not feed {to.function}: the steps lie on different branches, "
-            "so their distance is set by the decisions (TTR thresholds), not by a data path"), **pair)
+            "so their distance is set by the decisions (TTR thresholds), not by a data path"))
     if len(paths) > 1:
-        return StepPair(kind="no-path", reason="several data paths; the reaction bound is per path", **pair)
+        return pair(kind="no-path", reason="several data paths; the reaction bound is per path")
     fns = paths[0]
     quiet = _quiet_hop(model, fns)
     if quiet is not None:
-        return StepPair(kind="no-path", reason=(
+        return pair(kind="no-path", reason=(
             f"{quiet[0]} reads {quiet[1]} through an input that does not trigger it: the data waits for "
-            "another input's arrival, not only for scheduling"), **pair)
+            "another input's arrival, not only for scheduling"))
     behaviors = registry.current()
     inner = [behaviors[model.function(f).behavior].role.role for f in fns[1:-1]]
     if gt == "decision" or any(passes_data(role) == "decision" for role in inner):
-        return StepPair(kind="decision", reason=(
+        return pair(kind="decision", reason=(
             "a TTR-threshold decision gates the path: the to step waits for the physical "
-            "crossing, not only for the data"), **pair)
+            "crossing, not only for the data"))
     if gt == "physics":
-        return StepPair(kind="physics", reason="the to step is timed by the vehicle dynamics", **pair)
+        return pair(kind="physics", reason="the to step is timed by the vehicle dynamics")
     stages: list[Stage] = []
     if fo.at == "activation":  # the from job's own execution is part of the latency
         g0 = _stage(model, model.function(fns[0]), None)
@@ -239,4 +244,4 @@ def resolve(model: Model, from_step: str, to_step: str) -> StepPair:
     why = "reaction latency along the data path " + " -> ".join(fns)
     if given:
         why += ", conditional on the detection (the from step is probabilistic)"
-    return StepPair(kind="timing", reason=why, given_detection=given, path=path, **pair)
+    return pair(kind="timing", reason=why, given_detection=given, path=path)

@@ -12,12 +12,13 @@ Times here are float seconds relative to t0.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
 
-from aebcheck.behaviors.declaration import DetectionProfile
+from aebcheck.behaviors.declaration import DetectionProfile, FloatArray
 
 
 @dataclass(frozen=True)
@@ -125,7 +126,7 @@ def uniform_sum_cdf(z: np.ndarray, widths: tuple[float, ...]) -> np.ndarray:
     return np.clip(total / (math.factorial(m) * math.prod(ws)), 0.0, 1.0)
 
 
-def piecewise_gauss(f, lo: float, hi: float, breaks: list[float], n: int) -> float:
+def piecewise_gauss(f: Callable[[FloatArray], FloatArray], lo: float, hi: float, breaks: list[float], n: int) -> float:
     """``int_lo^hi f`` (``f`` vectorised), ``n``-point Gauss-Legendre per piece between
     the sorted, de-duplicated ``breaks`` inside ``(lo, hi)``."""
     pts = sorted({lo, hi, *(b for b in breaks if lo < b < hi)})

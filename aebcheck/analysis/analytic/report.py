@@ -15,7 +15,9 @@ Each constraint says on what its bound rests (``basis``):
 
 from __future__ import annotations
 
+import functools
 from dataclasses import asdict, dataclass
+from typing import Any
 
 from aebcheck.analysis.analytic import exact
 from aebcheck.analysis.analytic.bounds import chain_bounds, classify
@@ -44,7 +46,7 @@ class ConstraintAnalysis:
     worst_is_supremum: bool  # worst approached but not reached
     davare_ns: int | None
     duerr_ns: int | None
-    enumeration: dict | None
+    enumeration: dict[str, Any] | None
     classification: str  # feasible | infeasible | depends on phase | depends on detection | not applicable
     probability: exact.ExactProbability | None
     max_violation_rate: float
@@ -60,7 +62,7 @@ class AnalyticReport:
     quantities: tuple[Quantity, ...]
     exact_note: str  # why exact probabilities are missing, if they are
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """Plain JSON-ready data (nested dataclasses become dicts, tuples lists)."""
         return asdict(self)
 
@@ -78,7 +80,7 @@ def _span(req: Requirement) -> Span:
     return span
 
 
-def _prob_class(best: int, worst: int, lo, hi, p: exact.ExactProbability | None) -> str:
+def _prob_class(best: int, worst: int, lo: int | None, hi: int | None, p: exact.ExactProbability | None) -> str:
     cls = classify(best, worst, lo, hi)
     return "depends on detection" if cls == "depends on phase" or (p is not None and p.value > 0 and cls != "infeasible") else cls
 
@@ -87,20 +89,20 @@ def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, w
     c = _span(req)
     lo, hi = c.min_ns, c.max_ns
     pair = resolve(model, c.from_step, c.to_step)
-    base = dict(requirement=req.id, level=req.level, from_step=c.from_step, to_step=c.to_step, min_ns=lo, max_ns=hi,
-                pair=pair.kind, max_violation_rate=req.acceptance.max_violation_rate)
-    none = dict(basis="none", best_ns=None, worst_ns=None, worst_is_supremum=False, davare_ns=None, duerr_ns=None,
-                enumeration=None, classification="not applicable", probability=None, meets_acceptance=None)
+    row = functools.partial(ConstraintAnalysis, requirement=req.id, level=req.level, from_step=c.from_step,
+                            to_step=c.to_step, min_ns=lo, max_ns=hi, pair=pair.kind,
+                            max_violation_rate=req.acceptance.max_violation_rate)
     if pair.kind == "timing":
+        assert pair.path is not None  # resolve() gives every timing pair its path
         b = chain_bounds(pair.path)
         cls = classify(b.best_ns, b.worst_ns, lo, hi)
-        return ConstraintAnalysis(**base, basis="timing, given detection" if pair.given_detection else "timing",
-                                  best_ns=b.best_ns, worst_ns=b.worst_ns, worst_is_supremum=False,
-                                  davare_ns=b.davare_ns, duerr_ns=b.duerr_ns,
-                                  enumeration=asdict(b.enumeration) if b.enumeration else None,
-                                  classification=cls, probability=None, meets_acceptance=None, note=pair.reason)
+        return row(basis="timing, given detection" if pair.given_detection else "timing",
+                   best_ns=b.best_ns, worst_ns=b.worst_ns, worst_is_supremum=False,
+                   davare_ns=b.davare_ns, duerr_ns=b.duerr_ns,
+                   enumeration=asdict(b.enumeration) if b.enumeration else None,
+                   classification=cls, probability=None, meets_acceptance=None, note=pair.reason)
     fo, to = pair.from_obs, pair.to_obs
-    special = None
+    special: tuple[str, tuple[float, float], exact.ExactProbability, str] | None = None
     if ref is not None and to is not None and fo is not None:
         certain = ref.profile.labels[0]  # the certain range's name, e.g. r_g
         try:
@@ -125,15 +127,17 @@ def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, w
             why_not = str(exc)
     if special is None:
         extra = f"; exact probability not available: {why_not}" if why_not and pair.kind != "physics" else ""
-        return ConstraintAnalysis(**base, **none, note=pair.reason + extra)
+        return row(basis="none", best_ns=None, worst_ns=None, worst_is_supremum=False, davare_ns=None, duerr_ns=None,
+                   enumeration=None, classification="not applicable", probability=None, meets_acceptance=None,
+                   note=pair.reason + extra)
     basis, (best, worst), prob, note = special
     best_ns, worst_ns = _ns(best), _ns(worst)
     # worst is a supremum (approached, not reached): compare it strictly
     cls = _prob_class(best_ns, worst_ns - (1 if hi is not None else 0), lo, hi, prob)
-    meets = prob.value <= req.acceptance.max_violation_rate if prob is not None else None
-    return ConstraintAnalysis(**base, basis=basis, best_ns=best_ns, worst_ns=worst_ns, worst_is_supremum=True,
-                              davare_ns=None, duerr_ns=None, enumeration=None, classification=cls,
-                              probability=prob, meets_acceptance=meets, note=note)
+    meets = prob.value <= req.acceptance.max_violation_rate
+    return row(basis=basis, best_ns=best_ns, worst_ns=worst_ns, worst_is_supremum=True,
+               davare_ns=None, duerr_ns=None, enumeration=None, classification=cls,
+               probability=prob, meets_acceptance=meets, note=note)
 
 
 def analyze(model: Model) -> AnalyticReport:
