@@ -11,6 +11,11 @@ ramps linearly from 0 to ``a`` over ``t_r`` (response phase), then stays at ``a`
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # numpy is imported only where arrays are used
+    import numpy as np
+    import numpy.typing as npt
 
 
 def response_distance(v: float, a: float, t_r: float) -> float:
@@ -108,7 +113,7 @@ def distance_for_ttr(ttr: float, v: float, a: float, t_r: float) -> float:
     return stopping_distance(v, a, t_r) + v * ttr
 
 
-def detection_probability_array(d, r_g: float, r_max: float, lam: float = 1.0):
+def detection_probability_array(d: npt.ArrayLike, r_g: float, r_max: float, lam: float = 1.0) -> npt.NDArray[np.float64]:
     """:func:`detection_probability` element-wise over a numpy array of distances."""
     import numpy as np
 

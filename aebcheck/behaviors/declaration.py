@@ -279,7 +279,8 @@ def _contradictions(d: Declaration) -> Iterable[str]:
     """What makes a declaration unusable, one sentence each."""
     if not isinstance(d.name, str) or "." not in d.name or d.name != d.name.strip():
         yield "the name must be 'kind.variant', e.g. 'sensor.camera_table'"
-    if not (isinstance(d.simulation, type) and issubclass(d.simulation, Behavior)):
+    simulation: object = d.simulation  # a plugin's declaration: checked, not trusted
+    if not (isinstance(simulation, type) and issubclass(simulation, Behavior)):
         yield "simulation must be a subclass of aebcheck.behaviors.Behavior"
     names = [p.name for p in d.params]
     if len(set(names)) != len(names):
@@ -299,5 +300,6 @@ def _contradictions(d: Declaration) -> Iterable[str]:
     for needed in _role_events(d.role):
         if needed not in events:
             yield f"its role names event {needed!r}, which it does not declare"
-    if not isinstance(d.role, (RangeSource, Forward, Prediction, Decision, Actuation)):
+    role: object = d.role
+    if not isinstance(role, (RangeSource, Forward, Prediction, Decision, Actuation)):
         yield "role must be one of RangeSource, Forward, Prediction, Decision, Actuation"

@@ -39,6 +39,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+import numpy.typing as npt
 
 from aebcheck.model import types as t
 
@@ -78,7 +79,7 @@ def _mulhilo(a: np.ndarray, m: np.uint64) -> tuple[np.ndarray, np.ndarray]:
     return a_hi * m_hi + (lh >> _S32) + (hl >> _S32) + (mid >> _S32), a * m
 
 
-def philox_blocks(seed: int, c0, c1, c2, c3) -> np.ndarray:
+def philox_blocks(seed: int, c0: npt.ArrayLike, c1: npt.ArrayLike, c2: npt.ArrayLike, c3: npt.ArrayLike) -> np.ndarray:
     """Philox4x64-10 of the counters ``(c0, c1, c2, c3)`` (broadcast uint64 arrays)
     under :func:`key`; returns shape ``(..., 4)``: the block's four words."""
     x = [np.array(np.broadcast_to(c, np.broadcast(c0, c1, c2, c3).shape), dtype=_U64) for c in (c0, c1, c2, c3)]
@@ -100,7 +101,12 @@ def words(seed: int, runs: np.ndarray, purpose: int, index: int, n: int) -> np.n
     return out.reshape(len(runs), n)
 
 
-def prefetch(seed: int, start: int, stop: int, n_phases: int, uniform_streams: dict[int, int]):
+#: the hot draws of a chunk of runs: per run its phase words (None without random
+#: phases), and per function its prefetched uniforms per run (:func:`prefetch`)
+Prefetched = tuple[list[list[int]] | None, dict[int, list[list[float]]]]
+
+
+def prefetch(seed: int, start: int, stop: int, n_phases: int, uniform_streams: dict[int, int]) -> Prefetched:
     """The hot draws of runs ``start .. stop - 1`` in one pass: ``(phases, heads)`` with
     ``phases[k]`` the phase words of run ``start + k`` (a list of ``n_phases`` ints;
     None without random phases) and ``heads[f][k]`` its first ``uniform_streams[f]``
@@ -121,7 +127,7 @@ class Stream:
     def __init__(self, seed: int, run: int, purpose: int, index: int = 0, head: list[float] | None = None):
         self.seed, self.run, self.purpose, self.index, self.head = seed, run, purpose, index, head
 
-    def bits(self, block: int = 0):
+    def bits(self, block: int = 0) -> np.random.Philox:
         return bits(self.seed, self.run, self.purpose, self.index, block)
 
     def uniforms(self) -> UniformBlock:
@@ -137,7 +143,8 @@ class UniformBlock:
     __slots__ = ("_buf", "_k", "_rng", "_size", "_stream")
 
     def __init__(self, source: Stream, size: int = 16):
-        self._stream, self._rng, self._size = source, None, size
+        self._stream, self._size = source, size
+        self._rng: np.random.Philox | None = None
         self._buf, self._k = source.head or [], 0
 
     def next(self) -> float:
@@ -160,13 +167,18 @@ def draw_time(dist: t.TimeDistribution, rng: np.random.Generator | None) -> int:
     """An integer-ns instant or duration from ``dist`` (``rng`` unused when fixed)."""
     if isinstance(dist, t.Fixed):
         return dist.value_ns
+    if rng is None:
+        raise ValueError("a random time needs a stream")
     return int(rng.integers(dist.min_ns, dist.max_ns, endpoint=True))
 
 
-def draw_value(dist: t.ValueDistribution, rng: np.random.Generator) -> float:
-    """A scalar from a scenario distribution; a truncated normal resamples until in range."""
+def draw_value(dist: t.ValueDistribution, rng: np.random.Generator | None) -> float:
+    """A scalar from a scenario distribution (``rng`` unused when fixed); a truncated
+    normal resamples until in range."""
     if isinstance(dist, t.FixedValue):
         return float(dist.value)
+    if rng is None:
+        raise ValueError("a random value needs a stream")
     if isinstance(dist, t.Uniform):
         return float(rng.uniform(dist.min, dist.max))
     if isinstance(dist, t.Normal):

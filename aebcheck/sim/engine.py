@@ -37,12 +37,15 @@ hand it to the handler of its kind (:meth:`Engine.loop`).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from enum import IntEnum
 from heapq import heappop, heappush, heappushpop
+from typing import Any
 
+from aebcheck.behaviors.runtime import Behavior
 from aebcheck.model.types import MAX_EVENTS_PER_RUN
 from aebcheck.model.units import format_ns
-from aebcheck.sim.plan import SimulationError
+from aebcheck.sim.plan import Observers, Plan, Reader, SimulationError
 from aebcheck.sim.trace import NEVER
 
 
@@ -56,10 +59,16 @@ class Kind(IntEnum):
 
 
 ACTIVATION, PUBLICATION, DELIVERY, END = Kind
+#: a heap entry: (t, priority, sequence, kind, f, payload)
+Entry = tuple[int, int, int, Kind, int, Any]
+#: one job in the log: (f, activation, output or None, published)
+JobRecord = tuple[int, int, int | None, bool]
+#: what handles a popped entry of one kind: (t, f, payload)
+Handler = Callable[[int, int, Any], None]
 #: Priority of publications and deliveries; an activation of ``f`` has ``1 + rank(f)``.
 VISIBLE = 0
 #: Pushed once every observed step has been recorded: it comes before everything.
-COMPLETE = (-1, -1, 0, END, -1, None)
+COMPLETE: Entry = (-1, -1, 0, END, -1, None)
 #: Entries processed after the limit to find the function that floods the queue.
 FLOOD_WINDOW = 100_000
 
@@ -104,7 +113,41 @@ class Engine:
         "wakes",
     )
 
-    def __init__(self, plan, behaviors, phases, exec_time, latency, shortcuts: bool = True):
+    plan: Plan
+    behaviors: Sequence[Behavior]
+    phases: Sequence[int | None]
+    exec_time: Callable[[int], int]
+    latency: Callable[[int], int]
+    shortcuts: bool
+    times: list[int]
+    pending: int
+    observers: dict[tuple[int, str], Observers]
+    fixed_exec: tuple[int | None, ...]
+    events: int
+    job_f: int
+    job_t: int
+    job_out: int | None
+    log: list[JobRecord] | None
+    heap: list[Entry]
+    nxt: Entry | None
+    seq: int
+    # set up by run()
+    period: tuple[int, ...]
+    prio: tuple[int, ...]
+    fanout: tuple[tuple[Reader, ...], ...]
+    jobs: list[Callable[[int], object]]
+    slots: list[list[Any]]
+    wakes: list[Callable[[int], int | None] | None]
+    stays_awake: tuple[bool, ...]
+    obs_act: list[Observers | None]
+    obs_out: list[Observers | None]
+    dormant: list[bool]
+    next_min: list[int]
+    stamps: list[list[tuple[int, int]]]
+    handlers: list[Handler]
+
+    def __init__(self, plan: Plan, behaviors: Sequence[Behavior], phases: Sequence[int | None],
+                 exec_time: Callable[[int], int], latency: Callable[[int], int], shortcuts: bool = True) -> None:
         self.plan, self.behaviors, self.phases = plan, behaviors, phases
         self.exec_time, self.latency, self.shortcuts = exec_time, latency, shortcuts
         self.times = [NEVER] * plan.columns  # per white-box step column
@@ -113,8 +156,8 @@ class Engine:
         self.events = 0
         self.job_f, self.job_t, self.job_out = -1, 0, None
         #: None, or a list that receives ``(f, activation, output or None, published)`` per job
-        self.log: list | None = None
-        self.heap: list = []
+        self.log = None
+        self.heap = []
         for b in behaviors:
             b.engine = self
 
@@ -126,7 +169,7 @@ class Engine:
         if cols is not None:
             self._record(cols, self.job_t, self.output_time() if at_output is None else at_output)
 
-    def _record(self, cols, t_act: int, t_out: int) -> None:
+    def _record(self, cols: Observers, t_act: int, t_out: int) -> None:
         times = self.times
         for col, at_activation in cols:
             if times[col] == NEVER:
@@ -144,7 +187,7 @@ class Engine:
         return self.job_out
 
     # -- scheduling -------------------------------------------------------------------
-    def push(self, t: int, priority: int, kind: Kind, f: int, payload=None) -> None:
+    def push(self, t: int, priority: int, kind: Kind, f: int, payload: Any = None) -> None:
         """Schedule an entry. The newest waits outside the heap until the next pop,
         where ``heappushpop`` returns it at once if it is the earliest (one heap
         operation saved per entry; the order is the same)."""
@@ -157,10 +200,11 @@ class Engine:
     def grid(self, f: int, t: int) -> int:
         """First periodic instant of ``f`` at or after ``t``: ``phase + ceil((t - phase)/P) P``."""
         phase, period = self.phases[f], self.period[f]
+        assert phase is not None  # only a periodic function has a grid
         return phase if t <= phase else phase - ((phase - t) // period) * period
 
     # -- the handlers, one per kind ------------------------------------------------------
-    def activate(self, t: int, f: int, _=None) -> None:
+    def activate(self, t: int, f: int, _: object = None) -> None:
         """A job of ``f`` at ``t``: record, run it, schedule the next periodic
         activation, then its result (now if its execution time is 0)."""
         oa = self.obs_act[f]
@@ -171,10 +215,11 @@ class Engine:
         value = self.jobs[f](t)
         period = self.period[f]
         if period:
-            if self.wakes[f] is None:
+            wake = self.wakes[f]
+            if wake is None:
                 self.push(t + period, self.prio[f], ACTIVATION, f)
             else:
-                self.wake_up(t, f)
+                self.wake_up(t, f, wake)
         log = self.log
         if value is None:
             if log is not None:
@@ -192,11 +237,11 @@ class Engine:
         elif self.fanout[f]:  # a publication nobody reads changes nothing
             self.push(t_out, VISIBLE, PUBLICATION, f, value)
 
-    def wake_up(self, t: int, f: int) -> None:
+    def wake_up(self, t: int, f: int, wake: Callable[[int], int | None]) -> None:
         """Schedule the next activation of periodic ``f`` after its job at ``t`` as its
         behavior's ``wake`` and ``retired`` allow (the shortcut path)."""
         t_next = t + self.period[f]
-        w = None if self.behaviors[f].retired else self.wakes[f](t_next)
+        w = None if self.behaviors[f].retired else wake(t_next)
         if w is None:  # asleep until an input arrives (publish() wakes it)
             self.dormant[f], self.next_min[f] = True, t_next
             return
@@ -206,7 +251,7 @@ class Engine:
             self.wakes[f] = None
         self.push(t_next, self.prio[f], ACTIVATION, f)
 
-    def publish(self, t: int, f: int, value, targets=None) -> None:
+    def publish(self, t: int, f: int, value: Any, targets: Sequence[Reader] | None = None) -> None:
         """``value`` of ``f`` becomes visible at ``t`` to ``targets`` (default: every
         reader of ``f``): at once on its component (and over a link whose latency is
         0 this time), after the link's latency elsewhere. In the register, it
@@ -229,11 +274,11 @@ class Engine:
                 wake = self.wakes[reader]
                 if wake is None or (not self.behaviors[reader].retired and wake(t) is not None):
                     self.push(t, reader_prio, ACTIVATION, reader)
-                elif self.obs_act[reader] is not None:  # skipped, but an activation all the same
-                    self._record(self.obs_act[reader], t, t)
+                elif (oa := self.obs_act[reader]) is not None:  # skipped, but an activation all the same
+                    self._record(oa, t, t)
                     self.obs_act[reader] = None
 
-    def deliver(self, t: int, reader: int, payload) -> None:
+    def deliver(self, t: int, reader: int, payload: tuple[int, Any, tuple[int, int] | None]) -> None:
         """A value reaches ``reader`` over a link (its last hop: no latency left); one
         overtaken by a newer value is dropped (last-is-best keeps the newest)."""
         slot, value, stamp = payload
@@ -281,7 +326,7 @@ class Engine:
         self.stays_awake = plan.stays_awake
         self.obs_act, self.obs_out = list(plan.obs_activation), list(plan.obs_output)  # None once recorded
         self.dormant, self.next_min = [False] * n, [0] * n
-        self.stamps = [[(-1, -1)] * len(s) for s in self.slots] if plan.latent_links else None
+        self.stamps = [[(-1, -1)] * len(s) for s in self.slots] if plan.latent_links else []  # read only behind links
         self.seq, self.nxt = 0, None
         self.handlers = [self.activate, self.publish, self.deliver]  # by Kind
         heap = self.heap
@@ -296,7 +341,7 @@ class Engine:
             activations = [0] * n
             activate = self.activate
 
-            def counted(t: int, f: int, _=None) -> None:
+            def counted(t: int, f: int, _: object = None) -> None:
                 activations[f] += 1
                 activate(t, f)
 
@@ -309,7 +354,7 @@ class Engine:
                 times[col] = NEVER
 
 
-def _flood(plan, activations: list[int], limit: int) -> SimulationError:
+def _flood(plan: Plan, activations: list[int], limit: int) -> SimulationError:
     """The error for a run beyond ``limit`` entries, naming the function activated
     most often in the window after the limit."""
     f = max(range(len(activations)), key=activations.__getitem__)

@@ -22,6 +22,7 @@ import os
 import signal
 import threading
 from collections.abc import Iterator
+from types import FrameType
 
 # A plain flag, not a threading.Event: the handler runs in the main thread between
 # bytecodes, possibly inside Event.clear(), whose lock is not reentrant.
@@ -32,7 +33,7 @@ _depth = 0  # nesting of active contexts in the main thread; the outermost owns 
 NOTICE = b"\nstopping after the running chunks (Ctrl-C again to stop at once)\n"
 
 
-def _on_sigint(signum, frame) -> None:
+def _on_sigint(signum: int, frame: FrameType | None) -> None:
     global _requested
     if _requested:
         raise KeyboardInterrupt

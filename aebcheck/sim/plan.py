@@ -18,6 +18,13 @@ class SimulationError(ValueError):
     """The model cannot be simulated (a problem the loader's checks did not catch)."""
 
 
+#: a reader of a function's output: (reader index, input slot, link index or None,
+#: random latency, arrivals leave its activations alone, activation priority); see Plan.fanout
+Reader = tuple[int, int, int | None, bool, bool, int]
+#: the white-box step columns that observe one event: ((column, at_activation), ...)
+Observers = tuple[tuple[int, bool], ...]
+
+
 @dataclass(frozen=True)
 class Plan:
     model: t.Model
@@ -38,10 +45,10 @@ class Plan:
     #: latency, whether the link's latency is random, i.e. values may overtake each other,
     #: whether an arrival leaves the reader's activations alone (it is periodic, or the
     #: input does not trigger it), its activation priority)
-    fanout: tuple[tuple[tuple[int, int, int | None, bool, bool, int], ...], ...]
-    observers: dict  # (function index, event) -> ((column, at_activation), ...)
-    obs_activation: tuple  # per function: observers of its generic ``activation`` event (or None)
-    obs_output: tuple  # per function: observers of its generic ``output`` event (or None)
+    fanout: tuple[tuple[Reader, ...], ...]
+    observers: dict[tuple[int, str], Observers]  # (function index, event) -> its observers
+    obs_activation: tuple[Observers | None, ...]  # per function: observers of its generic ``activation`` event
+    obs_output: tuple[Observers | None, ...]  # per function: observers of its generic ``output`` event
     columns: int  # white-box observed steps, one column each
     observed_count: int  # columns a function event fills (scenario columns excluded)
     scenario_columns: tuple[tuple[int, str], ...]  # (column, scenario event)
@@ -56,7 +63,8 @@ def _rank(functions: tuple[t.Function, ...], index: dict[str, int]) -> tuple[int
     functions on a cycle keep model order after the others)."""
     n = len(functions)
     preds = [{index[i] for i in f.inputs} - {k} for k, f in enumerate(functions)]
-    rank, done = [0] * n, set()
+    rank = [0] * n
+    done: set[int] = set()
     while len(done) < n:
         ready = [k for k in range(n) if k not in done and preds[k] <= done]
         if not ready:  # a cycle: take the first remaining function
@@ -87,7 +95,7 @@ def compile_plan(model: t.Model) -> Plan:
         decls.append(decl)
     types = [d.simulation for d in decls]
     links = {(lk.source, lk.target): k for k, lk in enumerate(model.links)}
-    readers: list[list] = [[] for _ in functions]
+    readers: list[list[tuple[int, int, int | None, bool, bool]]] = [[] for _ in functions]
     for r, f in enumerate(functions):
         for slot, src in enumerate(f.inputs):
             if src not in index:
@@ -108,7 +116,7 @@ def compile_plan(model: t.Model) -> Plan:
                 raise SimulationError(f"function {f.id!r}: its input {src!r} does not trigger it, which the engine "
                                       "supports only on one component or over a link without latency")
             readers[s].append((r, slot, link, random_link, quiet))
-    observers: dict = {}
+    observers: dict[tuple[int, str], list[tuple[int, bool]]] = {}
     scenario_columns, columns, white = [], 0, {}
     for step in model.steps:
         if step.observes is None:

@@ -9,20 +9,33 @@ range of the range sources (step ``object_in_range``).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+
+import numpy as np
 
 from aebcheck import physics
 from aebcheck.model import types as t
 from aebcheck.sim import draws
-from aebcheck.sim.engine import Engine
+from aebcheck.sim.engine import Engine, JobRecord
 from aebcheck.sim.plan import Plan, SimulationError, compile_plan
 from aebcheck.sim.trace import NEVER, StepRecord, Trace
 from aebcheck.sim.world import World
 
 NAN = math.nan
+#: one run's prefetched draws: its phase words (None without random phases) and
+#: per function its prefetched uniforms (:func:`draws.prefetch`)
+Drawn = tuple[list[int] | None, dict[int, list[float]]]
+#: one run: (v0, times, speed, gap, events), one entry per step (or white-box column)
+Row = tuple[float, list[int], list[float], list[float], int]
 
 
-def _exec_sampler(plan: Plan, seed: int, run_index: int):
-    rngs: dict[int, object] = {}
+def _not_drawn(index: int) -> int:
+    """The sampler of a model whose durations are all fixed: the engine never calls it."""
+    raise SimulationError(f"internal error: a fixed duration ({index}) was drawn")
+
+
+def _exec_sampler(plan: Plan, seed: int, run_index: int) -> Callable[[int], int]:
+    rngs: dict[int, np.random.Generator] = {}
 
     def exec_time(f: int) -> int:  # only called for drawn execution times
         if f not in rngs:
@@ -32,8 +45,8 @@ def _exec_sampler(plan: Plan, seed: int, run_index: int):
     return exec_time
 
 
-def _latency_sampler(plan: Plan, seed: int, run_index: int):
-    rngs: dict[int, object] = {}
+def _latency_sampler(plan: Plan, seed: int, run_index: int) -> Callable[[int], int]:
+    rngs: dict[int, np.random.Generator] = {}
 
     def latency(link: int) -> int:
         dist = plan.model.links[link].latency
@@ -46,8 +59,8 @@ def _latency_sampler(plan: Plan, seed: int, run_index: int):
     return latency
 
 
-def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn=None, expand: bool = True,
-            log: list | None = None):
+def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn: Drawn | None = None,
+            expand: bool = True, log: list[JobRecord] | None = None) -> Row:
     """Simulate run ``run_index``; returns ``(v0, times, speed, gap, events)`` with one
     entry per ``plan.step_ids`` (NEVER / NaN for steps that did not occur), or with
     ``expand=False`` one per white-box column (``plan.step_source`` maps steps to them).
@@ -67,7 +80,7 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     if drawn is None:
         words = draws.bits(seed, run_index, draws.PHASES).random_raw(len(plan.random_phases)).tolist() \
             if plan.random_phases else None
-        heads: dict = {}
+        heads: dict[int, list[float]] = {}
     else:
         words, heads = drawn
     if words:  # one word per random phase, in function order
@@ -77,8 +90,8 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     behaviors = [cls(f.params, world, Stream(seed, run_index, draws.BEHAVIOR, k, heads.get(k)) if random else None)
                  for k, (f, cls, random) in enumerate(zip(plan.functions, plan.behavior_types, plan.random, strict=True))]
     # samplers only where something is random (fixed times never reach them)
-    exec_time = _exec_sampler(plan, seed, run_index) if None in plan.fixed_exec else None
-    latency = _latency_sampler(plan, seed, run_index) if plan.latent_links else None
+    exec_time = _exec_sampler(plan, seed, run_index) if None in plan.fixed_exec else _not_drawn
+    latency = _latency_sampler(plan, seed, run_index) if plan.latent_links else _not_drawn
     engine = Engine(plan, behaviors, phases, exec_time, latency, shortcuts)
     engine.log = log
     for col, event in plan.scenario_columns:

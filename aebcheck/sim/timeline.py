@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from aebcheck.model import types as t
+from aebcheck.sim.engine import JobRecord
 from aebcheck.sim.run import plan_for, run_row
 from aebcheck.sim.trace import NEVER
 
@@ -49,7 +50,7 @@ class Timeline:
 def replay(model: t.Model, run_index: int, seed: int) -> Timeline:
     """Run ``run_index`` of ``seed`` with every job recorded."""
     plan = plan_for(model)
-    log: list = []
+    log: list[JobRecord] = []
     v0, times, _, _, _ = run_row(plan, seed, run_index, shortcuts=False, log=log)
     per_function: dict[str, list[Job]] = {f.id: [] for f in plan.functions}
     for k, (f, activation, output, published) in enumerate(log):

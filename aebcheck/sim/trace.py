@@ -59,10 +59,12 @@ class Batch:
         return self.step_ids.index(step_id)
 
     def time(self, step_id: str) -> np.ndarray:
-        return self.times[:, self.col(step_id)]
+        column: np.ndarray = self.times[:, self.col(step_id)]
+        return column
 
     def occurred(self, step_id: str) -> np.ndarray:
-        return self.time(step_id) != NEVER
+        happened: np.ndarray = self.time(step_id) != NEVER
+        return happened
 
     @classmethod
     def concat(cls, batches: list[Batch]) -> Batch:
@@ -71,5 +73,9 @@ class Batch:
         first = batches[0]
         run_index = np.concatenate([b.run_index for b in batches])
         order = np.argsort(run_index, kind="stable")
-        cat = lambda name: np.concatenate([getattr(b, name) for b in batches])[order]  # noqa: E731
+
+        def cat(name: str) -> np.ndarray:
+            joined: np.ndarray = np.concatenate([getattr(b, name) for b in batches])[order]
+            return joined
+
         return cls(first.step_ids, run_index[order], cat("v0"), cat("times"), cat("speed"), cat("gap"), cat("events"))

@@ -25,7 +25,7 @@ class World:
         self.t0, self.d0, self.v0, self.a = t0_ns, d0, v0, a_const
         self.t_r_ns, self.t_r = t_response_ns, t_response_ns / 1e9
         self.onset: int | None = None
-        self.t3 = self.t4 = None
+        self.t3 = self.t4 = 0  # end of the ramp and standstill: meaningful once onset is set
         self.gap_onset = 0.0
 
     def brake(self, onset_ns: int) -> tuple[int, int]:
