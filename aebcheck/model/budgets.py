@@ -13,6 +13,7 @@ max is necessary, not sufficient.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from aebcheck.model.constraints import Span, latency_span
@@ -138,7 +139,7 @@ def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) 
     return None
 
 
-def _nearest(start: str, dependents: dict[str, list[str]], good) -> str | None:
+def _nearest(start: str, dependents: dict[str, list[str]], good: Callable[[str], bool]) -> str | None:
     """Breadth-first along the dependents of ``start`` (excluding it)."""
     seen, todo = {start}, deque(dependents.get(start, ()))
     while todo:

@@ -8,7 +8,8 @@ the offending value, so the loader can map them to a line and column.
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable, Mapping
+from typing import Any, TypeVar
 
 from aebcheck.behaviors.declaration import Param
 from aebcheck.model import constraints, registry
@@ -29,7 +30,10 @@ def _ptr(*parts: object) -> str:
     return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in parts)
 
 
-def _q(fn, value: Any, pointer: str, *args):
+R = TypeVar("R")
+
+
+def _q(fn: Callable[..., R], value: Any, pointer: str, *args: Any) -> R:
     try:
         return fn(value, *args)
     except UnitError as exc:
@@ -88,7 +92,7 @@ def _param_value(param: Param, value: Any, pointer: str) -> object:
     return _q(si, value, pointer, param.dimension)
 
 
-def _params(behavior: str, raw: dict, pointer: str) -> dict[str, object]:
+def _params(behavior: str, raw: Mapping[str, Any], pointer: str) -> dict[str, object]:
     spec = registry.current()[behavior]
     out: dict[str, object] = {}
     for param in spec.params:
@@ -111,14 +115,15 @@ class _Fields:
     """A constraint's fields for its kind's ``build`` (:class:`constraints.base.Reader`):
     quantities normalised, errors raised with the field's pointer."""
 
-    def __init__(self, raw: dict, pointer: str):
+    def __init__(self, raw: Mapping[str, Any], pointer: str):
         self.raw, self.pointer = raw, pointer
 
     def __contains__(self, name: object) -> bool:
         return name in self.raw
 
     def word(self, name: str) -> str:
-        return self.raw[name]
+        word: str = self.raw[name]
+        return word
 
     def time_ns(self, name: str) -> int:
         return _q(time_ns, self.raw[name], f"{self.pointer}/{name}")
@@ -127,11 +132,13 @@ class _Fields:
         return _q(si, self.raw[name], f"{self.pointer}/{name}", dimension)
 
 
-def _constraint(raw: dict, pointer: str) -> t.Constraint:
-    return constraints.kind(raw["kind"]).build(_Fields(raw, pointer))
+def _constraint(raw: Mapping[str, Any], pointer: str) -> t.Constraint:
+    # a kind registered at run time builds a dataclass outside the union (constraints.Constraint)
+    built: t.Constraint = constraints.kind(raw["kind"]).build(_Fields(raw, pointer))
+    return built
 
 
-def _chain(cid: str, raw: dict) -> t.EventChain:
+def _chain(cid: str, raw: Mapping[str, Any]) -> t.EventChain:
     steps = []
     for sid, s in raw["steps"].items():
         obs = s.get("observes")
@@ -146,7 +153,7 @@ def _chain(cid: str, raw: dict) -> t.EventChain:
                         tuple(raw.get("realizes", {}).items()))
 
 
-def build_model(doc: dict, source: str = "", sha256: str = "", sources: tuple[str, ...] = (),
+def build_model(doc: dict[str, Any], source: str = "", sha256: str = "", sources: tuple[str, ...] = (),
                 origins: dict[str, str] | None = None) -> t.Model:
     """Normalise a composed, schema-valid document into a :class:`Model`."""
     regulations = tuple(

@@ -66,7 +66,7 @@ def _load_base(path: str) -> Tree:
         first = min((p for p in exc.problems if p.line), key=lambda p: (p.line, p.col))
         raise not_a_model(f"it does not load: a problem at line {first.line}, column {first.col}, "
                           f"which 'aebcheck validate' of that file shows") from None
-    if FORMAT_KEY not in tree.data:
+    if not isinstance(tree.data, dict) or FORMAT_KEY not in tree.data:
         raise not_a_model(f"no '{FORMAT_KEY}: 1' format key")
     return tree
 
@@ -176,7 +176,9 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
     segs = dotted_path.split(".")
     if not dotted_path or any(not s for s in segs):
         raise ValueError(f"{dotted_path!r} is not a dotted path such as 'simulation.runs'")
-    node, i, ptr, done, keys = doc, 0, "", [], []
+    node, i, ptr = doc, 0, ""
+    done: list[str] = []
+    keys: list[object] = []
     while True:
         where = ".".join(done) or "the top level"
         if isinstance(node, list):
@@ -185,6 +187,7 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
                 raise ValueError(f"unknown path {dotted_path!r}: {where} is a list of {len(node)}, "
                                  f"{seg!r} is not an index in it")
             key: object = int(seg)
+            child = node[int(seg)]
             j = i + 1
         elif isinstance(node, dict):
             j = next((j for j in range(len(segs), i, -1) if ".".join(segs[i:j]) in node), 0)
@@ -199,6 +202,7 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
                     raise ValueError(f"unknown path {dotted_path!r}: no key {segs[i]!r} in {where}{hint}")
                 return node, segs[i], ptr + pointer(segs[i])  # a new key; the schema judges it
             key = ".".join(segs[i:j])
+            child = node[key]
         else:
             raise ValueError(f"unknown path {dotted_path!r}: {where} is a value, not a mapping or list")
         ptr += pointer(key)
@@ -206,7 +210,7 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
         keys.append(key)
         if j == len(segs):
             return node, key, ptr
-        node, i = node[key], j  # type: ignore[index]
+        node, i = child, j
 
 
 def origins(tree: Tree) -> dict[str, str]:

@@ -28,7 +28,7 @@ def canonical_sha256(document: object) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def check_model(path: str | os.PathLike, overrides: Mapping[str, object] | None = None
+def check_model(path: str | os.PathLike[str], overrides: Mapping[str, object] | None = None
                 ) -> tuple[Model | None, list[Problem]]:
     """Load and check ``path``; return the model (None if any error) and every
     problem, including ``info`` findings such as the budget sums."""
@@ -79,7 +79,7 @@ def _judge(tree: Tree, **info: object) -> tuple[Model | None, list[Problem]]:
     return model, problems
 
 
-def load_model(path: str | os.PathLike, overrides: Mapping[str, object] | None = None) -> Model:
+def load_model(path: str | os.PathLike[str], overrides: Mapping[str, object] | None = None) -> Model:
     """The checked :class:`Model` of ``path``; raises :class:`ModelError` with every
     error found. ``overrides`` are ``--set`` assignments ``{"a.b.c": "20 Hz"}``."""
     model, problems = check_model(path, overrides)

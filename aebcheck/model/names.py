@@ -51,12 +51,13 @@ def _ids(doc: Mapping[str, Any]) -> Iterator[tuple[str, str, tuple[str, ...]]]:
         yield "function", fid, ("functions", fid)
 
 
-def slug_collisions(doc: Mapping[str, Any]) -> list[tuple[str, str]]:
-    """``(pointer, message)`` for every id whose slug an earlier id of its kind has
-    (steps are one kind across all chains: their anchors share the dossier)."""
+def slug_collisions(doc: object) -> list[tuple[str, str]]:
+    """``(pointer, message)`` for every id of the document ``doc`` whose slug an earlier
+    id of its kind has (steps are one kind across all chains: their anchors share the
+    dossier); a ``doc`` that is not a mapping has no ids."""
     first: dict[tuple[str, str], str] = {}
     out = []
-    for kind, ident, path in _ids(doc):
+    for kind, ident, path in _ids(_of(doc)):
         key = (kind, slug(ident))
         if key not in first:
             first[key] = str(ident)

@@ -8,7 +8,8 @@ their position, together with every other schema error.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from typing import Any, cast
 
 from jsonschema import Draft7Validator, ValidationError, validators
 
@@ -25,7 +26,8 @@ def schema_text() -> str:
     return schemadef.dumps()
 
 
-def _x_dimension(validator, dimension, instance, schema):
+def _x_dimension(validator: Draft7Validator, dimension: str, instance: object,
+                 schema: Mapping[str, Any]) -> Iterator[ValidationError]:
     if not isinstance(instance, str) or instance in schema.get("x-literals", ()):
         return
     try:
@@ -45,7 +47,9 @@ def _validator() -> Draft7Validator:
     """The validator of the registry in use (built once per registry)."""
     behaviors = registry.current()
     if not _built or _built[0][0] is not behaviors:
-        cls = validators.extend(Draft7Validator, {"x-dimension": _x_dimension})
+        # types-jsonschema leaves validators.extend unannotated
+        cls: type[Draft7Validator] = validators.extend(  # type: ignore[no-untyped-call]
+            Draft7Validator, {"x-dimension": _x_dimension})
         _built[:] = [(behaviors, cls(schemadef.model_schema(behaviors)))]
     return _built[0][1]
 
@@ -65,7 +69,8 @@ def kind_of(value: object, kinds: Mapping[type, str] = KINDS) -> str:
 
 def _message(err: ValidationError, where: str) -> str:
     """One human sentence for errors that concern the node itself."""
-    v, value, inst, schema = err.validator, err.validator_value, err.instance, err.schema
+    # the schema's keyword, its value there, the offending data and the (sub)schema: JSON of any shape
+    v, value, inst, schema = err.validator, cast(Any, err.validator_value), cast(Any, err.instance), err.schema
     hint = schema.get("x-message") if isinstance(schema, dict) else None
     if v == "x-dimension":
         return f"{where}: {err.message}"
@@ -107,7 +112,7 @@ def _message(err: ValidationError, where: str) -> str:
 
 def validate(tree: Tree) -> list[Problem]:
     """Schema problems of ``tree.data``, sorted by position."""
-    found: dict[tuple, Problem] = {}
+    found: dict[tuple[str, int, int, str], Problem] = {}
     suggested: set[tuple[str, str]] = set()  # (pointer, key) an unknown key suggests
     missing: list[tuple[str, str, Problem]] = []
 
@@ -157,7 +162,7 @@ def validate(tree: Tree) -> list[Problem]:
     return sorted(found.values(), key=lambda p: (p.path, p.line, p.col, p.message))
 
 
-def _applicable(schema: object, instance: object) -> list[dict]:
+def _applicable(schema: object, instance: object) -> list[dict[str, Any]]:
     """``schema`` and the subschemas that apply to ``instance`` with it: every ``allOf``
     entry, and an ``if``'s ``then`` or ``else`` as ``instance`` decides (the behavior
     selects its parameters, a constraint's kind its bounds)."""
@@ -178,7 +183,7 @@ def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
     parameters, a constraint kind's bounds, ..., whether ``doc`` sets them or not.
     None when any key is allowed there (a mapping keyed by id) or the schema does
     not say."""
-    schemas = [_validator().schema["definitions"]["complete"]]
+    schemas = [cast(Mapping[str, Any], _validator().schema)["definitions"]["complete"]]
     node = doc
     for key in path:
         below = []

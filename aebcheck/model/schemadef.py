@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 from aebcheck.behaviors.declaration import Declaration, Param, Range
 from aebcheck.model import constraints, registry
@@ -26,6 +27,8 @@ from aebcheck.model.names import ID_MAX
 from aebcheck.model.types import LEVELS, MAX_SEED
 
 SCHEMA_ID = "urn:aebcheck:schema:model:1"
+#: a JSON Schema (or a fragment of one), as JSON data
+Schema = dict[str, Any]
 
 
 def whole(regex: str) -> str:
@@ -39,36 +42,36 @@ def whole(regex: str) -> str:
 ID_PATTERN = whole(r"[A-Za-z0-9][A-Za-z0-9_. -]*")
 
 
-def obj(desc: str, props: dict, required: tuple[str, ...] = (), **extra) -> dict:
-    out = {"type": "object", "description": desc, "properties": props, "additionalProperties": False}
+def obj(desc: str, props: Schema, required: tuple[str, ...] = (), **extra: Any) -> Schema:
+    out: Schema = {"type": "object", "description": desc, "properties": props, "additionalProperties": False}
     if required:
         out["required"] = list(required)
     out.update(extra)
     return out
 
 
-def idmap(desc: str, item: dict) -> dict:
+def idmap(desc: str, item: Schema) -> Schema:
     """A mapping keyed by id (the key is the element's id)."""
     return {"type": "object", "description": desc, "propertyNames": {"pattern": ID_PATTERN, "maxLength": ID_MAX},
             "additionalProperties": item}
 
 
-def text(desc: str) -> dict:
+def text(desc: str) -> Schema:
     return {"type": "string", "description": desc}
 
 
-def qty(desc: str, dim: str, positive: bool = False, example: str = "") -> dict:
-    out = {"type": "string", "description": f"{desc} (a quantity with unit, e.g. '{example}')", "x-dimension": dim}
+def qty(desc: str, dim: str, positive: bool = False, example: str = "") -> Schema:
+    out: Schema = {"type": "string", "description": f"{desc} (a quantity with unit, e.g. '{example}')", "x-dimension": dim}
     if positive:
         out["x-positive"] = True
     return out
 
 
-def ref_list(desc: str) -> dict:
+def ref_list(desc: str) -> Schema:
     return {"type": "array", "description": desc, "items": {"type": "string"}, "uniqueItems": True}
 
 
-def time_dist(desc: str, positive: bool = False) -> dict:
+def time_dist(desc: str, positive: bool = False) -> Schema:
     return {
         "type": ["string", "object"], "description": f"{desc}: a time ('10 ms') or {{uniform: {{min, max}}}}",
         "x-dimension": "time", "properties": {
@@ -81,8 +84,10 @@ def time_dist(desc: str, positive: bool = False) -> dict:
     } | ({"x-positive": True} if positive else {})
 
 
-def value_dist(desc: str, dim: str, example: str) -> dict:
-    q = lambda d: qty(d, dim, example=example)  # noqa: E731
+def value_dist(desc: str, dim: str, example: str) -> Schema:
+    def q(d: str) -> Schema:
+        return qty(d, dim, example=example)
+
     return {
         "type": ["string", "object"], "x-dimension": dim, "minProperties": 1, "maxProperties": 1,
         "description": f"{desc}: a value ('{example}') or one of the distributions uniform, normal, choice",
@@ -108,10 +113,10 @@ def _number(x: float) -> float | int:
     return int(x) if float(x).is_integer() else x
 
 
-def _plain(p: Param) -> dict:
+def _plain(p: Param) -> Schema:
     """A plain number (a probability): its range in the schema itself."""
     rng = p.range or Range(0.0, 1.0)
-    out: dict = {"type": "number", "description": p.description}
+    out: Schema = {"type": "number", "description": p.description}
     if rng.min is not None:
         out["exclusiveMinimum" if rng.min_open else "minimum"] = _number(rng.min)
     if rng.max is not None:
@@ -119,7 +124,7 @@ def _plain(p: Param) -> dict:
     return out
 
 
-def _param(p: Param) -> dict:
+def _param(p: Param) -> Schema:
     """A quantity's range is checked with its unit, by the semantic checks."""
     if p.dimension == "probability":
         one = _plain(p)
@@ -131,13 +136,13 @@ def _param(p: Param) -> dict:
     return {"type": "array", "description": f"{p.description} (a list)", "items": one, "minItems": 1}
 
 
-def _params(spec: Declaration) -> dict:
+def _params(spec: Declaration) -> Schema:
     props = {p.name: _param(p) for p in spec.params}
     required = tuple(p.name for p in spec.params if p.default is None)
     return obj(f"parameters of behavior {spec.name}", props, required)
 
 
-def _value(v: Value) -> dict:
+def _value(v: Value) -> Schema:
     return text(v.description) if v.dimension is None else qty(v.description, v.dimension, example=v.example)
 
 
@@ -148,7 +153,7 @@ def _either(items: list[str], serial: bool = False) -> str:
     return ", ".join(items[:-1]) + ("," if serial else "") + " or " + items[-1]
 
 
-def _listed(users: list[tuple[str, Field]]) -> dict:
+def _listed(users: list[tuple[str, Field]]) -> Schema:
     """A field at the top of the constraint schema, for editors: its phrase, with the
     kinds' details when several share it, or prefixed by the kind that owns it."""
     first = users[0][1]
@@ -160,13 +165,13 @@ def _listed(users: list[tuple[str, Field]]) -> dict:
     return out | ({"enum": list(first.choices)} if first.choices else {})
 
 
-def _constraint() -> dict:
+def _constraint() -> Schema:
     """One ``if kind == ...`` branch per registered kind (its fields, what it
     requires and allows), the branches of fields that a selector refines, and every
     kind's fields listed at the top (steps, then selectors, then bounds)."""
     kinds = constraints.kinds()
-    branches: list[dict] = []
-    refined: list[dict] = []
+    branches: list[Schema] = []
+    refined: list[Schema] = []
     for k in kinds:
         then = {"required": [f.name for f in k.fields if f.required],
                 "propertyNames": {"enum": ["kind", *(f.name for f in k.fields)]},
@@ -189,7 +194,7 @@ def _constraint() -> dict:
     }, ("kind",), allOf=branches + refined)
 
 
-def _observes() -> dict:
+def _observes() -> Schema:
     return obj("what a white-box step observes: a function event or a scenario event", {
         "function": text("the observed function's id"),
         "event": text("activation, output, or an event of the function's behavior"),
@@ -200,7 +205,7 @@ def _observes() -> dict:
               "else": {"required": ["function", "event"]}})
 
 
-def _function(behaviors: registry.Registry) -> dict:
+def _function(behaviors: registry.Registry) -> Schema:
     branches = [{"if": {"properties": {"behavior": {"const": name}}, "required": ["behavior"]},
                  "then": {"properties": {"params": _params(spec)}}} for name, spec in behaviors.items()]
     periodic = obj("activated at phase + k * period", {
@@ -226,7 +231,7 @@ def _function(behaviors: registry.Registry) -> dict:
     }, ("component", "behavior", "activation"), allOf=branches)
 
 
-def _requirement() -> dict:
+def _requirement() -> Schema:
     return obj("a requirement of the ontology", {
         "level": {"type": "string", "description": "LREQ, TREQ, ECREQ or budget", "enum": list(LEVELS)},
         "title": text("short name"),
@@ -243,7 +248,7 @@ def _requirement() -> dict:
     }, ("level", "derives_from"))
 
 
-def _chain() -> dict:
+def _chain() -> Schema:
     step = obj("a step: a named event of the chain", {
         "description": text("what happens at this step"),
         "depends_on": ref_list("steps it causally depends on (same chain)"),
@@ -264,7 +269,7 @@ def _chain() -> dict:
 TOP_REQUIRED = ("aebcheck", "name", "requirements", "chains", "components", "functions", "scenario", "vehicle")
 
 
-def _document(behaviors: registry.Registry) -> dict:
+def _document(behaviors: registry.Registry) -> Schema:
     """The schema of a complete (composed) model document."""
     paragraph = obj("a digitized paragraph", {
         "title": text("heading"), "text": text("the paragraph's text (or a faithful paraphrase)"),
@@ -330,7 +335,7 @@ def _partial(node: object) -> object:
     return {k: (v if k == "if" else _partial(v)) for k, v in node.items() if k not in ("required", "oneOf")}
 
 
-def model_schema(behaviors: registry.Registry | None = None) -> dict:
+def model_schema(behaviors: registry.Registry | None = None) -> Schema:
     """The draft-07 schema of a model file: complete, or partial when it ``extends``
     another (the loader validates the composed document against the complete one),
     for ``behaviors`` (default: the registry in use)."""

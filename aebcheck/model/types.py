@@ -11,15 +11,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Literal
 
-from aebcheck.model.constraints import (  # noqa: F401 (re-exported)
-    QUANTITIES,
-    QUANTITY_DIMENSIONS,
-    Constraint,
-    DecelerationConstraint,
-    DetectionConstraint,
-    LatencyConstraint,
-    QuantityConstraint,
-)
+from aebcheck.model.constraints import QUANTITIES as QUANTITIES  # re-exported, with the kinds' dataclasses
+from aebcheck.model.constraints import QUANTITY_DIMENSIONS as QUANTITY_DIMENSIONS
+from aebcheck.model.constraints import Constraint as Constraint
+from aebcheck.model.constraints import DecelerationConstraint as DecelerationConstraint
+from aebcheck.model.constraints import DetectionConstraint as DetectionConstraint
+from aebcheck.model.constraints import LatencyConstraint as LatencyConstraint
+from aebcheck.model.constraints import QuantityConstraint as QuantityConstraint
 
 # --- ontology -----------------------------------------------------------------
 

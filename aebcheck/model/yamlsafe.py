@@ -79,11 +79,11 @@ class _BoundedLoader(yaml.SafeLoader):
         self._depth = 0
         self._path = path
 
-    def compose_node(self, parent, index):  # PyYAML's API
+    def compose_node(self, parent: Node | None, index: int) -> Node | None:  # PyYAML's API
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
-                m = self.peek_event().start_mark
+                m = self.peek_event().start_mark  # type: ignore[no-untyped-call]  # unannotated in types-PyYAML
                 raise _Fatal(Mark(self._path, m.line + 1, m.column + 1),
                              f"nesting deeper than {MAX_DEPTH} levels")
             return super().compose_node(parent, index)
@@ -270,11 +270,11 @@ class _Builder:
                 self._error(node, ptr, f"number {text} is too large (at most {MAX_INT})")
             return value
         if tag == _T + "float":
-            value = _CONSTRUCTOR.construct_yaml_float(node)
-            if math.isnan(value) or (math.isinf(value) and "inf" in text.lower()):
+            real = _CONSTRUCTOR.construct_yaml_float(node)
+            if math.isnan(real) or (math.isinf(real) and "inf" in text.lower()):
                 self._error(node, ptr, f"{text} is not allowed: numbers must be finite")
-            elif not abs(value) <= MAX_FLOAT:
+            elif not abs(real) <= MAX_FLOAT:
                 self._error(node, ptr, f"number {text[:24]} is too large (at most {MAX_FLOAT:g})")
-            return value
+            return real
         self._error(node, ptr, f"unsupported YAML tag {tag!r}")
         return text
