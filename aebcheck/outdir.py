@@ -41,18 +41,23 @@ import threading
 from pathlib import Path
 from typing import Callable, Iterator, Mapping
 
+from aebcheck.errors import AebcheckError
+
 try:
     import fcntl
 except ImportError:  # pragma: no cover - not POSIX: no lock
     fcntl = None  # type: ignore[assignment]
 
 
-class OutDirError(ValueError):
+class OutDirError(AebcheckError, ValueError):
     """An output directory that cannot be used; the message says why."""
 
 
 class InterruptedAfterSwap(KeyboardInterrupt):
-    """Ctrl-C came during the swap: it was held back, and the new directory is in place."""
+    """Ctrl-C came during the swap: it was held back, and the new directory is in place.
+
+    A KeyboardInterrupt, not an :class:`~aebcheck.errors.AebcheckError`, so that no
+    ``except Exception`` between here and the command line swallows the Ctrl-C."""
 
 
 def resolve_target(out: str | os.PathLike[str]) -> Path:

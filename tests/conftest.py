@@ -82,3 +82,15 @@ def dev_null(tmp_path):
     except OSError:
         pytest.skip("cannot make a device node here")
     return str(node)
+
+
+@pytest.fixture(scope="session")
+def _crash_cache(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("cache")
+
+
+@pytest.fixture(autouse=True)
+def _crash_reports_in_tmp(_crash_cache, monkeypatch):
+    """A defect's report (aebcheck/crash.py) goes to $XDG_CACHE_HOME/aebcheck: in a
+    test (and the commands it starts), into a temporary directory, never the user's cache."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(_crash_cache))

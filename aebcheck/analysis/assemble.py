@@ -25,13 +25,14 @@ from aebcheck.analysis.rootcause import root_causes
 from aebcheck.analysis.stats import clopper_pearson
 from aebcheck.analysis.summary import histogram, summarize
 from aebcheck.analysis.verdicts import Decision, decide, decides, roll_up
+from aebcheck.errors import AebcheckError
 from aebcheck.model.chars import printable
 from aebcheck.model.constraints import Constraint, kind_of
 from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import Batch
 
 
-class CreatedError(ValueError):
+class CreatedError(AebcheckError, ValueError):
     """SOURCE_DATE_EPOCH is set but not an integer from 0 to :data:`MAX_EPOCH`."""
 
 

@@ -32,6 +32,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 from jsonschema import Draft202012Validator, ValidationError, validators
 
+from aebcheck.errors import AebcheckError
 from aebcheck.model import constraints
 from aebcheck.model.chars import is_prose, nodes, string_problems
 from aebcheck.model.loader import check_document
@@ -44,15 +45,26 @@ MAX_SHOWN = 20  #: problems listed in the message; the rest are counted
 _MAX_SCHEMA_ERRORS = 100  #: schema errors collected before giving up
 
 
-class ResultsError(ValueError):
+class ResultsError(AebcheckError, ValueError):
     """A results document that is not format 1 of results.json.
 
     ``problems`` are ``(pointer, message)`` pairs (pointer ``""``: the document
-    as a whole); ``str()`` lists them one per line as ``pointer: message``."""
+    as a whole); ``str()`` lists them one per line as ``pointer: message``.
+    ``source`` names the file (``""``: not known here): the command line shows
+    ``error: SOURCE: pointer: message`` per problem (:meth:`within` sets it)."""
 
-    def __init__(self, message: str = "", problems: Iterable[tuple[str, str]] = ()):
+    def __init__(self, message: str = "", problems: Iterable[tuple[str, str]] = (), source: str = ""):
         self.problems: list[tuple[str, str]] = list(problems) or [("", message)]
+        self.source = source
         super().__init__(str(self))
+
+    def within(self, source: str) -> "ResultsError":
+        """The same problems, found in the file ``source``."""
+        return ResultsError(problems=self.problems, source=source)
+
+    def lines(self) -> list[str]:
+        where = f"{self.source}: " if self.source else ""
+        return [f"error: {where}{line}" for line in str(self).splitlines()]
 
     def __str__(self) -> str:
         lines = [f"{ptr}: {msg}" if ptr else msg for ptr, msg in self.problems[:MAX_SHOWN]]

@@ -48,7 +48,10 @@ VALUES: tuple[str, ...] = ("detection", "track", "signal")
 
 
 class DeclarationError(ValueError):
-    """A declaration that contradicts itself (a bug of the behavior module, not of a model)."""
+    """A declaration that contradicts itself (a bug of the behavior module, not of a model).
+
+    Not an :class:`~aebcheck.errors.AebcheckError`: a plugin's is skipped with a warning
+    by the registry, and a built-in's is a defect (internal error, exit 70)."""
 
 
 @dataclass(frozen=True)

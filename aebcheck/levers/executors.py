@@ -22,12 +22,14 @@ import os
 import threading
 from typing import Any, Callable
 
+from aebcheck.errors import AebcheckError
+
 #: the Dask extra's import error, turned into this message for the user
 DASK_MISSING = ("--executor dask needs the optional extra: pip install 'aebcheck[dask]' "
                 "(or pip install 'dask[distributed]')")
 
 
-class ExecutorError(RuntimeError):
+class ExecutorError(AebcheckError, RuntimeError):
     """An executor that cannot be started (missing extra, unreachable scheduler)."""
 
 

@@ -16,6 +16,7 @@ import re
 from dataclasses import dataclass
 from fractions import Fraction
 
+from aebcheck.errors import AebcheckError
 from aebcheck.model.units import SI_UNIT, UNITS, UnitError, parse_quantity
 
 #: refuse grids that would take days: every configuration is a full Monte Carlo batch
@@ -28,7 +29,7 @@ _PLAIN = re.compile(r"^\s*[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d{1,3})?\s*$"
 _UNIT_SPLIT = re.compile(r"^\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(\S*)\s*$")
 
 
-class LeverError(ValueError):
+class LeverError(AebcheckError, ValueError):
     """A ``--vary``/``--range`` argument that cannot be read, with a message for the user."""
 
 

@@ -24,6 +24,7 @@ import numpy as np
 from aebcheck.analysis.evaluate import evaluate_model
 from aebcheck.analysis.stats import Verdict
 from aebcheck.analysis.verdicts import Decision, combine, decide, decides
+from aebcheck.errors import Interruption
 from aebcheck.levers.executors import local_executor
 from aebcheck.levers.grid import Configuration, Lever, grid
 from aebcheck.model import load_model
@@ -33,7 +34,10 @@ from aebcheck.sim.montecarlo import PendingBatch, shutdown_pool, submit_batch
 from aebcheck.sim.trace import Batch
 
 class RunAccountingError(RuntimeError):
-    """A batch that lost or duplicated runs (an executor bug; never silently accepted)."""
+    """A batch that lost or duplicated runs (an executor bug; never silently accepted).
+
+    Not an :class:`~aebcheck.errors.AebcheckError`: a defect, which the command line
+    reports as an internal error with its traceback (exit 70)."""
 
 
 @dataclass(frozen=True)
@@ -138,7 +142,7 @@ def extend_runs(model: Model, batch: Batch | None, runs: int, seed: int, *, exec
     return new if batch is None else Batch.concat([batch, new])
 
 
-class SweepInterrupted(Exception):
+class SweepInterrupted(Interruption):
     """Ctrl-C during a sweep: ``completed`` holds the configurations that finished."""
 
     def __init__(self, completed: tuple[ConfigurationResult, ...]):

@@ -11,12 +11,13 @@ from __future__ import annotations
 from typing import Any
 
 from aebcheck.behaviors.declaration import Param
+from aebcheck.errors import AebcheckError
 from aebcheck.model import constraints, registry
 from aebcheck.model import types as t
 from aebcheck.model.units import UnitError, period_ns, si, time_ns
 
 
-class BuildError(ValueError):
+class BuildError(AebcheckError, ValueError):
     """A value that cannot be normalised; ``pointer`` is a JSON pointer into the document."""
 
     def __init__(self, pointer: str, message: str):

@@ -11,6 +11,8 @@ import difflib
 from dataclasses import asdict, dataclass
 from typing import Iterable, Literal
 
+from aebcheck.errors import AebcheckError
+
 Severity = Literal["error", "info"]
 
 
@@ -53,12 +55,16 @@ class Problem:
         return cls(mark.path, mark.line, mark.col, pointer, message, severity)
 
 
-class ModelError(Exception):
-    """Loading failed; ``problems`` lists every error found (never empty)."""
+class ModelError(AebcheckError):
+    """Loading failed; ``problems`` lists every error found (never empty). The command
+    line shows one ``path:line:col: error: message`` line per problem (exit 2)."""
 
     def __init__(self, problems: Iterable[Problem]):
         self.problems: list[Problem] = list(problems)
         super().__init__("\n".join(str(p) for p in self.problems))
+
+    def lines(self) -> list[str]:
+        return [str(p) for p in self.problems]
 
 
 def did_you_mean(word: str, candidates: Iterable[str]) -> str:

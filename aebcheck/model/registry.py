@@ -29,6 +29,7 @@ from importlib import metadata
 from aebcheck.behaviors import (assessment, constant_speed_prediction, forward_detection, truncated_exponential,
                                 two_phase_brake)
 from aebcheck.behaviors.declaration import Declaration, Role
+from aebcheck.errors import AebcheckError
 from aebcheck.model.problems import did_you_mean
 
 GROUP = "aebcheck.behaviors"
@@ -44,7 +45,7 @@ BUILTINS: tuple[Declaration, ...] = (
 )
 
 
-class UnknownBehavior(KeyError):
+class UnknownBehavior(AebcheckError, KeyError):
     """A behavior name that is not registered; the message suggests the closest."""
 
     def __init__(self, name: str, known: Iterable[str]) -> None:
@@ -56,7 +57,7 @@ class UnknownBehavior(KeyError):
         return self.message
 
 
-class PluginError(ValueError):
+class PluginError(AebcheckError, ValueError):
     """Installed plugins that cannot be told apart from another behavior (a name clash)."""
 
 

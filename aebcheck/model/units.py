@@ -14,6 +14,8 @@ import re
 from dataclasses import dataclass
 from fractions import Fraction
 
+from aebcheck.errors import AebcheckError
+
 #: dimension name -> {unit spelling: factor to the SI unit of that dimension}
 UNITS: dict[str, dict[str, Fraction]] = {
     "time": {
@@ -37,7 +39,7 @@ _QUANTITY = re.compile(
 _MAX_EXPONENT = 30
 
 
-class UnitError(ValueError):
+class UnitError(AebcheckError, ValueError):
     """A quantity string that cannot be read, with a message for the user."""
 
 

@@ -65,7 +65,10 @@ class Tree:
 
 
 class _Fatal(Exception):
-    """Stop reading: the rest of the document cannot be trusted (or is too big)."""
+    """Stop reading: the rest of the document cannot be trusted (or is too big).
+
+    Control flow inside this module, outside the :class:`~aebcheck.errors.AebcheckError`
+    family: it never leaves the module, the reader turns it into a ``Problem``."""
 
     def __init__(self, mark: Mark, message: str):
         self.mark, self.message = mark, message

@@ -33,12 +33,13 @@ from __future__ import annotations
 from typing import Iterable
 
 from aebcheck import __version__
+from aebcheck.errors import AebcheckError
 from aebcheck.model import types as t
 from aebcheck.sim.timeline import Job, Timeline
 from aebcheck.sim.trace import NEVER
 
 
-class BTFError(ValueError):
+class BTFError(AebcheckError, ValueError):
     """A model whose ids cannot be written as distinct BTF entity names."""
 
 

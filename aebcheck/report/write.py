@@ -12,6 +12,7 @@ import re
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
+from aebcheck.errors import AebcheckError
 from aebcheck.model.names import slug_collisions
 from aebcheck.outdir import OutDirError, check_target, replace_directory
 from aebcheck.report.context import build_context
@@ -22,7 +23,7 @@ FORMATS: tuple[str, ...] = ("html", "md", "json", "junit")
 FILES = {"html": "dossier.html", "md": "dossier.md", "json": "results.json", "junit": "junit.xml"}
 
 
-class ReportError(ValueError):
+class ReportError(AebcheckError, ValueError):
     """Bad report request (unknown format, unusable output directory)."""
 
 

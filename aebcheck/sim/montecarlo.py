@@ -14,13 +14,14 @@ import signal
 
 import numpy as np
 
+from aebcheck.errors import Interruption
 from aebcheck.model import types as t
 from aebcheck.sim import draws, interrupt
 from aebcheck.sim.run import plan_for, run_row
 from aebcheck.sim.trace import NEVER, Batch
 
 
-class Interrupted(Exception):
+class Interrupted(Interruption):
     """Raised by :func:`simulate` on Ctrl-C once the workers are stopped.
 
     ``partial`` holds the runs that completed (whole chunks, ordered by run index;

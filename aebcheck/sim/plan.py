@@ -10,11 +10,12 @@ from dataclasses import dataclass
 
 from aebcheck.behaviors.declaration import Declaration, RangeSource
 from aebcheck.behaviors.runtime import Behavior
+from aebcheck.errors import AebcheckError
 from aebcheck.model import registry
 from aebcheck.model import types as t
 
 
-class SimulationError(ValueError):
+class SimulationError(AebcheckError, ValueError):
     """The model cannot be simulated (a problem the loader's checks did not catch)."""
 
 

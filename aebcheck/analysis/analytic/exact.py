@@ -43,7 +43,10 @@ COARSE, FINE = 16, 32
 
 
 class NotExact(ValueError):
-    """The model lies outside the assumptions of the exact integration (message: which)."""
+    """The model lies outside the assumptions of the exact integration (message: which).
+
+    Not an :class:`~aebcheck.errors.AebcheckError`: it says "no exact value here", not
+    that anything is wrong; the analytic report turns it into its note."""
 
 
 @dataclass(frozen=True)

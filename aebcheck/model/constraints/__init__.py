@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from typing import Any, Union, assert_never, get_args
 
+from aebcheck.errors import AebcheckError
 from aebcheck.model.constraints import deceleration, detection, latency, quantity
 from aebcheck.model.constraints.base import ConstraintKind, Quantity, Span
 from aebcheck.model.constraints.deceleration import DecelerationConstraint
@@ -38,7 +39,7 @@ _BY_NAME: dict[str, ConstraintKind[Any]] = {}
 _BY_TYPE: dict[type, ConstraintKind[Any]] = {}
 
 
-class UnknownKind(KeyError):
+class UnknownKind(AebcheckError, KeyError):
     """No constraint kind of that name (or for that type) is registered."""
 
     def __str__(self) -> str:
