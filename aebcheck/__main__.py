@@ -2,7 +2,8 @@
 
 The entry point imports the command line itself (the model layer with it, which
 takes a moment), so that a Ctrl-C while it starts up exits 130 with a message
-instead of a traceback."""
+instead of a traceback, and a defect at import (a broken installation) is
+reported like any other internal error: one line, the traceback in a file, exit 70."""
 
 import sys
 
@@ -12,7 +13,13 @@ def main() -> None:
         from aebcheck.cli import main as cli_main
     except KeyboardInterrupt:
         sys.stderr.write("interrupted while starting up; no file written\n")
-        sys.exit(130)  # aebcheck.cli.EXIT_INTERRUPTED, which is what could not be imported
+        sys.exit(130)  # aebcheck.errors.EXIT_INTERRUPTED; the command line could not be imported
+    except Exception as exc:  # noqa: BLE001 - never a bare traceback, even before the command line exists
+        from aebcheck.crash import internal_error
+        from aebcheck.errors import EXIT_SOFTWARE
+
+        sys.stderr.write(internal_error(exc) + "\n")
+        sys.exit(EXIT_SOFTWARE)
     cli_main()
 
 

@@ -1,30 +1,83 @@
 """The ``aebcheck`` command line: thin wrappers that parse, call the layers and
 map errors to exit codes (0 compliant, 1 not compliant or inconclusive, 2 bad
-input or usage, 130 interrupted).
+input or usage, 70 internal error, 130 interrupted).
 
 Each command lives in its own module with a ``register(app)`` function; the
-modules are listed in :data:`COMMANDS`.
+modules are listed in :data:`COMMANDS`. A command lets errors propagate: the
+command group (:class:`Commands`) maps every exception a command raises, once,
+with :func:`exit_for`, and :func:`main` maps anything raised outside a command
+the same way.
 """
 
 from __future__ import annotations
 
 import contextlib
-import functools
+import errno
 import importlib
 import sys
 import warnings
-from typing import Callable, Iterator
+from typing import Any, Iterator
 
 import typer
+from typer.core import TyperGroup
 
 from aebcheck import __version__
+from aebcheck.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_SOFTWARE, AebcheckError, Interruption
 
-EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+__all__ = ["EXIT_OK", "EXIT_FAIL", "EXIT_BAD_INPUT", "EXIT_SOFTWARE", "EXIT_INTERRUPTED", "app", "main", "exit_for",
+           "interrupted_exit", "Commands"]
+
+EXIT_OK, EXIT_FAIL = 0, 1
 
 #: command modules under ``aebcheck.cli``, registered in this order
 COMMANDS: tuple[str, ...] = ("validate", "run", "sweep", "optimize", "analyze", "replay", "report", "behaviors")
 
+
+def exit_for(exc: BaseException) -> int:
+    """The one mapping of an exception to what the user sees: an
+    :class:`~aebcheck.errors.AebcheckError` prints its lines on stderr (a
+    ``ModelError`` one ``file:line:col: error: message`` per problem) and gives its
+    exit code; a Ctrl-C prints ``interrupted`` (130); anything else is a defect,
+    reported in one line with the traceback in a file (:mod:`aebcheck.crash`), 70."""
+    if isinstance(exc, AebcheckError):
+        lines, code = exc.lines(), exc.exit_code
+    elif isinstance(exc, KeyboardInterrupt):
+        lines, code = ["interrupted"], EXIT_INTERRUPTED
+    else:
+        from aebcheck.crash import internal_error
+
+        lines, code = [internal_error(exc)], EXIT_SOFTWARE
+    from aebcheck.cli.common import stderr_console  # imports this module: not at the top
+
+    err = stderr_console()
+    for line in lines:
+        err.print(line, markup=False, highlight=False, emoji=False)
+    return code
+
+
+def _typer_handles(exc: BaseException) -> bool:
+    """Exceptions typer turns into exit codes itself: its exits and usage errors, and
+    a closed stdout (EPIPE, e.g. ``aebcheck behaviors | head -1``)."""
+    return (isinstance(exc, (typer.Exit, typer.Abort, typer.TyperException))
+            or (isinstance(exc, OSError) and exc.errno == errno.EPIPE))
+
+
+class Commands(TyperGroup):
+    """The command group: an exception raised by the group's callback, a command's
+    parameter parsing or the command itself is mapped by :func:`exit_for` and becomes
+    its exit code. This is where a test's ``CliRunner`` sees it, as the console script does."""
+
+    def invoke(self, ctx: Any) -> Any:
+        try:
+            return super().invoke(ctx)
+        except (Exception, KeyboardInterrupt) as exc:
+            if _typer_handles(exc):
+                raise
+            raise typer.Exit(exit_for(exc)) from None
+
+
 app = typer.Typer(
+    cls=Commands,
     name="aebcheck",
     help="Event-chain timing analysis of driver-assistance functions, from regulation to dossier.",
     no_args_is_help=True,
@@ -69,46 +122,24 @@ def _root(
 @contextlib.contextmanager
 def interrupted_exit(what: str) -> Iterator[None]:
     """A Ctrl-C within the block exits 130 with ``interrupted {what}; no file written``
-    on stderr. For the steps before a command writes anything (loading the model, the
-    analytic evaluation); the Monte Carlo loop reports its partial results itself."""
+    on stderr (an :class:`~aebcheck.errors.Interruption`). For the steps before a command
+    writes anything (loading the model, the analytic evaluation); the Monte Carlo loop
+    reports its partial results itself."""
     try:
         yield
     except KeyboardInterrupt:
-        sys.stderr.write(f"interrupted {what}; no file written\n")
-        raise typer.Exit(EXIT_INTERRUPTED) from None
-
-
-def _says_interrupted(command: Callable) -> Callable:
-    """``command`` with any other Ctrl-C reported: typer would exit 130 without a word."""
-    @functools.wraps(command)
-    def wrapper(*args, **kwargs):
-        try:
-            return command(*args, **kwargs)
-        except KeyboardInterrupt:
-            sys.stderr.write("interrupted\n")
-            raise typer.Exit(EXIT_INTERRUPTED) from None
-    return wrapper
+        raise Interruption(f"interrupted {what}; no file written") from None
 
 
 for _name in COMMANDS:
     importlib.import_module(f"aebcheck.cli.{_name}").register(app)
-for _info in app.registered_commands:
-    _info.callback = _says_interrupted(_info.callback)
 
 
 def main() -> None:
-    """Console-script entry point; usage errors exit 2 (click's convention), and so
-    does a model that cannot be simulated (``SimulationError``, e.g. one that floods
-    the engine's queue)."""
+    """Console-script entry point (``aebcheck.__main__``). Errors of the commands are
+    mapped by :class:`Commands`; what typer raises outside them (a Ctrl-C or a defect
+    while it parses the command line) is mapped here by the same :func:`exit_for`."""
     try:
         app(standalone_mode=True)
-    except KeyboardInterrupt:
-        sys.stderr.write("interrupted\n")
-        sys.exit(EXIT_INTERRUPTED)
-    except Exception as exc:
-        from aebcheck.sim import SimulationError  # imported here: the CLI starts without numpy
-
-        if not isinstance(exc, SimulationError):
-            raise
-        sys.stderr.write(f"error: {exc}\n")
-        sys.exit(EXIT_BAD_INPUT)
+    except (Exception, KeyboardInterrupt) as exc:
+        sys.exit(exit_for(exc))

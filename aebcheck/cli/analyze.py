@@ -71,10 +71,10 @@ def analyze(
 ) -> None:
     """Analytic bounds, design quantities and exact violation probabilities."""
     from aebcheck.analysis.analytic import analyze as run_analysis
-    from aebcheck.cli.common import console, load_or_exit, parse_sets, stderr_console, write_output
+    from aebcheck.cli.common import console, load, parse_sets, stderr_console, write_output
 
     err = stderr_console()
-    model = load_or_exit(model_path, parse_sets(sets), err)
+    model = load(model_path, parse_sets(sets))
     with interrupted_exit("during the analytic evaluation"):
         report = run_analysis(model)
     out = err if json_out == "-" else console()
@@ -87,7 +87,7 @@ def analyze(
     elif report.exact_note:
         out.print(f"No exact probabilities: {report.exact_note}", markup=False, highlight=False)
     if json_out is not None:
-        write_output(json_out, json.dumps(report.to_dict(), indent=2) + "\n", err)
+        write_output(json_out, json.dumps(report.to_dict(), indent=2) + "\n")
     raise typer.Exit(EXIT_OK)
 
 

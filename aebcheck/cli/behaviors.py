@@ -15,7 +15,7 @@ from typing import List
 
 import typer
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_OK
+from aebcheck.cli import EXIT_OK
 
 
 def _si(x: float, dimension: str) -> float:
@@ -78,12 +78,8 @@ def behaviors(
     """List the installed behaviors: parameters, inputs, events and role."""
     from aebcheck.model import registry
 
-    try:
-        reg = registry.current()
-        chosen = [reg[n] for n in names] if names else list(reg.values())
-    except (registry.PluginError, registry.UnknownBehavior) as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+    reg = registry.current()  # clashing plugins: PluginError; an unknown NAME: UnknownBehavior (exit 2)
+    chosen = [reg[n] for n in names] if names else list(reg.values())
     described = [describe(d, reg.origin(d.name)) for d in chosen]
     if as_json:
         typer.echo(json.dumps(described, indent=2))

@@ -1,29 +1,27 @@
 """Helpers every command shares: consoles, the progress decision, ``--set``
-parsing, the ``created`` timestamp check, loading a model (or preparing a
-search) or exiting 2, writing an output to a file or stdout, the executor of
-sweeps and searches, rate formatting and the verdict colours."""
+parsing, loading a model, checking and writing the dossier directory, writing an
+output to a file or stdout, rate formatting and the verdict colours.
+
+The helpers raise :class:`~aebcheck.errors.AebcheckError` subclasses; the command
+group maps them to their messages and exit codes (``aebcheck.cli.exit_for``)."""
 
 from __future__ import annotations
 
 import os
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, NoReturn, TypeVar
+from typing import TYPE_CHECKING, Callable
 
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, interrupted_exit
+from aebcheck.cli import interrupted_exit
+from aebcheck.errors import FileError, Interruption
 from aebcheck.files import write_file
 
 if TYPE_CHECKING:
-    import concurrent.futures as cf
-
     from aebcheck.analysis.results import Results
-    from aebcheck.model import ModelError
     from aebcheck.model.types import Model
-
-T = TypeVar("T")
 
 
 def console(stderr: bool = False) -> Console:
@@ -62,53 +60,19 @@ def parse_sets(items: list[str]) -> dict[str, str]:
     return out
 
 
-def created_or_exit(err: Console) -> str:
-    """The ``created`` timestamp; a malformed SOURCE_DATE_EPOCH is a usage error
-    (exit 2), found before any simulation."""
-    from aebcheck.analysis import CreatedError, created_timestamp
-
-    try:
-        return created_timestamp()
-    except CreatedError as exc:
-        err.print(f"error: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-
-
-def _problems_exit(exc: "ModelError", err: Console) -> NoReturn:
-    for problem in exc.problems:
-        err.print(str(problem), markup=False, highlight=False)
-    raise typer.Exit(EXIT_BAD_INPUT)
-
-
-def load_or_exit(path: Path, overrides: dict[str, str], err: Console) -> "Model":
-    """The loaded model, or the problems on stderr and exit 2 (exit 130 on Ctrl-C)."""
-    from aebcheck.model import ModelError, load_model
+def load(path: Path, overrides: dict[str, str]) -> "Model":
+    """The loaded model (a ``ModelError`` lists its problems, exit 2); a Ctrl-C while
+    it loads exits 130 saying so."""
+    from aebcheck.model import load_model
 
     with interrupted_exit("while loading the model"):
-        try:
-            return load_model(path, overrides=overrides)
-        except ModelError as exc:
-            _problems_exit(exc, err)
+        return load_model(path, overrides=overrides)
 
 
-def prepare_or_exit(prepare: Callable[[], T], err: Console) -> T:
-    """``prepare()``; a bad lever or model value is printed and exits 2."""
-    from aebcheck.levers.grid import LeverError
-    from aebcheck.model import ModelError
-
-    try:
-        return prepare()
-    except LeverError as exc:
-        err.print(f"error: {exc}", markup=False)
-    except ModelError as exc:
-        _problems_exit(exc, err)
-    raise typer.Exit(EXIT_BAD_INPUT)
-
-
-def write_output(target: str, text: str, err: Console) -> None:
+def write_output(target: str, text: str) -> None:
     """``text`` to stdout (``target`` ``-``) or into the file ``target``
     (:func:`aebcheck.files.write_file`: atomically, or streamed into a FIFO or
-    device); a file that cannot be written exits 2."""
+    device); a file that cannot be written is a :class:`FileError` (exit 2)."""
     if target == "-":
         sys.stdout.write(text)
         sys.stdout.flush()
@@ -116,54 +80,38 @@ def write_output(target: str, text: str, err: Console) -> None:
     try:
         write_file(Path(target), text)
     except OSError as exc:
-        err.print(f"error: cannot write {target}: {exc.strerror or exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        raise FileError(f"cannot write {target}: {exc.strerror or exc}") from None
 
 
-def dossier_dir_or_exit(out: str, err: Console, owned: Callable[[str], bool] | None = None) -> None:
-    """Exit 2 unless ``out`` can take a dossier (checked before any work): a
-    directory of its own (not ``""``, ``.``, ``..``), new or holding only what
-    ``owned`` accepts (default: the files of the main dossier)."""
+def check_out_dir(out: str, owned: Callable[[str], bool] | None = None) -> None:
+    """An ``OutDirError`` (``--out: ...``, exit 2) unless ``out`` can take a dossier
+    (checked before any work): a directory of its own (not ``""``, ``.``, ``..``), new
+    or holding only what ``owned`` accepts (default: the files of the main dossier)."""
     from aebcheck.outdir import OutDirError, check_target
     from aebcheck.report.write import owned as dossier_files
 
     try:
         check_target(out, owned or dossier_files)
-    except OutDirError as exc:
-        err.print(f"error: --out: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except OutDirError as exc:  # the option it came from, for the message
+        raise OutDirError(f"--out: {exc}") from None
 
 
-def write_dossier_or_exit(results: "Results", out: str, formats: "tuple[str, ...] | None", err: Console) -> list:
+def write_dossier_into(results: "Results", out: str, formats: "tuple[str, ...] | None") -> list:
     """The dossier as the directory ``out`` (every file rendered first, the whole
     directory swapped in at once); its Reproduce section names ``out`` as typed.
-    Returns the paths written; an unusable or busy directory exits 2."""
+    Returns the paths written; an unusable or busy directory is an ``OutDirError``
+    or a ``FileError`` (exit 2), a Ctrl-C says whether the new dossier is in place (130)."""
     from aebcheck.outdir import InterruptedAfterSwap
-    from aebcheck.report import FORMATS, ReportError, write_dossier
+    from aebcheck.report import FORMATS, write_dossier
 
     try:
         return write_dossier(results, out, formats or FORMATS, shown_out=out)
     except KeyboardInterrupt as exc:
         done = (f"the new dossier in {out} is complete (Ctrl-C came as it was swapped in)"
                 if isinstance(exc, InterruptedAfterSwap) else f"no file written, {out} is as it was")
-        err.print(f"interrupted while writing the dossier: {done}", markup=False)
-        raise typer.Exit(EXIT_INTERRUPTED) from None
-    except ReportError as exc:
-        err.print(f"error: {exc}", markup=False)
+        raise Interruption(f"interrupted while writing the dossier: {done}") from None
     except OSError as exc:
-        err.print(f"error: cannot write the dossier into {out}: {exc.strerror or exc}", markup=False)
-    raise typer.Exit(EXIT_BAD_INPUT)
-
-
-def open_executor(kind: str, jobs: int | None, scheduler: str | None, err: Console) -> "cf.Executor":
-    """The executor of ``--executor``/``--scheduler``, or the error on stderr and exit 2."""
-    from aebcheck.levers.executors import ExecutorError, make_executor
-
-    try:
-        return make_executor(kind, jobs=jobs, scheduler=scheduler)
-    except ExecutorError as exc:
-        err.print(f"error: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        raise FileError(f"cannot write the dossier into {out}: {exc.strerror or exc}") from None
 
 
 STYLE = {"pass": "green", "fail": "bold red", "inconclusive": "yellow",

@@ -17,9 +17,9 @@ from typing import Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
-from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
-                                 prepare_or_exit, stderr_console, verdict_cell, write_output)
+from aebcheck.cli import EXIT_FAIL, EXIT_OK, interrupted_exit
+from aebcheck.cli.common import console, fmt_rate, parse_sets, stderr_console, verdict_cell, write_output
+from aebcheck.errors import Interruption, UsageError
 from aebcheck.model.types import MAX_SEED
 
 
@@ -77,58 +77,52 @@ def optimize(
 ) -> None:
     """Find the smallest (--goal min) or largest (--goal max) value of a lever for
     which every ECREQ of MODEL passes."""
+    from aebcheck.analysis import created_timestamp
     from aebcheck.levers.document import dumps, optimize_document
-    from aebcheck.levers.grid import LeverError, parse_lever
+    from aebcheck.levers.executors import make_executor
+    from aebcheck.levers.grid import parse_lever
     from aebcheck.levers.optimize import candidates, optimize as search
+    from aebcheck.model import load_model
     from aebcheck.sim import Interrupted
     from aebcheck.sim.montecarlo import shutdown_pool
 
     err = stderr_console()
-    created_or_exit(err)
+    created_timestamp()  # a malformed SOURCE_DATE_EPOCH fails before any simulation
     if goal not in ("min", "max"):
-        err.print(f"error: --goal must be min or max, got {goal!r}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT)
+        raise UsageError(f"--goal must be min or max, got {goal!r}")
     cap = max_runs if max_runs is not None else 16 * runs
     if cap < runs:
-        err.print(f"error: --max-runs ({cap}) must be at least --runs ({runs})", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT)
-    try:
-        parse_lever(f"{lever}=0")  # the path's syntax
-        values = candidates(range_, tolerance)
-    except LeverError as exc:
-        err.print(f"error: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        raise UsageError(f"--max-runs ({cap}) must be at least --runs ({runs})")
+    parse_lever(f"{lever}=0")  # the path's syntax
+    values = candidates(range_, tolerance)
     base_sets = parse_sets(sets)
-    from aebcheck.model import load_model
-
     # load both ends first: a bad path or value fails before any simulation
     with interrupted_exit("while loading the model"):
-        prepare_or_exit(lambda: [load_model(model, overrides={**base_sets, lever: v.text})
-                                 for v in (values[0], values[-1])], err)
+        for v in (values[0], values[-1]):
+            load_model(model, overrides={**base_sets, lever: v.text})
     view = console(stderr=json_out == "-")
 
     def progress(value, result) -> None:
         if not quiet:
             err.print(f"{lever}={value.text}: {result.runs} runs -> {verdict_cell(result.verdict)}", highlight=False)
 
-    pool = open_executor(executor, jobs, scheduler, err)
+    pool = make_executor(executor, jobs=jobs, scheduler=scheduler)
     interrupted = False
     try:
-        opt = prepare_or_exit(lambda: search(str(model), lever, values, goal=goal, runs=runs, max_runs=cap,  # type: ignore[arg-type]
-                                             seed=seed, executor=pool, jobs=jobs, base_overrides=base_sets, on_point=progress), err)
+        opt = search(str(model), lever, values, goal=goal, runs=runs, max_runs=cap,  # type: ignore[arg-type]
+                     seed=seed, executor=pool, jobs=jobs, base_overrides=base_sets, on_point=progress)
     except (Interrupted, KeyboardInterrupt):
         interrupted = True
     finally:
         shutdown_pool(pool)  # after Ctrl-C: held chunks finish, a second Ctrl-C stops them
     if interrupted:
-        err.print("interrupted: the search did not finish; no file written", markup=False)
-        raise typer.Exit(EXIT_INTERRUPTED)
+        raise Interruption("interrupted: the search did not finish; no file written")
     if quiet:
         view.print(opt.statement(), markup=False, highlight=False)
     else:
         print_optimum(opt, view)
     if json_out:
-        write_output(json_out, dumps(optimize_document(opt)), err)
+        write_output(json_out, dumps(optimize_document(opt)))
     raise typer.Exit(EXIT_OK if opt.found is not None and opt.boundary.monotone else EXIT_FAIL)
 
 

@@ -16,7 +16,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_OK
+from aebcheck.cli import EXIT_OK
 from aebcheck.model.types import MAX_RUN_INDEX, MAX_SEED
 
 
@@ -28,17 +28,18 @@ def replay(
     btf: Optional[str] = typer.Option(None, "--btf", metavar="FILE|-", help="Write the run as a BTF 2.1.3 trace ('-': stdout, then the tables go to stderr)."),
 ) -> None:
     """Replay one run of MODEL job by job: its steps and its requirements' values."""
+    from aebcheck.analysis import created_timestamp
     from aebcheck.analysis.evaluate import evaluate_model
-    from aebcheck.cli.common import console, created_or_exit, load_or_exit, parse_sets, stderr_console, write_output
-    from aebcheck.report.btf import BTFError, btf_text
+    from aebcheck.cli.common import console, load, parse_sets, stderr_console, write_output
+    from aebcheck.report.btf import btf_text
     from aebcheck.report.timeline import time_origin
     from aebcheck.sim import simulate
     from aebcheck.sim.timeline import replay as replay_run
     from aebcheck.sim.trace import NEVER
 
     err = stderr_console()
-    created = created_or_exit(err)
-    model = load_or_exit(model_path, parse_sets(sets), err)
+    created = created_timestamp()  # a malformed SOURCE_DATE_EPOCH fails before any simulation
+    model = load(model_path, parse_sets(sets))
     s = model.simulation.seed if seed is None else seed
     timeline = replay_run(model, run, s)
     batch = simulate(model, 1, s, start=run, jobs=1)  # the same run as the batch computes it
@@ -65,12 +66,7 @@ def replay(
     jobs = ", ".join(f"{fid} {len(js)} ({sum(j.published for j in js)} published)" for fid, js in timeline.jobs.items())
     out.print(f"jobs: {jobs}", markup=False, highlight=False)
     if btf is not None:
-        try:
-            text = btf_text(model, timeline, created=created)
-        except BTFError as exc:
-            err.print(f"error: {exc}", markup=False)
-            raise typer.Exit(EXIT_BAD_INPUT) from None
-        write_output(btf, text, err)
+        write_output(btf, btf_text(model, timeline, created=created))
     raise typer.Exit(EXIT_OK)
 
 

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import typer
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_OK
+from aebcheck.cli import EXIT_OK
+from aebcheck.errors import FileError
 
 FORMAT_HELP = "Comma-separated outputs: html, md, json, junit (default: all)."
 
@@ -24,25 +25,19 @@ def report(
 ) -> None:
     """Render the homologation dossier from results.json (no simulation)."""
     from aebcheck.analysis.results import Results, ResultsError
-    from aebcheck.cli.common import dossier_dir_or_exit, stderr_console, write_dossier_or_exit
-    from aebcheck.report import ReportError, parse_formats
+    from aebcheck.cli.common import check_out_dir, write_dossier_into
+    from aebcheck.report import parse_formats
 
-    dossier_dir_or_exit(str(out), stderr_console())
+    check_out_dir(str(out))
     try:
         chosen = parse_formats(formats)
         text = results.read_text(encoding="utf-8")
         data = Results.from_json(text)
-    except ReportError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
     except ResultsError as exc:  # one line per problem: "error: FILE: /json/pointer: message"
-        for line in str(exc).splitlines():
-            typer.echo(f"error: {results}: {line}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        raise exc.within(str(results)) from None
     except (OSError, UnicodeDecodeError) as exc:
-        typer.echo(f"error: cannot read {results}: {exc}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    written = write_dossier_or_exit(data, str(out), chosen, stderr_console())
+        raise FileError(f"cannot read {results}: {exc}") from None
+    written = write_dossier_into(data, str(out), chosen)
     for path in written:
         typer.echo(str(path))
     raise typer.Exit(EXIT_OK)

@@ -3,9 +3,9 @@ verdicts, write the dossier (``--out DIR``, default ``reports/<model name>/``) w
 its results.json, or only the results with ``--json``; the exit code says whether
 the model complies.
 
-The command is a pipeline of reusable steps: :func:`load_or_exit` (model),
+The command is a pipeline of reusable steps: :func:`load` (model),
 :func:`execute` (simulation and analysis -> ``Results``), :func:`print_results`
-(terminal), :func:`write_output` and :func:`write_dossier_or_exit` (files),
+(terminal), :func:`write_output` and :func:`write_dossier_into` (files),
 :func:`exit_code`. Further outputs (a dossier) only need the ``Results`` that :func:`execute` returns.
 """
 
@@ -17,9 +17,10 @@ from typing import TYPE_CHECKING, Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
-from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, load_or_exit, parse_sets,
-                                 show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
+from aebcheck.cli import EXIT_FAIL, EXIT_OK, interrupted_exit
+from aebcheck.cli.common import (check_out_dir, console, fmt_rate, load, parse_sets, show_progress, stderr_console,
+                                 verdict_cell, write_dossier_into, write_output)
+from aebcheck.errors import Interruption, UsageError
 from aebcheck.model.types import MAX_SEED
 
 if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --help
@@ -116,45 +117,39 @@ def run(
     2 bad model or usage, 130 interrupted (statistics of the completed runs are
     printed, marked PARTIAL; no file is written).
     """
-    from aebcheck.report import ReportError, parse_formats
+    from aebcheck.analysis import created_timestamp
+    from aebcheck.report import parse_formats
 
     err = stderr_console()
-    created = created_or_exit(err)
-    try:
-        chosen = parse_formats(formats) if formats is not None else None
-    except ReportError as exc:
-        err.print(f"error: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+    created = created_timestamp()  # a malformed SOURCE_DATE_EPOCH fails before any simulation
+    chosen = parse_formats(formats) if formats is not None else None
     if chosen is not None and out is None:
-        err.print("error: --format needs --out DIR", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT)
+        raise UsageError("--format needs --out DIR")
     if out is not None:
-        dossier_dir_or_exit(out, err)
+        check_out_dir(out)
     overrides = parse_sets(sets)
-    loaded = load_or_exit(model, overrides, err)
+    loaded = load(model, overrides)
     if out is None and json_out is None:  # the CI job: `aebcheck run model.yaml` writes the dossier
         out = str(Path("reports") / loaded.name)  # the name's pattern keeps it inside reports/
-        dossier_dir_or_exit(out, err)
+        check_out_dir(out)
     n = runs if runs is not None else loaded.simulation.runs
     s = seed if seed is not None else loaded.simulation.seed
     results = execute(loaded, runs=n, seed=s, jobs=jobs, progress=show_progress(quiet), err=err,
                       overrides=overrides, created=created)
     con = console(stderr=json_out == "-")  # stdout stays pure JSON with --json -
     if results is None:
-        err.print("interrupted before any run completed (or by a second Ctrl-C, which keeps none); "
-                  "no file written", markup=False)
-        raise typer.Exit(EXIT_INTERRUPTED)
+        raise Interruption("interrupted before any run completed (or by a second Ctrl-C, which keeps none); "
+                           "no file written")
     if results.partial:
         print_results(results, con if not quiet else err)
-        err.print(f"interrupted: PARTIAL results of {results.runs} of {results.runs_requested} runs; "
-                  "no file written", markup=False)
-        raise typer.Exit(EXIT_INTERRUPTED)
+        raise Interruption(f"interrupted: PARTIAL results of {results.runs} of {results.runs_requested} runs; "
+                           "no file written")
     if not quiet:
         print_results(results, con)
     if out is not None:
-        write_dossier_or_exit(results, out, chosen, err)
+        write_dossier_into(results, out, chosen)
     if json_out is not None:
-        write_output(json_out, results.to_json(), err)
+        write_output(json_out, results.to_json())
     raise typer.Exit(exit_code(results, allow_inconclusive))
 
 

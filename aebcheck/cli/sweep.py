@@ -15,11 +15,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Optional
 
 import typer
-from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
-from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, open_executor,
-                                 parse_sets, prepare_or_exit, stderr_console, verdict_cell)
+from aebcheck.cli import EXIT_OK, interrupted_exit
+from aebcheck.cli.common import check_out_dir, console, fmt_rate, parse_sets, stderr_console, verdict_cell
+from aebcheck.errors import FileError, Interruption
 from aebcheck.files import write_file
 from aebcheck.model.types import MAX_SEED
 
@@ -72,22 +71,20 @@ def sweep(
     Every configuration uses the same seed (common random numbers). Exit code:
     0 the sweep completed, 2 bad input, 130 interrupted (no file written).
     """
+    from aebcheck.analysis import created_timestamp
     from aebcheck.levers.document import dumps, sweep_document
-    from aebcheck.levers.grid import LeverError, parse_lever
+    from aebcheck.levers.executors import make_executor
+    from aebcheck.levers.grid import parse_lever
     from aebcheck.levers.sweep import SweepInterrupted, execute_sweep, make_sweep, prepare_sweep
     from aebcheck.report.sweep import owned as sweep_files
     from aebcheck.sim.montecarlo import shutdown_pool
 
     err = stderr_console()
-    created_or_exit(err)
-    try:
-        levers = [parse_lever(spec) for spec in vary]
-    except LeverError as exc:
-        err.print(f"error: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    dossier_dir_or_exit(str(out), err, sweep_files)
+    created_timestamp()  # a malformed SOURCE_DATE_EPOCH fails before any simulation
+    levers = [parse_lever(spec) for spec in vary]
+    check_out_dir(str(out), sweep_files)
     with interrupted_exit("while loading the model and its configurations"):
-        plan = prepare_or_exit(lambda: prepare_sweep(str(model), levers, parse_sets(sets)), err)
+        plan = prepare_sweep(str(model), levers, parse_sets(sets))
     n = runs if runs is not None else plan.base.simulation.runs
     s = seed if seed is not None else plan.base.simulation.seed
     view = console(stderr=json_out == "-")  # stdout stays pure JSON with --json -
@@ -99,7 +96,7 @@ def sweep(
             err.print(f"[{result.configuration.index + 1}/{total}] {result.configuration.label}: "
                       f"{verdict_cell(result.verdict)}", highlight=False)
 
-    pool = open_executor(executor, jobs, scheduler, err)
+    pool = make_executor(executor, jobs=jobs, scheduler=scheduler)
     interrupted = False
     try:
         done = execute_sweep(plan, runs=n, seed=s, executor=pool, jobs=jobs, on_result=progress)
@@ -111,22 +108,20 @@ def sweep(
     if interrupted:
         if partial.results:
             (view if not quiet else err).print(sweep_table(list(partial.results), paths, "PARTIAL " + title))
-        err.print(f"interrupted: PARTIAL sweep, {len(partial.results)} of {len(plan.configurations)} "
-                  "configurations; no file written", markup=False)
-        raise typer.Exit(EXIT_INTERRUPTED)
+        raise Interruption(f"interrupted: PARTIAL sweep, {len(partial.results)} of {len(plan.configurations)} "
+                           "configurations; no file written")
     if not quiet:
         view.print(sweep_table(list(done.results), paths, title))
     doc = sweep_document(done)
-    write_outputs(doc, dumps(doc), out, json_out, err)
+    write_outputs(doc, dumps(doc), out, json_out)
     if not quiet:
         err.print(f"sweep dossier: {out / 'sweep.html'}, {out / 'sweep.md'}", markup=False)
     raise typer.Exit(EXIT_OK)
 
 
-def write_outputs(doc: dict, text: str, out: Path, json_out: str | None, err: Console) -> None:
+def write_outputs(doc: dict, text: str, out: Path, json_out: str | None) -> None:
     """sweep.json (to FILE or stdout, else into OUT) and the dossier as the directory OUT,
-    replaced whole; an unusable directory or file exits 2."""
-    from aebcheck.outdir import OutDirError
+    replaced whole; an unusable directory (``OutDirError``) or file (``FileError``) is exit 2."""
     from aebcheck.report import sweep as dossier
 
     try:
@@ -136,12 +131,8 @@ def write_outputs(doc: dict, text: str, out: Path, json_out: str | None, err: Co
         elif json_out:
             write_file(Path(json_out), text)
         dossier.write(doc, out, None if json_out else text)
-    except OutDirError as exc:
-        err.print(f"error: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
     except OSError as exc:
-        err.print(f"error: cannot write the sweep outputs: {exc.strerror or exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        raise FileError(f"cannot write the sweep outputs: {exc.strerror or exc}") from None
 
 
 def register(app: typer.Typer) -> None:

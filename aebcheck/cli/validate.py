@@ -21,10 +21,7 @@ from aebcheck.model.schema import schema_text
 
 
 def _check(path: str, overrides: dict[str, str]) -> list[Problem]:
-    try:
-        model, problems = check_model(path, overrides)
-    except Exception as exc:  # a bug must still not print a traceback at the user
-        return [Problem(path, 0, 0, "", f"internal error while loading ({type(exc).__name__}: {exc}); please report")]
+    model, problems = check_model(path, overrides)  # a defect is an internal error (exit 70, traceback file)
     if model is None and not any(p.severity == "error" for p in problems):
         problems.append(Problem(path, 0, 0, "", "the model could not be loaded"))
     return problems
@@ -56,15 +53,9 @@ def validate(
 
 
 def schema() -> None:
-    """Print the model's JSON Schema (draft-07) to stdout (with the installed plugins' behaviors)."""
-    from aebcheck.model.registry import PluginError
-
-    try:
-        text = schema_text()
-    except PluginError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    typer.echo(text, nl=False)
+    """Print the model's JSON Schema (draft-07) to stdout (with the installed plugins' behaviors;
+    clashing plugins are a ``PluginError``, exit 2)."""
+    typer.echo(schema_text(), nl=False)
 
 
 def register(app: typer.Typer) -> None:
