@@ -23,12 +23,14 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
+from aebcheck.errors import AebcheckError
+
 #: the Dask extra's import error, turned into this message for the user
 DASK_MISSING = ("--executor dask needs the optional extra: pip install 'aebcheck[dask]' "
                 "(or pip install 'dask[distributed]')")
 
 
-class ExecutorError(RuntimeError):
+class ExecutorError(AebcheckError, RuntimeError):
     """An executor that cannot be started (missing extra, unreachable scheduler)."""
 
 
