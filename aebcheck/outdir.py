@@ -45,8 +45,10 @@ from aebcheck.errors import AebcheckError
 
 try:
     import fcntl
+
+    _FLOCK = True
 except ImportError:  # pragma: no cover - not POSIX: no lock
-    fcntl = None  # type: ignore[assignment]
+    _FLOCK = False
 
 
 class OutDirError(AebcheckError, ValueError):
@@ -172,7 +174,7 @@ def _umask() -> int:
 @contextlib.contextmanager
 def _locked(lock: Path, shown: str) -> Iterator[None]:
     """Hold an exclusive flock on ``lock`` (created if needed, removed at the end)."""
-    if fcntl is None:  # pragma: no cover
+    if not _FLOCK:  # pragma: no cover
         yield
         return
     while True:
@@ -258,7 +260,7 @@ _AT_FDCWD, _RENAME_EXCHANGE = -100, 2
 
 
 @functools.cache
-def _renameat2():
+def _renameat2() -> Callable[..., int] | None:
     """libc's ``renameat2`` (Linux, glibc >= 2.28), or None."""
     if sys.platform != "linux":
         return None

@@ -40,7 +40,7 @@ if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --hel
 
 def execute(model: Model, *, runs: int, seed: int, jobs: int | None = None,
             progress: bool = False, err: Console | None = None, overrides: dict[str, str] | None = None,
-            created: str | None = None) -> Results:
+            created: str | None = None) -> Results | None:
     """Simulate ``runs`` runs, analyse them and add the analytic evaluation (cheap,
     no simulation) with its cross-check. ``jobs`` changes only the speed: the
     runs' random streams depend on the seed and the run index alone, so the
@@ -170,10 +170,9 @@ def _table(title: str, rows, caption: str | None = None):
     from rich.table import Table
 
     table = Table(title=title, caption=caption, title_justify="left", caption_justify="left")
-    for name, kw in (("Id", {}), ("Constraint", {}), ("Runs", {"justify": "right"}),
-                     ("Violations", {"justify": "right"}), ("Rate", {"justify": "right"}),
-                     ("CI", {"justify": "right"}), ("Limit", {"justify": "right"}), ("Verdict", {})):
-        table.add_column(name, **kw)
+    right = ("Runs", "Violations", "Rate", "CI", "Limit")
+    for name in ("Id", "Constraint", "Runs", "Violations", "Rate", "CI", "Limit", "Verdict"):
+        table.add_column(name, justify="right" if name in right else "left")
     for r in rows:
         violations = f"{r.violations}" + (f" ({r.missing} missing)" if r.missing else "")
         lo, hi = r.interval

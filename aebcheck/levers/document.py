@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import asdict
-from typing import Any
+from typing import Any, cast
 
 from aebcheck import __version__
 from aebcheck.analysis import created_timestamp
@@ -80,7 +80,9 @@ def optimize_document(opt: Optimum) -> dict[str, Any]:
         "result": {"found": text(b.found), "neighbour": text(b.neighbour), "last_fail": text(b.last_fail),
                    "narrowed": b.narrowed, "monotone": b.monotone, "statement": opt.statement()},
         "evaluations": [{"value": opt.candidates[p.index].text, "runs": p.runs, "verdict": p.verdict,
-                         "requirements": [_decision(o.id, o.level, o.decision) for o in p.detail.outcomes]}
+                         "requirements": [_decision(o.id, o.level, o.decision)
+                                          # the optimizer's points carry their configuration's result
+                                          for o in cast(ConfigurationResult, p.detail).outcomes]}
                         for p in b.points],
     })
     return doc

@@ -144,23 +144,24 @@ def parse_range(text: str) -> tuple[Value, ...]:
     except ValueError:
         raise LeverError(f"cannot read range {text!r}: write LO..HI:STEP, e.g. 10Hz..30Hz:2.5Hz") from None
     lo, hi, step = (parse_value(t) for t in (lo_text, hi_text, step_text))
-    for v in (lo, hi, step):
-        if v.si is None:
-            raise LeverError(f"range {text!r}: {v.text!r} is not a number with a unit")
+    lo_si, hi_si, step_si = lo.si, hi.si, step.si
+    if lo_si is None or hi_si is None or step_si is None:
+        v = next(v for v in (lo, hi, step) if v.si is None)
+        raise LeverError(f"range {text!r}: {v.text!r} is not a number with a unit")
     if len({lo.dimension, hi.dimension, step.dimension}) != 1:
         raise LeverError(f"range {text!r}: LO, HI and STEP must have the same dimension "
                          f"(got {lo.dimension}, {hi.dimension}, {step.dimension})")
-    if step.si == 0:
+    if step_si == 0:
         raise LeverError(f"range {text!r}: the step must not be zero")
-    if (hi.si - lo.si) * step.si < 0:
+    if (hi_si - lo_si) * step_si < 0:
         raise LeverError(f"range {text!r}: the step {step.text!r} never reaches {hi.text!r} from {lo.text!r}")
-    count = int((hi.si - lo.si) / step.si) + 1  # floor: the end only when a step lands on it
+    count = int((hi_si - lo_si) / step_si) + 1  # floor: the end only when a step lands on it
     if count > MAX_RANGE_VALUES:
         raise LeverError(f"range {text!r} has {count} values (at most {MAX_RANGE_VALUES}); use a larger step")
     units = [unit_of(lo.text), unit_of(step.text), unit_of(hi.text)]
     values = []
     for k in range(count):
-        exact = lo.si + k * step.si
+        exact = lo_si + k * step_si
         values.append(Value(format_value(exact, units), exact, lo.dimension))
     return tuple(values)
 

@@ -85,9 +85,10 @@ class Optimum:
             end = "lower" if self.goal == "min" else "upper"
             return (f"every ECREQ already passes at the {end} end of the range, {self.found.text}: "
                     f"the boundary lies beyond it; widen --range")
-        if self.boundary.narrowed:
+        neighbour = self.neighbour  # not at the end of the range (above): there is one
+        if self.boundary.narrowed and neighbour is not None:
             return (f"{extreme} value of {self.path} for which every ECREQ passes: {self.found.text} "
-                    f"(it fails at {self.neighbour.text}); it lies between {lo} and {hi}")
+                    f"(it fails at {neighbour.text}); it lies between {lo} and {hi}")
         if self.last_fail is not None:
             other = f"{self.last_fail.text} (fails)"
         else:
@@ -139,7 +140,10 @@ def optimize(path: str, lever_path: str, values: tuple[Value, ...], *, goal: Lit
              on_point: Callable[[Value, ConfigurationResult], None] | None = None) -> Optimum:
     """Find the extreme value of ``lever_path`` among ``values`` (ascending) for
     which every ECREQ of the model at ``path`` passes."""
-    if any(b.si <= a.si for a, b in itertools.pairwise(values)):
+    numbers = [v.si for v in values]
+    if any(x is None for x in numbers):
+        raise LeverError("candidate values must be numbers with a unit")
+    if any(b <= a for a, b in itertools.pairwise(x for x in numbers if x is not None)):
         raise LeverError("candidate values must be strictly ascending")
     base_overrides = dict(base_overrides or {})
     base = load_model(path, overrides=base_overrides)

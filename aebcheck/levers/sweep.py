@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Generator, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -210,7 +210,7 @@ def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None 
 
 
 def _batches(models: tuple[Model, ...], runs: int, seed: int, pool: cf.Executor | None, jobs: int | None,
-             chunk_size: int | None) -> Iterator[Batch]:
+             chunk_size: int | None) -> Generator[Batch, None, None]:
     """Each model's batch, in order. With a pool the next model's chunks are queued
     before this one's are collected; closing the generator cancels them."""
     if pool is None:

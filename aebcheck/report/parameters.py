@@ -119,7 +119,9 @@ def _defaults(doc: Mapping[str, Any]) -> list[Parameter]:
     for fid, spec in (doc.get("functions") or {}).items():
         behavior = registry.current().get(str(spec.get("behavior")))
         written = spec.get("params") or {}
-        for param in behavior.params if behavior else ():
+        if behavior is None:
+            continue
+        for param in behavior.params:
             if param.name in written or param.default is None:
                 continue
             values = param.default if param.many and isinstance(param.default, tuple) else (param.default,)

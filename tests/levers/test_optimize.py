@@ -9,7 +9,7 @@ import jsonschema
 import pytest
 
 from aebcheck.levers.document import dumps, optimize_document
-from aebcheck.levers.grid import LeverError
+from aebcheck.levers.grid import LeverError, Value
 from aebcheck.levers.optimize import candidates, optimize
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -39,6 +39,14 @@ def test_candidates():
 def test_bad_candidates(text, tol, message):
     with pytest.raises(LeverError, match=message):
         candidates(text, tol)
+
+
+def test_candidate_values_must_be_ascending_numbers():
+    ten, twenty = candidates("10Hz..20Hz:10Hz")
+    with pytest.raises(LeverError, match="strictly ascending"):
+        optimize(BASELINE, FREQ, (twenty, ten), runs=10, max_runs=10, jobs=1)
+    with pytest.raises(LeverError, match="numbers with a unit"):  # was a TypeError comparing None
+        optimize(BASELINE, FREQ, (ten, Value("random", None, None), twenty), runs=10, max_runs=10, jobs=1)
 
 
 @pytest.fixture(scope="module")
