@@ -7,8 +7,8 @@ error raises :class:`ModelError` carrying :class:`Problem` objects with the
 file, line and column of the offending node. Format: ``docs/model-format.md``.
 """
 
-from aebcheck.model.loader import canonical_sha256, check_model, load_model
+from aebcheck.model.loader import canonical_sha256, check_model, load_model, model_from_document
 from aebcheck.model.problems import ModelError, Problem
 from aebcheck.model.types import Model
 
-__all__ = ["load_model", "check_model", "canonical_sha256", "ModelError", "Problem", "Model"]
+__all__ = ["load_model", "check_model", "canonical_sha256", "model_from_document", "ModelError", "Problem", "Model"]

@@ -18,6 +18,7 @@ from aebcheck.model.compose import apply_overrides, compose_file, origins
 from aebcheck.model.problems import ModelError, Problem
 from aebcheck.model.schema import validate
 from aebcheck.model.types import Model
+from aebcheck.model.yamlsafe import Tree
 
 
 def canonical_sha256(document: object) -> str:
@@ -60,4 +61,26 @@ def load_model(path: str | os.PathLike, overrides: Mapping[str, object] | None =
     model, problems = check_model(path, overrides)
     if model is None:
         raise ModelError([p for p in problems if p.severity == "error"])
+    return model
+
+
+def model_from_document(document: Mapping[str, object], *, source: str = "",
+                        origins: Mapping[str, str] | None = None) -> Model:
+    """The :class:`Model` of a composed document given as plain data: the snapshot
+    that results.json carries (``model.document``), so that the dossier is drawn
+    from a typed model, built once. Normalised and semantically checked as a model
+    file is; the JSON Schema is the results reader's (:mod:`aebcheck.analysis.results`),
+    so a constraint kind registered at run time builds here as in :func:`build_model`.
+    Raises :class:`ModelError` (problems with JSON pointers, no lines) for a
+    document that does not build or breaks a semantic rule."""
+    doc = dict(document)
+    try:
+        model = build_model(doc, source=source, sha256=canonical_sha256(doc), origins=dict(origins or {}))
+    except BuildError as exc:
+        raise ModelError([Problem("", 0, 0, exc.pointer, exc.message)]) from None
+    except (KeyError, TypeError, AttributeError, ValueError) as exc:  # a value the schema requires is missing
+        raise ModelError([Problem("", 0, 0, "", f"not a model ({type(exc).__name__}: {exc})")]) from None
+    errors = [p for p in semantics.check(model, Tree(doc)) if p.severity == "error"]
+    if errors:
+        raise ModelError(errors)
     return model

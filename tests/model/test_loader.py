@@ -1,5 +1,6 @@
 """load_model: shipped models, snapshot, hash, sources, errors."""
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -48,3 +49,34 @@ def test_problem_format():
     assert str(Problem("a.yaml", 3, 7, "/x/y", "bad")) == "a.yaml:3:7: error: bad (at /x/y)"
     assert str(Problem("a.yaml", 0, 0, "", "no such file")) == "a.yaml: error: no such file"
     assert str(Problem("a.yaml", 1, 2, "/z", "sum", "info")) == "a.yaml:1:2: info: sum (at /z)"
+
+
+@pytest.mark.parametrize("path", MODELS, ids=lambda p: p.name)
+def test_the_snapshot_builds_the_model_it_was_taken_of(path):
+    from aebcheck.model import model_from_document
+
+    loaded = load_model(path)
+    snapshot = json.loads(json.dumps(loaded.document))  # as results.json carries it
+    again = model_from_document(snapshot, source=loaded.source, origins=loaded.origins)
+    assert again == dataclasses.replace(loaded, sources=())  # no file is read
+    assert again.sha256 == loaded.sha256 and again.origins == loaded.origins
+
+
+def test_a_snapshot_that_is_not_a_model_names_each_problem_by_pointer():
+    from aebcheck.model import model_from_document
+
+    doc = json.loads(json.dumps(load_model(ROOT / "models" / "aeb_highway_baseline.yaml").document))
+    bad_unit = json.loads(json.dumps(doc))
+    bad_unit["functions"]["data_acquisition"]["params"]["r_g"] = "3 s"
+    with pytest.raises(ModelError) as exc:
+        model_from_document(bad_unit)
+    assert [p.pointer for p in exc.value.problems] == ["/functions/data_acquisition/params/r_g"]
+    unknown = json.loads(json.dumps(doc))
+    unknown["functions"]["data_acquisition"]["component"] = "nowhere"  # a semantic error, not a build error
+    with pytest.raises(ModelError) as exc:
+        model_from_document(unknown)
+    assert any(p.pointer == "/functions/data_acquisition/component" and "unknown component 'nowhere'" in p.message
+               for p in exc.value.problems)
+    del unknown["scenario"]  # what the schema requires: still a ModelError, not a KeyError
+    with pytest.raises(ModelError, match="not a model"):
+        model_from_document(unknown)
