@@ -5,9 +5,10 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-from typing import Any, Iterable, Mapping
+from typing import Iterable, Mapping
 
 from aebcheck import __version__
+from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import counterexample
 from aebcheck.analysis.evaluate import Evaluation, evaluate_model
 from aebcheck.analysis.results import (
@@ -67,15 +68,17 @@ def requirement_result(req: Requirement, ev: Evaluation, d: Decision) -> Require
 CROSSCHECK_CONFIDENCE = 0.999
 
 
-def analytic_data(model: Model) -> dict[str, Any]:
+def analytic_data(model: Model) -> AnalyticReport:
     """The analytic evaluation of ``model`` (:func:`aebcheck.analysis.analytic.analyze`)
-    as JSON data, so that it survives results.json unchanged. No simulation: cheap."""
+    as it survives results.json (its JSON data read back), so that the Results it
+    goes into equal their own round trip. No simulation: cheap."""
     from aebcheck.analysis.analytic import analyze
 
-    return json.loads(json.dumps(analyze(model).to_dict(), ensure_ascii=False, allow_nan=False))
+    data = json.loads(json.dumps(analyze(model).to_dict(), ensure_ascii=False, allow_nan=False))
+    return AnalyticReport.from_dict(data)
 
 
-def crosscheck(analytic: Mapping[str, Any], entries: Iterable[RequirementResult],
+def crosscheck(analytic: AnalyticReport, entries: Iterable[RequirementResult],
                confidence: float = CROSSCHECK_CONFIDENCE) -> tuple[CrossCheck, ...]:
     """Every exact probability of ``analytic`` beside the simulated rate of the
     same requirement or budget (in the analytic report's order). The exact value
@@ -83,12 +86,12 @@ def crosscheck(analytic: Mapping[str, Any], entries: Iterable[RequirementResult]
     Clopper-Pearson interval of the simulated violations at ``confidence``."""
     by_id = {e.id: e for e in entries}
     out = []
-    for c in analytic.get("constraints", []):
-        p, e = c.get("probability"), by_id.get(c["requirement"])
+    for c in analytic.constraints:
+        p, e = c.probability, by_id.get(c.requirement)
         if p is None or e is None or e.runs == 0:
             continue
         lo, hi = clopper_pearson(e.violations, e.runs, confidence)
-        exact, err = float(p["value"]), float(p["error_bound"])
+        exact, err = float(p.value), float(p.error_bound)
         agrees = exact + err >= lo and exact - err <= hi
         out.append(CrossCheck(e.id, exact, err, e.violations, e.runs, e.violation_rate, (lo, hi), confidence, agrees))
     return tuple(out)
@@ -96,7 +99,7 @@ def crosscheck(analytic: Mapping[str, Any], entries: Iterable[RequirementResult]
 
 def analyse(model: Model, batch: Batch, *, seed: int, runs_requested: int | None = None,
             partial: bool = False, created: str | None = None, overrides: Mapping[str, str] | None = None,
-            analytic: Mapping[str, Any] | None = None) -> Results:
+            analytic: AnalyticReport | None = None) -> Results:
     """Evaluate every constrained requirement of ``model`` on ``batch`` and roll
     the verdicts up to the paragraphs; root causes for every ECREQ that does not
     pass. ``created`` defaults to :func:`created_timestamp`; ``overrides`` are the

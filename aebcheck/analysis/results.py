@@ -13,6 +13,7 @@ import json
 from dataclasses import dataclass, field, fields
 from typing import Any, Mapping
 
+from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import Quantity
 from aebcheck.analysis.rootcause import RootCause
@@ -70,6 +71,11 @@ class ConstraintInfo:
     min: float | None = None
     max: float | None = None
     within: float | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The constraint as results.json holds it (``from``, ``to``, ...): what its
+        kind's ``term`` and ``allowed`` read."""
+        return dict(_plain(self))
 
 
 @dataclass(frozen=True)
@@ -152,8 +158,8 @@ class Results:
 
     ``runs`` is the number of runs evaluated; ``runs_requested`` differs from
     it only when ``partial`` (an interrupted simulation). ``analytic`` is the
-    analytic evaluation (``AnalyticReport.to_dict()`` as JSON data; None when it
-    was not computed) and ``crosscheck`` its exact probabilities beside the
+    analytic evaluation (None when it was not computed; in results.json its
+    ``to_dict()`` data) and ``crosscheck`` its exact probabilities beside the
     simulated rates. Both are optional in results.json (older files lack them),
     as are ``counterexamples``: the worst violating run of each ECREQ that does
     not pass, replayed job by job.
@@ -172,7 +178,7 @@ class Results:
     trace: tuple[TraceResult, ...]
     paragraphs: tuple[ParagraphResult, ...]
     root_causes: tuple[RootCause, ...]
-    analytic: Mapping[str, Any] | None = None
+    analytic: AnalyticReport | None = None
     crosscheck: tuple[CrossCheck, ...] = ()
     counterexamples: tuple[Counterexample, ...] = ()
 
@@ -208,14 +214,16 @@ class Results:
 
 # --- serialisation -------------------------------------------------------------------
 
-#: Python field name -> JSON key, where they differ
-_RENAME = {"from_step": "from", "to_step": "to"}
+#: per dataclass, Python field name -> JSON key, where they differ (the analytic
+#: report's ``from_step`` stays ``from_step``)
+_RENAME: dict[type, dict[str, str]] = {ConstraintInfo: {"from_step": "from", "to_step": "to"}}
 
 
 def _plain(obj: Any) -> Any:
     """Dataclasses to dicts in field order, tuples to lists; floats stay floats."""
     if hasattr(obj, "__dataclass_fields__"):
-        return {_RENAME.get(f.name, f.name): _plain(getattr(obj, f.name)) for f in fields(obj)}
+        rename = _RENAME.get(type(obj), {})
+        return {rename.get(f.name, f.name): _plain(getattr(obj, f.name)) for f in fields(obj)}
     if isinstance(obj, (tuple, list)):
         return [_plain(x) for x in obj]
     if isinstance(obj, Mapping):
@@ -227,14 +235,15 @@ def _build(cls: type, data: Mapping[str, Any], **nested: Any) -> Any:
     """``cls(**data)`` with JSON keys mapped back, lists as tuples, and ``nested``
     overriding fields that hold dataclasses. A missing required key raises TypeError."""
     kwargs = {}
+    rename = _RENAME.get(cls, {})
     for f in fields(cls):
-        key = _RENAME.get(f.name, f.name)
+        key = rename.get(f.name, f.name)
         if f.name in nested:
             kwargs[f.name] = nested[f.name]
         elif key in data:
             value = data[key]
             kwargs[f.name] = tuple(value) if isinstance(value, list) else value
-    unknown = set(data) - {_RENAME.get(f.name, f.name) for f in fields(cls)}
+    unknown = set(data) - {rename.get(f.name, f.name) for f in fields(cls)}
     if unknown:
         raise ValueError(f"unknown field(s) {sorted(unknown)} in {cls.__name__}")
     return cls(**kwargs)
@@ -258,7 +267,7 @@ def _results(d: Mapping[str, Any]) -> Results:
         trace=tuple(_build(TraceResult, t) for t in d["trace"]),
         paragraphs=tuple(_build(ParagraphResult, p) for p in d["paragraphs"]),
         root_causes=tuple(_build(RootCause, rc) for rc in d["root_causes"]),
-        analytic=d.get("analytic"),
+        analytic=None if d.get("analytic") is None else AnalyticReport.from_dict(d["analytic"]),
         crosscheck=tuple(_build(CrossCheck, c, interval=tuple(c["interval"])) for c in d.get("crosscheck", [])),
         counterexamples=tuple(_counterexample(c) for c in d.get("counterexamples", [])),
     )

@@ -125,12 +125,15 @@ def dossier_dir_or_exit(out: str, err: Console, owned: Callable[[str], bool] | N
     directory of its own (not ``""``, ``.``, ``..``), new or holding only what
     ``owned`` accepts (default: the files of the main dossier)."""
     from aebcheck.outdir import OutDirError, check_target
-    from aebcheck.report.write import owned as dossier_files
+    from aebcheck.report.write import ReportError, dossier_owned
 
     try:
-        check_target(out, owned or dossier_files)
+        check_target(out, owned or dossier_owned())  # every format's files: plugins loaded
     except OutDirError as exc:
         err.print(f"error: --out: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+    except ReportError as exc:  # an output format plugin that cannot be loaded
+        err.print(f"error: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 

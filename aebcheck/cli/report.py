@@ -13,25 +13,27 @@ from pathlib import Path
 import typer
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_OK
+from aebcheck.report.writers import DEFAULT, advertised
 
-FORMAT_HELP = "Comma-separated outputs: html, md, json, junit (default: all)."
+FORMAT_HELP = f"Comma-separated outputs: {', '.join(advertised())} (default: {','.join(DEFAULT)})."
 
 
 def report(
     results: Path = typer.Argument(..., metavar="RESULTS.json", help="A results.json written by 'aebcheck run'."),
     out: Path = typer.Option(..., "--out", metavar="DIR", help="Directory of the dossier (replaced whole: new, empty or a previous dossier)."),
-    formats: str = typer.Option("html,md,json,junit", "--format", metavar="LIST", help=FORMAT_HELP),
+    formats: str = typer.Option(",".join(DEFAULT), "--format", metavar="LIST", help=FORMAT_HELP),
 ) -> None:
     """Render the homologation dossier from results.json (no simulation)."""
     from aebcheck.analysis.results import Results, ResultsError
     from aebcheck.cli.common import dossier_dir_or_exit, stderr_console, write_dossier_or_exit
     from aebcheck.report import ReportError, parse_formats
+    from aebcheck.report.source import Source
 
     dossier_dir_or_exit(str(out), stderr_console())
     try:
         chosen = parse_formats(formats)
         text = results.read_text(encoding="utf-8")
-        data = Results.from_json(text)
+        data = Source.of(Results.from_json(text))  # the model snapshot built once: not a model, exit 2
     except (ReportError, ResultsError) as exc:
         typer.echo(f"error: {exc}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None

@@ -20,9 +20,11 @@ from rich.console import Console
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
 from aebcheck.cli.common import (console, created_or_exit, dossier_dir_or_exit, fmt_rate, load_or_exit, parse_sets,
                                  show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
+from aebcheck.report.writers import DEFAULT, SHIPPED, advertised
 
 if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --help
     from aebcheck.analysis import Results
+    from aebcheck.analysis.analytic import AnalyticReport
     from aebcheck.model.types import Model
 
 
@@ -68,8 +70,8 @@ def _judge(model: "Model", batch, err: Console, opts: dict) -> "Results":
         return analyse(model, batch, analytic=analytic, **opts)
 
 
-def _analytic(model: "Model", err: Console) -> dict | None:
-    """The analytic evaluation as JSON data; None (with a warning) if it fails, since it
+def _analytic(model: "Model", err: Console) -> "AnalyticReport | None":
+    """The analytic evaluation; None (with a warning) if it fails, since it
     only cross-checks the simulation and must not keep the verdicts from being written."""
     from aebcheck.analysis.assemble import analytic_data
 
@@ -91,6 +93,12 @@ def _partial(model: "Model", exc, opts: dict) -> "Results | None":
         return analyse(model, batch, partial=True, **opts)
 
 
+#: the --out and --format help, from the registry of output formats
+OUT_HELP = (f"Write the dossier into DIR: {', '.join(f for w in SHIPPED for f in w.files)} "
+            "(default without --json: reports/<model name>).")
+FORMAT_HELP = f"With --out: comma-separated outputs among {', '.join(advertised())} (default: {','.join(DEFAULT)})."
+
+
 def exit_code(results: "Results", allow_inconclusive: bool) -> int:
     """0 when every requirement passes (inconclusive too with ``allow_inconclusive``), else 1."""
     return EXIT_OK if results.compliant(allow_inconclusive) else EXIT_FAIL
@@ -103,8 +111,8 @@ def run(
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Worker processes (default: all cores); the results are the same for any number."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
     json_out: Optional[str] = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
-    out: Optional[str] = typer.Option(None, "--out", metavar="DIR", help="Write the dossier into DIR: dossier.html, dossier.md (+ figures/), results.json, junit.xml (default without --json: reports/<model name>)."),
-    formats: Optional[str] = typer.Option(None, "--format", metavar="LIST", help="With --out: comma-separated outputs among html, md, json, junit (default: all)."),
+    out: Optional[str] = typer.Option(None, "--out", metavar="DIR", help=OUT_HELP),
+    formats: Optional[str] = typer.Option(None, "--format", metavar="LIST", help=FORMAT_HELP),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no verdict table (errors only)."),
     allow_inconclusive: bool = typer.Option(False, "--allow-inconclusive", help="Count inconclusive verdicts as passing for the exit code."),
 ) -> None:

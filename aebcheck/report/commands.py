@@ -7,7 +7,10 @@ from __future__ import annotations
 import calendar
 import shlex
 import time
-from typing import Any, Iterable, Mapping
+from typing import TYPE_CHECKING, Any, Iterable, Mapping
+
+if TYPE_CHECKING:
+    from aebcheck.analysis.results import Results
 
 
 def _set_args(overrides: Mapping[str, str]) -> list[str]:
@@ -24,21 +27,20 @@ def source_date_epoch(created: str) -> int | None:
         return None
 
 
-def reproduce(data: Mapping[str, Any], out_dir: str = "DIR", formats: Iterable[str] | None = None) -> dict[str, Any]:
+def reproduce(results: Results, out_dir: str = "DIR", formats: Iterable[str] | None = None) -> dict[str, Any]:
     """The command lines that regenerate the results and this dossier, byte for byte:
     the model path as given, runs, seed, every ``--set`` in order, the output
-    directory and (when not all) the formats, with SOURCE_DATE_EPOCH pinning the date.
-    ``--jobs`` is left out: it changes the speed, never the numbers."""
-    model = data.get("model", {})
-    overrides = model.get("overrides") or {}
-    run = ["aebcheck", "run", str(model.get("path") or "MODEL.yaml"), "--runs", str(data["runs"]),
-           "--seed", str(data["seed"]), *_set_args(overrides), "--out", out_dir]
+    directory and (when not the default) the formats, with SOURCE_DATE_EPOCH pinning
+    the date. ``--jobs`` is left out: it changes the speed, never the numbers."""
+    overrides = results.model.overrides
+    run = ["aebcheck", "run", results.model.path or "MODEL.yaml", "--runs", str(results.runs),
+           "--seed", str(results.seed), *_set_args(overrides), "--out", out_dir]
     if formats is not None:
         run += ["--format", ",".join(formats)]
-    epoch = source_date_epoch(data.get("created", ""))
+    epoch = source_date_epoch(results.created)
     env = f"SOURCE_DATE_EPOCH={epoch} " if epoch is not None else ""
     results_json = out_dir.rstrip("/") + "/results.json"
-    return {"run": env + shlex.join(run), "epoch": epoch, "created": data.get("created", ""),
+    return {"run": env + shlex.join(run), "epoch": epoch, "created": results.created,
             "overrides": list(overrides.items()),
             "report": env + shlex.join(["aebcheck", "report", results_json, "--out", out_dir])}
 

@@ -1,25 +1,28 @@
-"""The dossier's content as plain data, built from ``results.json`` alone.
+"""The dossier's content as plain data, built from the results and the typed model.
 
-:func:`build_context` turns the results (the serialised
-:class:`aebcheck.analysis.results.Results`, which carries the model snapshot
-``model.document``) into the format-neutral context that the HTML and the
-Markdown templates share: the traceability tree and matrices, chain and
-architecture diagrams, budgets, evidence figures, parameters and the
-reproduce command. Nothing is recomputed here except presentation
-(ordering, anchors, figures); every number comes from the results.
+:func:`build_context` turns a :class:`~aebcheck.report.source.Source` (the typed
+:class:`~aebcheck.analysis.results.Results` and the model built once from their
+snapshot) into the format-neutral context that the HTML and the Markdown
+templates share: the traceability tree and matrices, chain and architecture
+diagrams, budgets, evidence figures, parameters and the reproduce command.
+Nothing is recomputed here except presentation (ordering, anchors, figures);
+every number comes from the results.
 """
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable
 
+from aebcheck.analysis.results import RequirementResult, Results
 from aebcheck.model import constraints
+from aebcheck.model.types import Model, Requirement, Step
 from aebcheck.report import diagrams, figures
 from aebcheck.report.analytic import analytic_section, entries_by_id
 from aebcheck.report.commands import reproduce
 from aebcheck.report.evidence import _figure, budget_section, evidence_entry
 from aebcheck.report.ids import anchor
 from aebcheck.report.parameters import grouped
+from aebcheck.report.source import Source
 
 #: section id -> heading, in dossier order
 SECTIONS = (
@@ -34,53 +37,54 @@ VERDICT_LABEL = {"pass": "pass", "fail": "fail", "inconclusive": "inconclusive",
                  "not-evaluable": "not evaluable"}
 
 
-def _rollups(data: Mapping[str, Any]) -> dict[str, Mapping[str, Any]]:
-    """Rolled-up compliance of paragraphs, LREQs and TREQs, by id."""
-    return {r["id"]: {"compliance": r["verdict"], "requirements": r.get("requirements", [])}
-            for r in list(data.get("paragraphs", [])) + list(data.get("trace", []))}
+def _rollups(results: Results) -> dict[str, tuple[str, tuple[str, ...]]]:
+    """Rolled-up compliance of paragraphs, LREQs and TREQs and the ECREQs that decide it, by id."""
+    return {r.id: (r.verdict, r.requirements) for r in results.paragraphs + results.trace}
 
 
-def _requirement_node(rid: str, doc: Mapping[str, Any], entries, rollups, children) -> dict[str, Any]:
-    spec = doc.get("requirements", {}).get(rid, {}) or {}
-    entry = entries.get(rid)
-    node = {"kind": "requirement", "id": rid, "anchor": anchor("req", rid), "level": spec.get("level", ""),
-            "title": spec.get("title", ""), "text": spec.get("text", ""), "entry": entry,
-            "formal": entry["constraint"]["formal"] if entry else "", "children": []}
-    if entry:
-        node["status"], node["status_label"] = entry["verdict"], VERDICT_LABEL.get(entry["verdict"], entry["verdict"])
-    elif rid in rollups:
-        c = rollups[rid]["compliance"]
-        node["status"], node["status_label"] = c, COMPLIANCE_LABEL.get(c, c)
-    else:
-        node["status"], node["status_label"] = "none", "no verdict"
-    for child in children.get(rid, []):
-        node["children"].append(_requirement_node(child, doc, entries, rollups, children))
-    return node
+class _Tree:
+    """The requirements of a model with their result entries, for the traceability tree."""
+
+    def __init__(self, model: Model, results: Results):
+        self.reqs = {r.id: r for r in model.requirements}
+        self.entries = entries_by_id(results)
+        self.rollups = _rollups(results)
+        self.children: dict[str, list[str]] = {}
+        for r in model.requirements:
+            for parent in r.derives_from:
+                self.children.setdefault(parent, []).append(r.id)
+
+    def node(self, rid: str) -> dict[str, Any]:
+        spec, entry = self.reqs[rid], self.entries.get(rid)
+        node: dict[str, Any] = {"kind": "requirement", "id": rid, "anchor": anchor("req", rid), "level": spec.level,
+                                "title": spec.title, "text": spec.text, "entry": entry,
+                                "formal": entry.constraint.formal if entry else "", "children": []}
+        if entry:
+            node["status"], node["status_label"] = entry.verdict, VERDICT_LABEL.get(entry.verdict, entry.verdict)
+        elif rid in self.rollups:
+            c = self.rollups[rid][0]
+            node["status"], node["status_label"] = c, COMPLIANCE_LABEL.get(c, c)
+        else:
+            node["status"], node["status_label"] = "none", "no verdict"
+        node["children"] = [self.node(child) for child in self.children.get(rid, [])]
+        return node
 
 
-def traceability(doc: Mapping[str, Any], data: Mapping[str, Any]) -> list[dict[str, Any]]:
+def traceability(model: Model, results: Results) -> list[dict[str, Any]]:
     """The tree paragraph -> LREQ -> TREQ -> ECREQ -> budgets, one root per paragraph.
 
     A requirement deriving from several parents appears under each of them.
     """
-    reqs = doc.get("requirements", {}) or {}
-    children: dict[str, list[str]] = {}
-    for rid, spec in reqs.items():
-        for parent in (spec or {}).get("derives_from", []) or []:
-            children.setdefault(str(parent), []).append(rid)
-    entries, rollups = entries_by_id(data), _rollups(data)
+    tree = _Tree(model, results)
     roots = []
-    for reg_id, reg in (doc.get("regulations", {}) or {}).items():
-        for pid, para in ((reg or {}).get("paragraphs", {}) or {}).items():
-            c = rollups.get(pid, {}).get("compliance", "not-demonstrated")
-            roots.append({"kind": "paragraph", "level": "", "entry": None, "formal": "", "id": pid, "anchor": anchor("para", pid), "regulation": reg_id,
-                          "title": para.get("title", ""), "text": para.get("text", ""),
-                          "confirmed": bool(para.get("confirmed", True)), "status": c,
-                          "status_label": COMPLIANCE_LABEL.get(c, c),
-                          "decided_by": [{"id": r, "anchor": anchor("req", r)}
-                                         for r in rollups.get(pid, {}).get("requirements", [])],
-                          "children": [_requirement_node(r, doc, entries, rollups, children)
-                                       for r in children.get(pid, [])]})
+    for para in model.paragraphs:
+        c, decided_by = tree.rollups.get(para.id, ("not-demonstrated", ()))
+        roots.append({"kind": "paragraph", "level": "", "entry": None, "formal": "", "id": para.id,
+                      "anchor": anchor("para", para.id), "regulation": para.regulation,
+                      "title": para.title, "text": para.text, "confirmed": para.confirmed, "status": c,
+                      "status_label": COMPLIANCE_LABEL.get(c, c),
+                      "decided_by": [{"id": r, "anchor": anchor("req", r)} for r in decided_by],
+                      "children": [tree.node(r) for r in tree.children.get(para.id, [])]})
     return roots
 
 
@@ -91,7 +95,7 @@ def flatten(roots: list[dict[str, Any]]) -> list[dict[str, Any]]:
     rows, seen = [], set()
 
     def walk(node: dict[str, Any], depth: int) -> None:
-        own = node["kind"] == "paragraph" or node.get("level") in ("LREQ", "TREQ")
+        own = node["kind"] == "paragraph" or node["level"] in ("LREQ", "TREQ")
         rows.append({**node, "depth": depth, "target": own and node["anchor"] not in seen})
         seen.add(node["anchor"])
         for child in node["children"]:
@@ -102,73 +106,76 @@ def flatten(roots: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return rows
 
 
-def _constraint_steps(spec: Mapping[str, Any]) -> list[str]:
+def _constraint_steps(req: Requirement) -> tuple[str, ...]:
     """The steps the requirement's constraint names (its kind's step fields)."""
-    c = (spec or {}).get("constraint") or {}
-    return [str(c[k]) for k in constraints.kind(c["kind"]).step_fields if k in c] if c else []
+    c = req.constraint
+    return constraints.kind_of(c).steps(c) if c is not None else ()
 
 
-def matrices(doc: Mapping[str, Any]) -> dict[str, Any]:
+def matrices(model: Model) -> dict[str, Any]:
     """Requirements x steps (the steps a constraint names, resolved to the white-box
     step that realizes them) and requirements x functions (the functions those
     steps observe)."""
-    chains = doc.get("chains", {}) or {}
-    realizes: dict[str, str] = {}
-    observed: dict[str, str] = {}
-    for chain in chains.values():
-        realizes.update({str(b): str(w) for b, w in (chain.get("realizes", {}) or {}).items()})
-        for sid, step in (chain.get("steps", {}) or {}).items():
-            fn = ((step or {}).get("observes") or {}).get("function")
-            if fn:
-                observed[sid] = fn
-    wb_steps = [s for c in chains.values() if c.get("view") == "white-box" for s in (c.get("steps") or {})]
-    functions = list((doc.get("functions", {}) or {}).keys())
+    realizes = {b: w for chain in model.chains for b, w in chain.realizes}
+    observed = {s.id: s.observes.function for s in model.steps
+                if s.observes is not None and s.observes.function is not None}
+    wb_steps = [s.id for c in model.chains if c.view == "white-box" for s in c.steps]
+    functions = [f.id for f in model.functions]
     rows = []
-    for rid, spec in (doc.get("requirements", {}) or {}).items():
-        named = _constraint_steps(spec)
+    for req in model.requirements:
+        named = _constraint_steps(req)
         if not named:
             continue
         resolved = {realizes.get(s, s) for s in named}
         fns = {observed[s] for s in resolved if s in observed}
-        rows.append({"id": rid, "anchor": anchor("req", rid), "level": spec.get("level", ""),
+        rows.append({"id": req.id, "anchor": anchor("req", req.id), "level": req.level,
                      "cells_steps": [MARK if s in resolved else "" for s in wb_steps],
                      "cells_functions": [MARK if f in fns else "" for f in functions],
-                     "named": named})
+                     "named": list(named)})
     return {"steps": [{"id": s, "anchor": anchor("step", s)} for s in wb_steps],
-            "functions": [{"id": f, "anchor": anchor("function", f),
-                           "short": diagrams._short_function(doc, f)} for f in functions], "rows": rows}
+            "functions": [{"id": f.id, "anchor": anchor("function", f.id), "short": diagrams.short_function(f)}
+                          for f in model.functions], "rows": rows}
 
 
-def chain_tables(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
+def _observed_at(step: Step) -> str:
+    """Where a step is observed: ``function.event`` (`` (activation)``), ``scenario.event`` or ""."""
+    obs = step.observes
+    if obs is None:
+        return ""
+    if obs.function is None:
+        return f"scenario.{obs.event}"
+    return f"{obs.function}.{obs.event}" + (" (activation)" if obs.at == "activation" else "")
+
+
+def chain_tables(model: Model) -> list[dict[str, Any]]:
     """Per chain its steps with description, dependencies and observation."""
+    realized_by = {b: w for c in model.chains for b, w in c.realizes}
     out = []
-    realized_by = {str(b): str(w) for c in (doc.get("chains", {}) or {}).values()
-                   for b, w in (c.get("realizes", {}) or {}).items()}
-    for cid, chain in (doc.get("chains", {}) or {}).items():
+    for chain in model.chains:
         steps = []
-        for sid, step in (chain.get("steps", {}) or {}).items():
-            step = step or {}
-            obs = step.get("observes") or {}
-            where = (f"{obs['function']}.{obs.get('event', '')}" + (" (activation)" if obs.get("at") == "activation" else "")
-                     if "function" in obs else (f"scenario.{obs['scenario']}" if "scenario" in obs else ""))
-            steps.append({"id": sid, "anchor": anchor("step", sid), "description": step.get("description", ""),
-                          "depends_on": [{"id": d, "anchor": anchor("step", d)} for d in step.get("depends_on", []) or []],
-                          "observes": where, "function": obs.get("function"),
-                          "realized_by": ({"id": realized_by[sid], "anchor": anchor("step", realized_by[sid])}
-                                          if sid in realized_by else None)})
-        out.append({"id": cid, "anchor": anchor("chain", cid), "title": chain.get("title", ""),
-                    "view": chain.get("view", ""), "refines": chain.get("refines"), "steps": steps})
+        for step in chain.steps:
+            obs = step.observes
+            steps.append({"id": step.id, "anchor": anchor("step", step.id), "description": step.description,
+                          "depends_on": [{"id": d, "anchor": anchor("step", d)} for d in step.depends_on],
+                          "observes": _observed_at(step), "function": obs.function if obs is not None else None,
+                          "realized_by": ({"id": realized_by[step.id], "anchor": anchor("step", realized_by[step.id])}
+                                          if step.id in realized_by else None)})
+        out.append({"id": chain.id, "anchor": anchor("chain", chain.id), "title": chain.title,
+                    "view": chain.view, "refines": chain.refines, "steps": steps})
     return out
 
 
-def function_table(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
-    comps = doc.get("components", {}) or {}
-    return [{"id": fid, "anchor": anchor("function", fid), "title": f.get("title", fid),
-             "component": f.get("component", ""), "component_title": (comps.get(f.get("component")) or {}).get("title", ""),
-             "behavior": f.get("behavior", ""), "activation": diagrams.describe_activation(f.get("activation")),
-             "execution": diagrams.describe_time(f.get("execution", "0 ms")),
-             "inputs": [{"id": i, "anchor": anchor("function", i)} for i in f.get("inputs", []) or []]}
-            for fid, f in (doc.get("functions", {}) or {}).items()]
+def function_table(model: Model) -> list[dict[str, Any]]:
+    comps = {c.id: c for c in model.components}
+    out = []
+    for f in model.functions:
+        as_written = diagrams.written(model, "functions", f.id)
+        out.append({"id": f.id, "anchor": anchor("function", f.id), "title": f.title,
+                    "component": f.component, "component_title": comps[f.component].title,
+                    "behavior": f.behavior, "activation": diagrams.describe_activation(f, as_written),
+                    "execution": diagrams.describe_time(as_written.get("execution", "0 ms")),
+                    "inputs": [{"id": i, "anchor": anchor("function", i)} for i in f.inputs]})
+    return out
 
 
 def overall(paragraphs: list[dict[str, Any]]) -> dict[str, str]:
@@ -188,40 +195,43 @@ DOCS = (("Semantics of steps, behaviors and constraints", "semantics.md"),
         ("Model format", "model-format.md"))
 
 
-def build_context(data: Mapping[str, Any], docs_base: str = "docs/", out_dir: str = "DIR",
+def _rate_row(e: RequirementResult) -> dict[str, Any]:
+    return {"id": e.id, "rate": e.violation_rate, "interval": e.interval, "max_rate": e.max_violation_rate,
+            "verdict": e.verdict}
+
+
+def build_context(source: Source, docs_base: str = "docs/", out_dir: str = "DIR",
                   formats: Iterable[str] | None = None) -> dict[str, Any]:
-    """Everything the templates show, from the results data; ``docs_base`` is
-    the link prefix of the project's documentation folder, ``out_dir`` and
-    ``formats`` (None: all) what the Reproduce command writes."""
-    doc = data["model"].get("document", {}) or {}
-    evidence = [evidence_entry(e, data) for e in data.get("requirements", [])]
-    rate_rows = [{"id": e["id"], "rate": e["violation_rate"], "interval": e["interval"],
-                  "max_rate": e["max_violation_rate"], "verdict": e["verdict"]}
-                 for e in list(data.get("requirements", [])) + list(data.get("budgets", []))]
-    paragraphs = traceability(doc, data)
+    """Everything the templates show, from ``source``; ``docs_base`` is the link
+    prefix of the project's documentation folder, ``out_dir`` and ``formats``
+    (None: the default ones) what the Reproduce command writes."""
+    results, model = source.results, source.model
+    evidence = [evidence_entry(e, source) for e in results.requirements]
+    rate_rows = [_rate_row(e) for e in results.requirements + results.budgets]
+    paragraphs = traceability(model, results)
     sections = [{"id": s, "anchor": anchor("sec", s), "title": t} for s, t in SECTIONS]
     return {
         "sections": sections, "section": {s["id"]: s for s in sections},
-        "meta": {"name": data["model"].get("name") or doc.get("name", ""), "title": doc.get("title", ""),
-                 "description": doc.get("description", ""), "path": data["model"].get("path", ""),
-                 "sha256": data["model"].get("sha256", ""), "tool": data.get("tool", {}),
-                 "seed": data["seed"], "runs": data["runs"], "created": data.get("created", "")},
+        "meta": {"name": results.model.name or model.name, "title": model.title,
+                 "description": model.description, "path": results.model.path,
+                 "sha256": results.model.sha256, "tool": results.tool,
+                 "seed": results.seed, "runs": results.runs, "created": results.created},
         "paragraphs": paragraphs,
         "trace_rows": flatten(paragraphs),
         "unconfirmed": [p for p in paragraphs if not p["confirmed"]],
         "overall": overall(paragraphs),
         "docs": [{"label": label, "title": f"docs/{name}", "href": docs_base + name} for label, name in DOCS],
-        "matrix": matrices(doc),
-        "chain_figures": [_figure(f"chain-{f['id']}", f["title"], f["svg"]) for f in diagrams.chain_figures(doc)],
-        "chain_tables": chain_tables(doc),
-        "swimlanes": _figure("architecture", "Architecture: functions on components", diagrams.swimlanes(doc)),
-        "functions": function_table(doc),
-        "budgets": budget_section(data, doc),
+        "matrix": matrices(model),
+        "chain_figures": [_figure(f"chain-{f['id']}", f["title"], f["svg"]) for f in diagrams.chain_figures(model)],
+        "chain_tables": chain_tables(model),
+        "swimlanes": _figure("architecture", "Architecture: functions on components", diagrams.swimlanes(model)),
+        "functions": function_table(model),
+        "budgets": budget_section(source),
         "evidence": evidence,
         "rates": (_figure("violation-rates", "Violation rate per requirement and budget",
                           figures.rate_chart(rate_rows, "Violation rate per requirement and budget"))
                   if rate_rows else None),
-        "parameters": grouped(doc, data["model"].get("origins") or {}),
-        "analytic": analytic_section(data),
-        "reproduce": reproduce(data, out_dir, formats),
+        "parameters": grouped(model),
+        "analytic": analytic_section(results),
+        "reproduce": reproduce(results, out_dir, formats),
     }

@@ -1,4 +1,4 @@
-"""Structure diagrams of the dossier, drawn from the model document (plain data).
+"""Structure diagrams of the dossier, drawn from the typed model.
 
 * :func:`chain_figures` - event chains: steps as boxes, causal dependencies
   as arrows; a white-box chain is drawn under the black-box chain it refines,
@@ -9,14 +9,16 @@
   latency on arrows that cross components.
 
 Layout is a deterministic layering: a step's column is its longest causal
-distance from a root; rows are assigned in document order.
+distance from a root; rows are assigned in document order. Times are shown as
+the model writes them (``"10 Hz"``, ``{uniform: ...}``): :func:`written`.
 """
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Any, Mapping, assert_never
 
-from aebcheck.model.units import UnitError, format_ns, period_ns
+from aebcheck.model.types import EventChain, Function, Model, Periodic, Triggered
+from aebcheck.model.units import format_ns
 from aebcheck.report.ids import anchor
 from aebcheck.report.svg import (
     ACCENT, GRID, INK, MUTED, OK_FILL, arrow, el, line, num, rect, svg, text_el, text_width,
@@ -52,12 +54,19 @@ def _layers(nodes: list[str], parents: Mapping[str, list[str]]) -> tuple[dict[st
     return col, row
 
 
-def _short_function(doc: Mapping[str, Any], fid: str) -> str:
+def written(model: Model, section: str, ident: str) -> Mapping[str, Any]:
+    """The element ``ident`` of ``section`` (``"functions"``, ``"links"``) as the model
+    document writes it: for the times as written, which the typed model holds in ns."""
+    elements: Mapping[str, Mapping[str, Any]] = model.document[section]  # type: ignore[assignment]
+    return elements[ident]
+
+
+def short_function(fn: Function) -> str:
     """``f_WA`` from a title like "Warning Assessment (f_WA)", else the id."""
-    title = str(doc.get("functions", {}).get(fid, {}).get("title", ""))
+    title = fn.title
     if title.endswith(")") and "(" in title:
         return title[title.rindex("(") + 1:-1]
-    return fid
+    return fn.id
 
 
 def _box(x: float, y: float, title: str, sub: str, fill: str, href: str | None = None) -> str:
@@ -88,17 +97,15 @@ def _edge(a: tuple[float, float], b: tuple[float, float]) -> str:
     return arrow(ax + BOX_W / 2, ay + BOX_H, bx + BOX_W / 2, by)
 
 
-def _steps(chain: Mapping[str, Any]) -> tuple[list[str], dict[str, list[str]]]:
-    steps = chain.get("steps", {}) or {}
-    return list(steps), {s: list((v or {}).get("depends_on", []) or []) for s, v in steps.items()}
+def _steps(chain: EventChain) -> tuple[list[str], dict[str, list[str]]]:
+    return [s.id for s in chain.steps], {s.id: list(s.depends_on) for s in chain.steps}
 
 
-def _chain_boxes(doc: Mapping[str, Any], cid: str, y0: float, x_of: dict[str, float] | None = None
+def _chain_boxes(model: Model, chain: EventChain, y0: float, x_of: dict[str, float] | None = None
                  ) -> tuple[str, dict[str, tuple[float, float]], float]:
-    chain = doc["chains"][cid]
     nodes, parents = _steps(chain)
     col, row = _layers(nodes, parents)
-    white = chain.get("view") == "white-box"
+    white = chain.view == "white-box"
     pos: dict[str, tuple[float, float]] = {}
     used: dict[float, int] = {}
     for n in nodes:
@@ -114,17 +121,18 @@ def _chain_boxes(doc: Mapping[str, Any], cid: str, y0: float, x_of: dict[str, fl
         for p in parents[n]:
             if p in pos:
                 out.append(_edge(pos[p], pos[n]))
-    for n in nodes:
-        obs = (chain["steps"][n] or {}).get("observes") or {}
-        if "function" in obs:
-            sub = f"{_short_function(doc, obs['function'])} \u00b7 {obs.get('event', '')}"
-            if obs.get("at") == "activation":
+    functions = {f.id: f for f in model.functions}
+    for step in chain.steps:
+        obs = step.observes
+        if obs is not None and obs.function is not None:
+            sub = f"{short_function(functions[obs.function])} \u00b7 {obs.event}"
+            if obs.at == "activation":
                 sub += " (act.)"
-        elif "scenario" in obs:
-            sub = f"scenario \u00b7 {obs['scenario']}"
+        elif obs is not None:
+            sub = f"scenario \u00b7 {obs.event}"
         else:
             sub = "black-box step" if not white else ""
-        out.append(_box(*pos[n], n, sub, WB_FILL if white else BB_FILL, href="#" + anchor("step", n)))
+        out.append(_box(*pos[step.id], step.id, sub, WB_FILL if white else BB_FILL, href="#" + anchor("step", step.id)))
     height = max(y for _, y in pos.values()) + BOX_H - y0 if pos else 0.0
     return "".join(out), pos, height
 
@@ -133,56 +141,54 @@ def _label(x: float, y: float, content: str) -> str:
     return text_el(x, y, content, font_weight="bold", font_size="12.5", fill=INK)
 
 
-def chain_figures(doc: Mapping[str, Any]) -> list[dict[str, str]]:
+def chain_figures(model: Model) -> list[dict[str, str]]:
     """One figure per white-box chain (with its refined black-box chain above it)
     and one per remaining chain. Each: ``{"id", "title", "svg"}``."""
-    chains = doc.get("chains", {}) or {}
+    chains = {c.id: c for c in model.chains}
     figures, drawn = [], set()
-    for cid, chain in chains.items():
-        if chain.get("view") != "white-box":
+    for chain in model.chains:
+        if chain.view != "white-box":
             continue
-        body, wpos, wh = _chain_boxes(doc, cid, 0.0)
-        bb = chain.get("refines")
-        top = ""
-        if bb in chains:
-            realizes = chain.get("realizes", {}) or {}
-            x_of = {b: wpos[w][0] for b, w in realizes.items() if w in wpos}
-            btxt, bpos, bh = _chain_boxes(doc, bb, 52.0, x_of)
+        cid, bb = chain.id, chain.refines
+        body, wpos, wh = _chain_boxes(model, chain, 0.0)
+        if bb is not None:
+            x_of = {b: wpos[w][0] for b, w in chain.realizes if w in wpos}
+            btxt, bpos, bh = _chain_boxes(model, chains[bb], 52.0, x_of)
             shift = 52.0 + bh + 56.0
-            body, wpos, wh = _chain_boxes(doc, cid, shift)
+            body, wpos, wh = _chain_boxes(model, chain, shift)
             maps = []
-            for b, w in realizes.items():
+            for b, w in chain.realizes:
                 if b in bpos and w in wpos:
                     (bx, by), (wx, wy) = bpos[b], wpos[w]
                     maps.append(line(bx + BOX_W / 2, by + BOX_H, wx + BOX_W / 2, wy, stroke=ACCENT,
                                      stroke_width="1.6", stroke_dasharray="4 3"))
-            top = (_label(20, 22, f"black-box chain {bb}: {chains[bb].get('title', '')}")
-                   + _label(20, shift - 14, f"white-box chain {cid}: {chain.get('title', '')}")
+            top = (_label(20, 22, f"black-box chain {bb}: {chains[bb].title}")
+                   + _label(20, shift - 14, f"white-box chain {cid}: {chain.title}")
                    + "".join(maps) + btxt)
             drawn.add(bb)
             total_h = shift + wh + 46
         else:
-            top = _label(20, 22, f"white-box chain {cid}: {chain.get('title', '')}")
-            body = _chain_boxes(doc, cid, 34.0)[0]
+            top = _label(20, 22, f"white-box chain {cid}: {chain.title}")
+            body = _chain_boxes(model, chain, 34.0)[0]
             total_h = 34.0 + wh + 46
         width = max((x for x, _ in wpos.values()), default=0) + BOX_W + 20
         legend_y = total_h - 14
         legend = (arrow(20, legend_y - 4, 52, legend_y - 4) + text_el(58, legend_y, "causal dependency", font_size="11", fill=INK)
                   + line(190, legend_y - 4, 222, legend_y - 4, stroke=ACCENT, stroke_width="1.6", stroke_dasharray="4 3")
                   + text_el(228, legend_y, "realized by (refinement)", font_size="11", fill=INK))
-        title = f"Event chain {cid} refining {bb}" if bb in chains else f"Event chain {cid}"
+        title = f"Event chain {cid} refining {bb}" if bb is not None else f"Event chain {cid}"
         figures.append({"id": cid, "title": title,
                         "svg": svg(max(width, 420.0), total_h, title, top + body + legend)})
         drawn.add(cid)
-    for cid, chain in chains.items():
-        if cid in drawn:
+    for chain in model.chains:
+        if chain.id in drawn:
             continue
-        body, pos, h = _chain_boxes(doc, cid, 34.0)
+        body, pos, h = _chain_boxes(model, chain, 34.0)
         width = max((x for x, _ in pos.values()), default=0) + BOX_W + 20
-        title = f"Event chain {cid}"
-        figures.append({"id": cid, "title": title, "svg": svg(
+        title = f"Event chain {chain.id}"
+        figures.append({"id": chain.id, "title": title, "svg": svg(
             max(width, 420.0), 34.0 + h + 20, title,
-            _label(20, 22, f"{chain.get('view', '')} chain {cid}: {chain.get('title', '')}") + body)})
+            _label(20, 22, f"{chain.view} chain {chain.id}: {chain.title}") + body)})
     return figures
 
 
@@ -197,20 +203,25 @@ def _wrap(text: str, width: int) -> list[str]:
     return lines
 
 
-def describe_activation(raw: Any) -> str:
-    """``"periodic 10 Hz, random phase"`` / ``"triggered"`` from the document form."""
-    if raw == "triggered" or raw is None:
-        return "triggered"
-    periodic = raw.get("periodic", {}) if isinstance(raw, Mapping) else {}
-    rate = str(periodic.get("frequency", periodic.get("period", "?")))
-    try:  # show both forms: "10 Hz (100 ms)"
-        other = format_ns(period_ns(rate)) if "frequency" in periodic else f"{1e9 / period_ns(rate):.4g} Hz"
-        rate = f"{rate} ({other})"
-    except (UnitError, ZeroDivisionError):
-        pass
-    phase = periodic.get("phase", "random")
-    phase_txt = "random phase" if phase == "random" else f"phase {describe_time(phase)}"
-    return f"periodic {rate}, {phase_txt}"
+def describe_activation(fn: Function, written_as: Mapping[str, Any]) -> str:
+    """``"periodic 10 Hz (100 ms), random phase"`` / ``"triggered"``: the rate and the
+    phase as ``written_as`` (the function in the document) writes them, the other
+    form of the rate from the typed period."""
+    act = fn.activation
+    match act:
+        case Triggered():
+            return "triggered"
+        case Periodic():
+            periodic = written_as["activation"]["periodic"]
+            if "frequency" in periodic:  # show both forms: "10 Hz (100 ms)"
+                rate = f"{periodic['frequency']} ({format_ns(act.period_ns)})"
+            else:
+                rate = f"{periodic['period']} ({1e9 / act.period_ns:.4g} Hz)"
+            phase = periodic.get("phase", "random")
+            phase_txt = "random phase" if phase == "random" else f"phase {describe_time(phase)}"
+            return f"periodic {rate}, {phase_txt}"
+        case _:
+            assert_never(act)
 
 
 def describe_time(raw: Any) -> str:
@@ -220,20 +231,17 @@ def describe_time(raw: Any) -> str:
     return str(raw)
 
 
-def swimlanes(doc: Mapping[str, Any]) -> str:
+def swimlanes(model: Model) -> str:
     """The architecture as swim lanes: components x functions, data flow arrows."""
-    functions = doc.get("functions", {}) or {}
-    components = list((doc.get("components", {}) or {}).keys())
-    for f in functions.values():  # a function on an undeclared component still gets a lane
-        if f.get("component") not in components:
-            components.append(f.get("component"))
+    functions = {f.id: f for f in model.functions}
+    components = [c.id for c in model.components]  # every function's component is declared (semantics)
     names = list(functions)
-    col, _ = _layers(names, {f: list(v.get("inputs", []) or []) for f, v in functions.items()})
+    col, _ = _layers(names, {f.id: list(f.inputs) for f in model.functions})
     FW, FH, CW, LABEL_W, PAD = 236.0, 64.0, 266.0, 150.0, 14.0
     stack: dict[tuple[str, int], int] = {}
     slot: dict[str, int] = {}
     for f in names:
-        key = (functions[f].get("component"), col[f])
+        key = (functions[f].component, col[f])
         slot[f] = stack.get(key, 0)
         stack[key] = slot[f] + 1
     lane_y, y = {}, 10.0
@@ -243,44 +251,39 @@ def swimlanes(doc: Mapping[str, Any]) -> str:
         y += lane_y[c][1] + 6
     width = LABEL_W + (max(col.values(), default=0) + 1) * CW + 10
     out = []
-    comps = doc.get("components", {}) or {}
-    for c in components:
-        ly, lh = lane_y[c]
+    for comp in model.components:
+        ly, lh = lane_y[comp.id]
         out.append(rect(4, ly, width - 8, lh, fill=LANE_FILL, stroke=GRID, stroke_width="1"))
-        out.append(text_el(14, ly + 22, str(c), font_weight="bold", font_size="12.5", fill=INK))
-        info = comps.get(c, {}) or {}
-        for k, t in enumerate(_wrap(str(info.get("title", "")), 22) + [f"({info.get('kind')})"] * bool(info.get("kind"))):
+        out.append(text_el(14, ly + 22, comp.id, font_weight="bold", font_size="12.5", fill=INK))
+        for k, t in enumerate(_wrap(comp.title, 22) + [f"({comp.kind})"]):
             out.append(text_el(14, ly + 38 + 13 * k, t, font_size="10.5", fill=MUTED))
     pos = {}
     for f in names:
-        ly, _ = lane_y[functions[f].get("component")]
+        ly, _ = lane_y[functions[f].component]
         pos[f] = (LABEL_W + col[f] * CW, ly + PAD + slot[f] * (FH + PAD))
-    latency = {}
-    for link in (doc.get("links", {}) or {}).values():
-        latency[(link.get("from"), link.get("to"))] = describe_time(link.get("latency", "0 ms"))
+    latency = {(link.source, link.target): describe_time(written(model, "links", link.id).get("latency", "0 ms"))
+               for link in model.links}
     for f in names:
-        for src in functions[f].get("inputs", []) or []:
-            if src not in pos:
-                continue
+        for src in functions[f].inputs:
             (ax, ay), (bx, by) = pos[src], pos[f]
             if bx > ax:
                 out.append(arrow(ax + FW, ay + FH / 2, bx, by + FH / 2, color=OK_FILL, width=1.5))
             else:
                 out.append(arrow(ax + FW / 2, ay + FH, bx + FW / 2, by, color=OK_FILL, width=1.5))
-            pair = (functions[src].get("component"), functions[f].get("component"))
+            pair = (functions[src].component, functions[f].component)
             if pair[0] != pair[1]:
                 mx, my = (ax + FW + bx) / 2, (ay + by + FH) / 2
                 lat = latency.get(pair, "no link")
                 out.append(text_el(mx, my - 4, f"link {lat}", text_anchor="middle", font_size="10", fill=MUTED))
     for f in names:
         x, y0 = pos[f]
-        spec = functions[f]
-        title = str(spec.get("title", f))
-        size = 11.5 if text_width(title, 11.5) <= FW - 10 else (FW - 10) / (len(title) * 0.58)
+        fn = functions[f]
+        as_written = written(model, "functions", f)
+        size = 11.5 if text_width(fn.title, 11.5) <= FW - 10 else (FW - 10) / (len(fn.title) * 0.58)
         out.append(el("a", rect(x, y0, FW, FH, rx="5", fill="#ffffff", stroke=INK, stroke_width="1.1")
-                      + text_el(x + 8, y0 + 17, title, font_weight="bold", font_size=f"{size:.1f}", fill=INK)
-                      + text_el(x + 8, y0 + 34, describe_activation(spec.get("activation")), font_size="10.5", fill=INK)
-                      + text_el(x + 8, y0 + 50, f"execution {describe_time(spec.get('execution', '0 ms'))}",
+                      + text_el(x + 8, y0 + 17, fn.title, font_weight="bold", font_size=f"{size:.1f}", fill=INK)
+                      + text_el(x + 8, y0 + 34, describe_activation(fn, as_written), font_size="10.5", fill=INK)
+                      + text_el(x + 8, y0 + 50, f"execution {describe_time(as_written.get('execution', '0 ms'))}",
                                 font_size="10.5", fill=MUTED), href="#" + anchor("function", f)))
     title = "Architecture: functions on components (swim lanes)"
     return svg(width, y + 4, title, "".join(out), "Functions per component with activation and execution time.")

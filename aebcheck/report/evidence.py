@@ -1,44 +1,46 @@
 """Evidence per requirement and the budget section, from result entries.
 
-An entry is one item of ``results.json``'s ``requirements`` or ``budgets``:
-statistics, verdict, quantity, summary and histogram. The figure's limit
-and the axis term come from the entry's constraint (limits in the quantity's
-unit); nothing is recomputed here.
+An entry is a :class:`~aebcheck.analysis.results.RequirementResult` (an item of
+``results.json``'s ``requirements`` or ``budgets``): statistics, verdict,
+quantity, summary and histogram. The figure's limit and the axis term come from
+the entry's constraint through its kind (limits in the quantity's unit); the
+requirement's text and the budget paths from the typed model. Nothing is
+recomputed here.
 """
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from dataclasses import asdict
+from typing import Any
 
+from aebcheck.analysis.results import RequirementResult, Results
 from aebcheck.model import constraints
+from aebcheck.model.budgets import budget_paths as paths_of
+from aebcheck.model.types import Model, Requirement
 from aebcheck.model.units import format_ns
 from aebcheck.report import figures
 from aebcheck.report.commands import replay_command
 from aebcheck.report.ids import anchor, figure_file
+from aebcheck.report.source import Source
 from aebcheck.report.timeline import chain_steps, counterexample_figure, time_origin
 
 SUMMARY_KEYS = (("min", "min"), ("p1", "1st percentile"), ("p50", "median"), ("p99", "99th percentile"),
                 ("max", "max"), ("mean", "mean"))
 
 
-def limits(entry: Mapping[str, Any]) -> tuple[float | None, float | None]:
+def limits(entry: RequirementResult) -> tuple[float | None, float | None]:
     """``(lower, upper)`` allowed bounds of the measured quantity, in its unit, as
     the entry's constraint kind reads them (a detection's ``within`` is an upper bound)."""
-    c = entry["constraint"]
-    return constraints.kind(c["kind"]).allowed(c)
+    return constraints.kind(entry.constraint.kind).allowed(entry.constraint.to_dict())
 
 
-def measured_term(entry: Mapping[str, Any]) -> str:
+def measured_term(entry: RequirementResult) -> str:
     """What the x axis shows, in the paper's notation: ``"latency t2 - t1"``."""
-    c = entry["constraint"]
-    return constraints.kind(c["kind"]).term(c, entry["quantity"]["name"])
+    return constraints.kind(entry.constraint.kind).term(entry.constraint.to_dict(), entry.quantity.name)
 
 
-def _root_causes(rid: str, data: Mapping[str, Any]) -> list[dict[str, Any]]:
-    rows = [dict(rc) for rc in data.get("root_causes", []) or [] if rc.get("requirement") == rid]
-    for r in rows:
-        r["anchor"] = anchor("req", r["budget"])
-    return rows
+def _root_causes(rid: str, results: Results) -> list[dict[str, Any]]:
+    return [{**asdict(rc), "anchor": anchor("req", rc.budget)} for rc in results.root_causes if rc.requirement == rid]
 
 
 def _figure(name: str, title: str, svg: str) -> dict[str, str]:
@@ -47,92 +49,83 @@ def _figure(name: str, title: str, svg: str) -> dict[str, str]:
     return {"file": figure_file(name), "title": title, "svg": svg, "anchor": anchor("fig", name)}
 
 
-def histogram_figure(entry: Mapping[str, Any]) -> dict[str, str] | None:
+def histogram_figure(entry: RequirementResult) -> dict[str, str] | None:
     """The entry's histogram with its limit, or None when nothing was measured."""
-    hist = entry.get("histogram") or {}
-    if not hist.get("counts"):
+    hist = entry.histogram
+    if not hist.counts:
         return None
     lower, upper = limits(entry)
     term = measured_term(entry)
-    title = f"{entry['id']}: {term} over {entry['runs']} runs"
-    svg = figures.histogram(hist["edges"], hist["counts"], quantity=term, unit=entry["quantity"]["unit"],
-                            title=title, lower=lower, upper=upper, median=(entry.get("summary") or {}).get("p50"),
-                            runs=entry["runs"], violations=entry["violations"], missing=entry.get("missing", 0))
-    return _figure(anchor("req", entry["id"]) + "-histogram", title, svg)
+    title = f"{entry.id}: {term} over {entry.runs} runs"
+    svg = figures.histogram(hist.edges, hist.counts, quantity=term, unit=entry.quantity.unit,
+                            title=title, lower=lower, upper=upper, median=entry.summary.p50,
+                            runs=entry.runs, violations=entry.violations, missing=entry.missing)
+    return _figure(anchor("req", entry.id) + "-histogram", title, svg)
 
 
-def evidence_entry(entry: Mapping[str, Any], data: Mapping[str, Any]) -> dict[str, Any]:
+def _requirements(model: Model) -> dict[str, Requirement]:
+    return {r.id: r for r in model.requirements}
+
+
+def evidence_entry(entry: RequirementResult, source: Source) -> dict[str, Any]:
     """One requirement's evidence: histogram, summary rows, statistics, root causes."""
-    doc = data["model"].get("document", {}) or {}
-    spec = (doc.get("requirements", {}) or {}).get(entry["id"], {}) or {}
-    summary = entry.get("summary") or {}
-    unit = entry["quantity"]["unit"]
-    causes = _root_causes(entry["id"], data) if entry["verdict"] != "pass" else []
+    results, reqs = source.results, _requirements(source.model)
+    spec = reqs[entry.id]
+    causes = _root_causes(entry.id, results) if entry.verdict != "pass" else []
     cause_fig = None
-    shown = [c for c in causes if c.get("p_budget_given_violation") is not None]
+    shown = [c for c in causes if c["p_budget_given_violation"] is not None]
     if shown:
-        title = f"{entry['id']}: budgets violated together with it"
-        cause_fig = _figure(anchor("req", entry["id"]) + "-root-causes", title, figures.bar_chart(
+        title = f"{entry.id}: budgets violated together with it"
+        cause_fig = _figure(anchor("req", entry.id) + "-root-causes", title, figures.bar_chart(
             [c["budget"] for c in shown], [c["p_budget_given_violation"] for c in shown], title=title,
-            axis=f"P(budget violated | {entry['id']} violated) [%]",
-            reference=[c.get("p_budget_given_no_violation") or 0.0 for c in shown],
+            axis=f"P(budget violated | {entry.id} violated) [%]",
+            reference=[c["p_budget_given_no_violation"] or 0.0 for c in shown],
             reference_label="given it is not violated"))
     # the most explanatory budget (root causes come ordered) that goes with the violations
-    top = next((c for c in causes if c.get("both") and (c.get("lift") or 0) > 1.0), None)
-    check = next((x for x in data.get("crosscheck", []) or [] if x["requirement"] == entry["id"]), None)
+    top = next((c for c in causes if c["both"] and (c["lift"] or 0) > 1.0), None)
+    check = next((x for x in results.crosscheck if x.requirement == entry.id), None)
     return {
-        "counterexample": counterexample_entry(entry["id"], data, doc),
-        "id": entry["id"], "anchor": anchor("req", entry["id"]), "entry": entry,
-        "top_cause": ({**top, "title": ((doc.get("requirements") or {}).get(top["budget"]) or {}).get("title", "")}
-                      if top else None),
+        "counterexample": counterexample_entry(entry.id, source),
+        "id": entry.id, "anchor": anchor("req", entry.id), "entry": entry,
+        "top_cause": {**top, "title": reqs[top["budget"]].title} if top else None,
         "check": check, "analytic_anchor": anchor("sec", "analytic"),
-        "title": spec.get("title", entry.get("title", "")), "text": spec.get("text", ""),
-        "level": spec.get("level", entry.get("level", "")), "rationale": spec.get("rationale", ""),
-        "term": measured_term(entry), "unit": unit,
-        "summary": [{"label": label, "value": summary.get(key)} for key, label in SUMMARY_KEYS
-                    if summary.get(key) is not None],
+        "title": spec.title, "text": spec.text, "level": spec.level, "rationale": spec.rationale,
+        "term": measured_term(entry), "unit": entry.quantity.unit,
+        "summary": [{"label": label, "value": getattr(entry.summary, key)} for key, label in SUMMARY_KEYS
+                    if getattr(entry.summary, key) is not None],
         "histogram": histogram_figure(entry), "root_causes": causes, "root_cause_figure": cause_fig,
-        "parents": [{"id": p, "anchor": anchor("para" if p not in (doc.get("requirements") or {}) else "req", p)}
-                    for p in spec.get("derives_from", []) or []],
+        "parents": [{"id": p, "anchor": anchor("req" if p in reqs else "para", p)} for p in spec.derives_from],
     }
 
 
-def counterexample_entry(rid: str, data: Mapping[str, Any], doc: Mapping[str, Any]) -> dict[str, Any] | None:
-    """The worst violating run of ``rid`` (``results.json``'s ``counterexamples``): its
+def counterexample_entry(rid: str, source: Source) -> dict[str, Any] | None:
+    """The worst violating run of ``rid`` (the results' ``counterexamples``): its
     swim-lane figure and every step's instant after t0 (:func:`time_origin`)."""
-    cx = next((c for c in data.get("counterexamples", []) or [] if c["requirement"] == rid), None)
+    results = source.results
+    cx = next((c for c in results.counterexamples if c.requirement == rid), None)
     if cx is None:
         return None
-    title = f"{rid}: run {cx['run']}, its worst violation, job by job"
-    figure = _figure(anchor("req", rid) + "-counterexample", title, counterexample_figure(cx, doc, title))
-    steps = {k: int(v) for k, v in cx["steps"].items()}
-    _, black = chain_steps(doc)
-    start, stop = (int(x) for x in cx["window"])
+    title = f"{rid}: run {cx.run}, its worst violation, job by job"
+    figure = _figure(anchor("req", rid) + "-counterexample", title, counterexample_figure(cx, source.model, title))
+    steps = dict(cx.steps)
+    _, black = chain_steps(source.model.chains)
+    start, stop = cx.window
     first_id, first = time_origin(steps, black, ("the window start", start))  # as in the figure
     order = {sid: k for k, sid in enumerate(black)}
     rows = [{"step": sid, "at": None if t < 0 else (t - first) / 1e6, "drawn": t >= 0 and start <= t <= stop}
             for sid, t in sorted(steps.items(), key=lambda kv: (kv[1] < 0, kv[1], order.get(kv[0], len(order))))]
-    model = data.get("model", {})
-    command = replay_command(str(model.get("path") or ""), cx["run"], data["seed"], model.get("overrides") or {},
-                             btf=f"run-{cx['run']}.btf")
-    return {"run": cx["run"], "seed": data["seed"], "value": cx.get("value"), "unit": cx["unit"],
+    command = replay_command(results.model.path, cx.run, results.seed, results.model.overrides,
+                             btf=f"run-{cx.run}.btf")
+    return {"run": cx.run, "seed": results.seed, "value": cx.value, "unit": cx.unit,
             "figure": figure, "steps": rows, "first": first_id,
             "command": command}
 
 
-def budget_paths(doc: Mapping[str, Any]) -> list[dict[str, Any]] | None:
+def budget_paths(model: Model) -> list[dict[str, Any]]:
     """The model layer's budget paths (:func:`aebcheck.model.budgets.budget_paths`:
-    the budgets along a path summed against the end-to-end limit), rebuilt from
-    the snapshot; None when they cannot be obtained (the dossier then says so)."""
-    from aebcheck.model.budgets import budget_paths as paths
-    from aebcheck.model.build import BuildError, build_model
-
-    try:
-        model = build_model(dict(doc))
-    except (BuildError, KeyError, TypeError, ValueError):
-        return None
+    the budgets along a path summed against the end-to-end limit)."""
     out = []
-    for p in paths(model):
+    for p in paths_of(model):
         out.append({"requirement": p.requirement, "anchor": anchor("req", p.requirement),
                     "steps": list(p.steps), "limit": format_ns(p.limit_ns), "sum": format_ns(p.sum_ns),
                     "slack": format_ns(p.slack_ns), "exceeded": p.exceeded,
@@ -144,15 +137,16 @@ def budget_paths(doc: Mapping[str, Any]) -> list[dict[str, Any]] | None:
     return out
 
 
-def budget_section(data: Mapping[str, Any], doc: Mapping[str, Any]) -> dict[str, Any]:
+def budget_section(source: Source) -> dict[str, Any]:
     """Per budget: limit, measured distribution, violation rate, verdict; plus the paths."""
+    reqs = _requirements(source.model)
     rows = []
-    for entry in data.get("budgets", []) or []:
-        spec = (doc.get("requirements", {}) or {}).get(entry["id"], {}) or {}
+    for entry in source.results.budgets:
+        spec = reqs[entry.id]
         lower, upper = limits(entry)
-        rows.append({"id": entry["id"], "anchor": anchor("req", entry["id"]), "title": spec.get("title", ""),
-                     "entry": entry, "lower": lower, "upper": upper, "unit": entry["quantity"]["unit"],
-                     "summary": entry.get("summary") or {},
-                     "parents": [{"id": p, "anchor": anchor("req", p)} for p in spec.get("derives_from", []) or []],
+        rows.append({"id": entry.id, "anchor": anchor("req", entry.id), "title": spec.title,
+                     "entry": entry, "lower": lower, "upper": upper, "unit": entry.quantity.unit,
+                     "summary": entry.summary,
+                     "parents": [{"id": p, "anchor": anchor("req", p)} for p in spec.derives_from],
                      "histogram": histogram_figure(entry)})
-    return {"rows": rows, "paths": budget_paths(doc)}
+    return {"rows": rows, "paths": budget_paths(source.model)}

@@ -20,29 +20,31 @@ so every text and attribute is escaped.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
+from aebcheck.analysis.results import CrossCheck, RequirementResult, Results
 from aebcheck.report.render import interval, percent
+from aebcheck.report.source import typed_results
 
 
-def _outcome(entry: Mapping[str, Any]) -> str:
-    if entry["runs"] == 0:
+def _outcome(entry: RequirementResult) -> str:
+    if entry.runs == 0:
         return "error"
-    return {"pass": "pass", "fail": "failure", "inconclusive": "skipped"}.get(entry["verdict"], "error")
+    return {"pass": "pass", "fail": "failure", "inconclusive": "skipped"}.get(entry.verdict, "error")
 
 
-def _message(entry: Mapping[str, Any]) -> str:
-    return (f"{entry['constraint']['formal']}: {entry['violations']} of {entry['runs']} runs violate "
-            f"(rate {percent(entry['violation_rate'])}, {percent(entry['confidence'])} interval "
-            f"{interval(entry['interval'])}; accepted at most {percent(entry['max_violation_rate'])})")
+def _message(entry: RequirementResult) -> str:
+    return (f"{entry.constraint.formal}: {entry.violations} of {entry.runs} runs violate "
+            f"(rate {percent(entry.violation_rate)}, {percent(entry.confidence)} interval "
+            f"{interval(entry.interval)}; accepted at most {percent(entry.max_violation_rate)})")
 
 
-def junit_xml(data: Mapping[str, Any]) -> bytes:
-    """The JUnit document (UTF-8 bytes with XML declaration) for results ``data``."""
-    model = data["model"]
-    name = str(model.get("name") or "model")
-    entries = [("requirements", e) for e in data.get("requirements", [])] + \
-              [("budgets", e) for e in data.get("budgets", [])]
+def junit_xml(results: Results | Mapping[str, Any]) -> bytes:
+    """The JUnit document (UTF-8 bytes with XML declaration) of ``results`` (or of
+    their ``to_dict()`` data)."""
+    r = typed_results(results)
+    name = r.model.name or "model"
+    entries = [("requirements", e) for e in r.requirements] + [("budgets", e) for e in r.budgets]
     counts = {"tests": len(entries), "failures": 0, "errors": 0, "skipped": 0}
     for _, e in entries:
         outcome = _outcome(e)
@@ -50,30 +52,29 @@ def junit_xml(data: Mapping[str, Any]) -> bytes:
             counts["failures"] += 1
         elif outcome in ("error", "skipped"):
             counts["errors" if outcome == "error" else "skipped"] += 1
-    checks = list(data.get("crosscheck") or [])
-    disagree = sum(1 for c in checks if not c["agrees"])
+    checks = r.crosscheck
+    disagree = sum(1 for c in checks if not c.agrees)
     total = {**counts, "tests": counts["tests"] + len(checks), "errors": counts["errors"] + disagree}
     root = ET.Element("testsuites", {"name": f"aebcheck {name}", **_attrs(total), "time": "0"})
-    timestamp = str(data.get("created", "")).rstrip("Z") or "1970-01-01T00:00:00"
+    timestamp = r.created.rstrip("Z") or "1970-01-01T00:00:00"
     suite = ET.SubElement(root, "testsuite", {"name": name, **_attrs(counts), "time": "0", "timestamp": timestamp,
                                               "hostname": "aebcheck", "id": "0", "package": name})
     props = ET.SubElement(suite, "properties")
-    for key, value in (("seed", data["seed"]), ("runs", data["runs"]), ("model_sha256", model.get("sha256", "")),
-                       ("model_path", model.get("path", "")),
-                       ("tool", f"{data['tool']['name']} {data['tool']['version']}")):
+    for key, value in (("seed", r.seed), ("runs", r.runs), ("model_sha256", r.model.sha256),
+                       ("model_path", r.model.path), ("tool", f"{r.tool.name} {r.tool.version}")):
         ET.SubElement(props, "property", {"name": key, "value": str(value)})
     for group, e in entries:
-        case = ET.SubElement(suite, "testcase", {"classname": name, "name": e["id"], "time": "0",
-                                                 "file": str(model.get("path", ""))})
+        case = ET.SubElement(suite, "testcase", {"classname": name, "name": e.id, "time": "0",
+                                                 "file": r.model.path})
         outcome = _outcome(e)
         if outcome == "failure":
             ET.SubElement(case, "failure", {"message": _message(e), "type": "RequirementViolated"}).text = \
-                f"{e['id']} ({e['level']}, {group}): {e['title']}\n{_message(e)}"
+                f"{e.id} ({e.level}, {group}): {e.title}\n{_message(e)}"
         elif outcome == "skipped":
-            more = f"; about {e['runs_to_decide']} runs would decide" if e.get("runs_to_decide") else ""
+            more = f"; about {e.runs_to_decide} runs would decide" if e.runs_to_decide else ""
             ET.SubElement(case, "skipped", {"message": f"inconclusive: {_message(e)}{more}"})
         elif outcome == "error":
-            ET.SubElement(case, "error", {"message": f"not evaluable: {e['id']} has no evaluated run",
+            ET.SubElement(case, "error", {"message": f"not evaluable: {e.id} has no evaluated run",
                                           "type": "NotEvaluable"})
         ET.SubElement(case, "system-out").text = _message(e)
     if checks:
@@ -86,19 +87,20 @@ def _attrs(counts: Mapping[str, int]) -> dict[str, str]:
     return {k: str(counts[k]) for k in ("tests", "failures", "errors", "skipped")}
 
 
-def _crosscheck_suite(root: ET.Element, name: str, timestamp: str, checks: list, disagree: int) -> None:
+def _crosscheck_suite(root: ET.Element, name: str, timestamp: str, checks: Sequence[CrossCheck],
+                      disagree: int) -> None:
     """The ``<name> analytic cross-check`` suite: a testcase per exact probability."""
     counts = {"tests": len(checks), "failures": 0, "errors": disagree, "skipped": 0}
     suite = ET.SubElement(root, "testsuite", {"name": f"{name} analytic cross-check", **_attrs(counts), "time": "0",
                                               "timestamp": timestamp, "hostname": "aebcheck", "id": "1",
                                               "package": name})
     for c in checks:
-        case = ET.SubElement(suite, "testcase", {"classname": f"{name}.crosscheck", "name": c["requirement"],
+        case = ET.SubElement(suite, "testcase", {"classname": f"{name}.crosscheck", "name": c.requirement,
                                                  "time": "0"})
-        text = (f"exact {percent(c['exact'])} (error bound {c['error_bound']:.1e}) vs simulated "
-                f"{c['violations']} of {c['runs']} = {percent(c['violation_rate'])}, "
-                f"{percent(c['confidence'])} interval {interval(c['interval'])}")
-        if not c["agrees"]:
+        text = (f"exact {percent(c.exact)} (error bound {c.error_bound:.1e}) vs simulated "
+                f"{c.violations} of {c.runs} = {percent(c.violation_rate)}, "
+                f"{percent(c.confidence)} interval {interval(c.interval)}")
+        if not c.agrees:
             ET.SubElement(case, "error", {"message": f"analytic and simulated disagree: {text}",
                                           "type": "CrossCheckDisagreement"})
         ET.SubElement(case, "system-out").text = text

@@ -1,4 +1,5 @@
-"""Every parameter of a model, found by walking its composed document.
+"""Every parameter of a model, found by walking its composed document (the values
+as written; the typed model says which behavior a function has).
 
 A parameter is a leaf that is a quantity (``"10 ms"``, ``"30 m/s"``) or a
 number (rates, confidences, counts). Free text (titles, descriptions), ids and
@@ -14,6 +15,7 @@ from dataclasses import dataclass
 from typing import Any, Iterator, Mapping
 
 from aebcheck.model.behaviors import BEHAVIORS
+from aebcheck.model.types import Model
 from aebcheck.model.units import SI_UNIT, UNITS, UnitError, format_ns, parse_quantity
 
 _DIMENSIONS = tuple(UNITS)
@@ -76,10 +78,10 @@ def _classify(value: Any) -> tuple[str, float, str] | None:
     return None
 
 
-def parameters(doc: Mapping[str, Any], origins: Mapping[str, str] | None = None) -> list[Parameter]:
-    """All parameters of ``doc``, grouped by :data:`SECTIONS` order, then document order;
-    ``origins`` (JSON pointer -> where written) as in ``results.json``."""
-    origins = origins or {}
+def parameters(model: Model) -> list[Parameter]:
+    """All parameters of ``model``'s document, grouped by :data:`SECTIONS` order, then
+    document order, each with where it was written (``model.origins``)."""
+    doc, origins = model.document, model.origins
     found = []
     order = list(SECTIONS) + [k for k in doc if k not in SECTIONS]
     for section in order:
@@ -94,46 +96,48 @@ def parameters(doc: Mapping[str, Any], origins: Mapping[str, str] | None = None)
             name = "/".join(path[2:] if has_owner else path[1:])
             ptr = "/" + "/".join(_escape(p) for p in path)
             found.append(Parameter(ptr, section, owner, name, str(value), kind[0], kind[1], kind[2],
-                                   description=_describe(doc, path), written_at=origins.get(ptr, "")))
+                                   description=_describe(model, path), written_at=origins.get(ptr, "")))
         if section == "functions":
-            found.extend(_defaults(doc))
+            found.extend(_defaults(model))
     return found
 
 
-def _describe(doc: Mapping[str, Any], path: tuple[str, ...]) -> str:
+def _describe(model: Model, path: tuple[str, ...]) -> str:
     """The behavior library's description of a function parameter."""
     if len(path) == 4 and path[0] == "functions" and path[2] == "params":
-        spec = BEHAVIORS.get(str(doc["functions"][path[1]].get("behavior")))
-        for param in spec.params if spec else ():
+        for param in BEHAVIORS[model.function(path[1]).behavior].params:
             if param.name == path[3]:
                 return param.description
     return ""
 
 
-def _defaults(doc: Mapping[str, Any]) -> list[Parameter]:
+def _defaults(model: Model) -> list[Parameter]:
     """Behavior parameters that the model leaves at the library's default."""
+    functions: Mapping[str, Mapping[str, Any]] = model.document["functions"]  # type: ignore[assignment]
     out = []
-    for fid, spec in (doc.get("functions") or {}).items():
-        behavior = BEHAVIORS.get(str(spec.get("behavior")))
-        written = spec.get("params") or {}
-        for param in behavior.params if behavior else ():
+    for fn in model.functions:
+        behavior = BEHAVIORS[fn.behavior]
+        written = functions[fn.id].get("params", {})
+        for param in behavior.params:
             if param.name in written or param.default is None:
                 continue
+            default = param.default
+            assert isinstance(default, (int, float))  # normalised: SI, times in int ns
             if param.dimension == "time":
-                text, si_value, unit = format_ns(int(param.default)), int(param.default) / 1e9, "s"
+                text, si_value, unit = format_ns(int(default)), int(default) / 1e9, "s"
             else:
-                si_value = float(param.default)  # type: ignore[arg-type]
+                si_value = float(default)
                 unit = SI_UNIT.get(param.dimension, "")
                 text = f"{si_value:g} {unit}".strip()
-            out.append(Parameter(f"/functions/{_escape(fid)}/params/{_escape(param.name)}", "functions", fid,
+            out.append(Parameter(f"/functions/{_escape(fn.id)}/params/{_escape(param.name)}", "functions", fn.id,
                                  f"params/{param.name}", text, param.dimension, si_value, unit,
                                  origin=f"default of {behavior.name}", description=param.description))
     return out
 
 
-def grouped(doc: Mapping[str, Any], origins: Mapping[str, str] | None = None) -> list[dict[str, Any]]:
+def grouped(model: Model) -> list[dict[str, Any]]:
     """Parameters per section for the template: ``[{"id", "title", "parameters"}]``."""
     groups: dict[str, list[Parameter]] = {}
-    for p in parameters(doc, origins):
+    for p in parameters(model):
         groups.setdefault(p.section, []).append(p)
     return [{"id": s, "title": SECTIONS.get(s, s.capitalize()), "parameters": ps} for s, ps in groups.items()]

@@ -1,7 +1,7 @@
 """The counterexample figure: one run's jobs as swim lanes, its steps on top.
 
-Input is the plain data of ``results.json`` (a ``counterexamples`` entry and
-the model document). One lane per function, in model order, labelled with the
+Input is a :class:`~aebcheck.analysis.counterexample.Counterexample` of the
+results and the typed model. One lane per function, in model order, labelled with the
 function and its component. A job is a tick at its activation; a job with an
 effect is a bar from activation to output, filled when it published a value
 (for the sensor: a detection) and hollow when it did not (a sensor's missed
@@ -13,8 +13,10 @@ the top. The time axis is in ms after the first black-box step that occurred
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from typing import Iterable, Mapping
 
+from aebcheck.analysis.counterexample import Counterexample
+from aebcheck.model.types import EventChain, Model
 from aebcheck.report.figures import fmt_value
 from aebcheck.report.svg import (
     ACCENT, BAD_FILL, GRID, INK, MUTED, OK_FILL, line, nice_ticks, polygon, rect, svg, text_el,
@@ -25,16 +27,16 @@ NEVER = -1
 LANE_H, TOP, LEFT, WIDTH = 34.0, 58.0, 190.0, 900.0
 
 
-def chain_steps(doc: Mapping[str, Any]) -> tuple[dict[str, str], list[str]]:
+def chain_steps(chains: Iterable[EventChain]) -> tuple[dict[str, str], list[str]]:
     """White-box step -> the function it observes; black-box step ids in order."""
     observed: dict[str, str] = {}
     black: list[str] = []
-    for chain in (doc.get("chains") or {}).values():
-        for sid, step in (chain.get("steps") or {}).items():
-            if chain.get("view") == "black-box":
-                black.append(str(sid))
-            elif isinstance(step.get("observes"), Mapping) and "function" in step["observes"]:
-                observed[str(sid)] = str(step["observes"]["function"])
+    for chain in chains:
+        for step in chain.steps:
+            if chain.view == "black-box":
+                black.append(step.id)
+            elif step.observes is not None and step.observes.function is not None:
+                observed[step.id] = step.observes.function
     return observed, black
 
 
@@ -45,15 +47,15 @@ def time_origin(steps: Mapping[str, int], black: list[str], fallback: tuple[str,
     return (first, int(steps[first])) if first else fallback
 
 
-def counterexample_figure(cx: Mapping[str, Any], doc: Mapping[str, Any], title: str) -> str:
-    """The SVG of counterexample ``cx`` (a ``results.json`` entry)."""
-    steps = {k: int(v) for k, v in cx["steps"].items()}
-    observed, black = chain_steps(doc)
-    start, stop = (int(x) for x in cx["window"])
+def counterexample_figure(cx: Counterexample, model: Model, title: str) -> str:
+    """The SVG of counterexample ``cx`` of a run of ``model``."""
+    steps = dict(cx.steps)
+    observed, black = chain_steps(model.chains)
+    start, stop = cx.window
     first, origin = time_origin(steps, black, ("the window start", start))
     lo, hi = (start - origin) / 1e6, (stop - origin) / 1e6
     ticks = nice_ticks(lo, hi, 10)
-    lanes = cx["lanes"]
+    lanes = cx.lanes
     plot_w = WIDTH - LEFT - 20
     height = TOP + LANE_H * len(lanes) + 70
 
@@ -61,19 +63,18 @@ def counterexample_figure(cx: Mapping[str, Any], doc: Mapping[str, Any], title: 
         return LEFT + (((t_ns - origin) / 1e6) - lo) / (hi - lo) * plot_w
 
     out: list[str] = []
-    row = {lane["function"]: k for k, lane in enumerate(lanes)}
-    functions = doc.get("functions") or {}
-    sensors = {fid for fid, f in functions.items() if str((f or {}).get("behavior", "")).startswith("sensor.")}
+    row = {lane.function: k for k, lane in enumerate(lanes)}
+    sensors = {f.id for f in model.functions if f.behavior.startswith("sensor.")}
     for k, lane in enumerate(lanes):
         y = TOP + k * LANE_H
         out.append(rect(LEFT, y, plot_w, LANE_H, fill="#f6f8fa" if k % 2 else "#ffffff"))
-        out.append(text_el(LEFT - 8, y + 15, lane["title"], fill=INK, font_size="11.5", text_anchor="end"))
-        out.append(text_el(LEFT - 8, y + 28, lane["component"], fill=MUTED, font_size="10", text_anchor="end"))
-        for act, done, published in lane["jobs"]:
+        out.append(text_el(LEFT - 8, y + 15, lane.title, fill=INK, font_size="11.5", text_anchor="end"))
+        out.append(text_el(LEFT - 8, y + 28, lane.component, fill=MUTED, font_size="10", text_anchor="end"))
+        for act, done, published in lane.jobs:
             xa, mid = x_of(act), y + LANE_H / 2
             if done is None:
                 out.append(line(xa, mid - 5, xa, mid + 5, stroke=MUTED, stroke_width="1"))
-                if lane["function"] in sensors:  # a sensor sample that did not detect
+                if lane.function in sensors:  # a sensor sample that did not detect
                     out.append(line(xa - 3, mid - 3, xa + 3, mid + 3, stroke=MUTED, stroke_width="1"))
                 continue
             w = min(max(x_of(done) - xa, 1.5), LEFT + plot_w - xa)  # a job running past the window ends at its edge
@@ -103,13 +104,12 @@ def counterexample_figure(cx: Mapping[str, Any], doc: Mapping[str, Any], title: 
         x, y = x_of(at), TOP + row[fid] * LANE_H + LANE_H / 2
         out.append(polygon([(x, y - 7), (x + 5, y), (x, y + 7), (x - 5, y)], fill=ACCENT, stroke=INK,
                            stroke_width="0.6"))
-    value = cx.get("value")
-    shown = "never occurred" if value is None else f"{fmt_value(float(value))} {cx['unit']}"
-    out.append(text_el(LEFT, 16, f"run {cx['run']}: {cx['requirement']} measured {shown}", fill=INK,
+    shown = "never occurred" if cx.value is None else f"{fmt_value(float(cx.value))} {cx.unit}"
+    out.append(text_el(LEFT, 16, f"run {cx.run}: {cx.requirement} measured {shown}", fill=INK,
                        font_size="12.5", font_weight="bold"))
     out.append(_legend(20, height - 10))
     return svg(WIDTH, height, title, "".join(out),
-               desc=f"Jobs of every function in run {cx['run']}, the worst violation of {cx['requirement']}.")
+               desc=f"Jobs of every function in run {cx.run}, the worst violation of {cx.requirement}.")
 
 
 def _legend(x: float, y: float) -> str:

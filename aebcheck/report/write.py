@@ -1,50 +1,71 @@
-"""Writing the dossier: every output rendered in memory first, then the whole
-set written as one directory (:func:`aebcheck.outdir.replace_directory`: a
-temporary sibling directory swapped in, the output directory locked against a
-concurrent run), so that a reader never sees a partial or mixed dossier and a
-failed render or a Ctrl-C before the swap leaves the previous one untouched.
+"""Writing the dossier: every chosen format rendered in memory by its writer
+(:mod:`aebcheck.report.writers`), then the whole set written as one directory
+(:func:`aebcheck.outdir.replace_directory`: a temporary sibling directory
+swapped in, the output directory locked against a concurrent run), so that a
+reader never sees a partial or mixed dossier and a failed render or a Ctrl-C
+before the swap leaves the previous one untouched.
 """
 
 from __future__ import annotations
 
 import os
 import re
+from functools import lru_cache
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable, Iterable, Mapping
 
 from aebcheck.model.names import slug_collisions
 from aebcheck.outdir import OutDirError, check_target, replace_directory
-from aebcheck.report.context import build_context
-from aebcheck.report.junit import junit_xml
-from aebcheck.report.render import render
+from aebcheck.report import writers
+from aebcheck.report.writers.base import ReportError, Request, Writer, WriterError, files_pattern
 
-FORMATS: tuple[str, ...] = ("html", "md", "json", "junit")
-FILES = {"html": "dossier.html", "md": "dossier.md", "json": "results.json", "junit": "junit.xml"}
+#: the formats of a dossier when none are chosen: the shipped writers, in dossier order
+FORMATS: tuple[str, ...] = writers.DEFAULT
 
-
-class ReportError(ValueError):
-    """Bad report request (unknown format, unusable output directory)."""
+__all__ = ["FORMATS", "ReportError", "dossier_owned", "owned", "owned_by", "parse_formats", "render_dossier",
+           "write_dossier"]
 
 
 def parse_formats(text: str) -> tuple[str, ...]:
-    """``"html,md"`` -> ``("html", "md")``, in :data:`FORMATS` order; raises ReportError."""
+    """``"html,md"`` -> ``("html", "md")``, in registry order; ReportError naming the
+    registered formats for an unknown one (or none)."""
     wanted = [f.strip().lower() for f in text.split(",") if f.strip()]
-    unknown = sorted(set(wanted) - set(FORMATS))
+    known = writers.names()
+    unknown = sorted(set(wanted) - set(known))
     if unknown or not wanted:
-        raise ReportError(f"unknown format(s) {', '.join(unknown) or '(none)'}; choose from {','.join(FORMATS)}")
-    return tuple(f for f in FORMATS if f in wanted)
+        raise ReportError(f"unknown format(s) {', '.join(unknown) or '(none)'}; choose from {','.join(known)}")
+    return tuple(f for f in known if f in wanted)
 
 
 def owned_by(names: Iterable[str]) -> Callable[[str], bool]:
     """Whether a relative path (``/``-terminated for a directory) is something a
-    dossier of the files ``names`` holds, so that its directory may be replaced
-    whole: those files, ``figures/*.svg``, and the ``.*.tmp`` files that a killed
-    per-file write of earlier versions left."""
-    pattern = re.compile("|".join(map(re.escape, names)) + r"|figures/|figures/[^/]+\.svg|(figures/)?\.[^/]+\.tmp")
+    dossier of the files ``names`` holds (as writers declare them: ``*`` is any
+    name within one path segment), so that its directory may be replaced whole:
+    those files, their directories, ``figures/*.svg``, and the ``.*.tmp`` files
+    that a killed per-file write of earlier versions left."""
+    names = tuple(names)
+    dirs = sorted({"figures"} | {"/".join(n.split("/")[:k]) for n in names for k in range(1, n.count("/") + 1)})
+    inside = "|".join(re.escape(d) for d in dirs)
+    pattern = re.compile("|".join([files_pattern(names).pattern, r"figures/[^/]+\.svg",
+                                   *(re.escape(d) + "/" for d in dirs), rf"({inside}/)?\.[^/]+\.tmp"]))
     return lambda rel: pattern.fullmatch(rel) is not None
 
 
-owned = owned_by(FILES.values())
+@lru_cache(maxsize=8)
+def _owned(files: tuple[str, ...]) -> Callable[[str], bool]:
+    return owned_by(files)
+
+
+def dossier_owned() -> Callable[[str], bool]:
+    """:func:`owned_by` the files of every registered format (plugins loaded: a
+    directory may hold a plugin format's files of an earlier dossier);
+    WriterError for a plugin that cannot be loaded."""
+    return _owned(tuple(f for w in writers.writers() for f in w.files))
+
+
+def owned(rel: str) -> bool:
+    """Whether a dossier directory may hold ``rel`` (:func:`dossier_owned`)."""
+    return dossier_owned()(rel)
 
 
 def _docs_base(out_dir: Path) -> str:
@@ -59,50 +80,56 @@ def _docs_base(out_dir: Path) -> str:
 def render_dossier(results: Any, out_dir: Path, formats: Iterable[str] = FORMATS,
                    shown_out: str | None = None) -> dict[str, bytes]:
     """All outputs as ``{relative path: bytes}``, nothing written. ``results`` is a
-    :class:`~aebcheck.analysis.results.Results` (or its ``to_dict()`` data).
+    :class:`~aebcheck.analysis.results.Results` (or its ``to_dict()`` data, or a
+    :class:`~aebcheck.report.source.Source` already built); the model snapshot
+    is built once here (ResultsError when it is not a model).
 
     ``shown_out`` is the output directory as the Reproduce commands name it (as
     typed on the command line; default ``out_dir``); the link to the docs is
     relative to it, so the bytes do not depend on where they are written."""
-    data = results.to_dict() if hasattr(results, "to_dict") else results
-    collisions = slug_collisions(data["model"].get("document") or {})
+    from aebcheck.report.source import Source
+
+    source = Source.of(results)
+    collisions = slug_collisions(source.model.document)
     if collisions:
         raise ReportError(f"cannot name the dossier's figures and anchors: {collisions[0][1]} (at {collisions[0][0]})")
-    formats = tuple(formats)
+    chosen = tuple(formats)
+    for name in chosen:
+        writers.writer(name)  # an unknown format fails before anything is rendered
     shown = str(out_dir) if shown_out is None else str(shown_out)
+    request = Request(source=source, shown_out=shown, docs_base=_docs_base(Path(shown)),
+                      reproduce_formats=None if set(chosen) == set(writers.DEFAULT) else chosen)
     out: dict[str, bytes] = {}
-    if "html" in formats or "md" in formats:
-        shown_formats = None if set(formats) == set(FORMATS) else formats
-        ctx = build_context(data, docs_base=_docs_base(Path(shown)), out_dir=shown, formats=shown_formats)
-        for fmt in ("html", "md"):
-            if fmt in formats:
-                out[FILES[fmt]] = render(fmt, ctx).encode("utf-8")
-        if "md" in formats:
-            for fig in _figures(ctx):
-                if fig["file"] in out:
-                    raise ReportError(f"two figures would be written to {fig['file']}: ids that differ only in "
-                                      "case or punctuation")
-                out[fig["file"]] = fig["svg"].encode("utf-8")
-    if "json" in formats:
-        text = results.to_json() if hasattr(results, "to_json") else None
-        if text is None:
-            import json
-            text = json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
-        out[FILES["json"]] = text.encode("utf-8")
-    if "junit" in formats:
-        out[FILES["junit"]] = junit_xml(data)
+    for w in writers.writers():
+        if w.name in chosen:
+            for rel, data in _rendered(w, request).items():
+                if rel in out:
+                    raise WriterError(f"output format {w.name!r} renders {rel}, which another format renders")
+                out[rel] = data
     return out
 
 
-def _figures(ctx: dict[str, Any]) -> list[dict[str, str]]:
-    figs = list(ctx["chain_figures"]) + [ctx["swimlanes"]]
-    if ctx["rates"]:
-        figs.append(ctx["rates"])
-    figs += [b["histogram"] for b in ctx["budgets"]["rows"] if b["histogram"]]
-    for ev in ctx["evidence"]:
-        cx = ev["counterexample"]
-        figs += [f for f in (ev["histogram"], ev["root_cause_figure"], cx and cx["figure"]) if f]
-    return figs
+def _rendered(w: Writer, request: Request) -> Mapping[str, bytes]:
+    """``w``'s files, checked: bytes, each a file it declares. A plugin's failure is a
+    WriterError (one line, no traceback); a shipped writer's propagates (a defect)."""
+    if w in writers.SHIPPED:
+        files = w.render(request)
+    else:
+        try:
+            files = w.render(request)
+        except ReportError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - a plugin's defect: one clear line
+            raise WriterError(f"output format {w.name!r} failed: {type(exc).__name__}: {exc}") from None
+    if not isinstance(files, Mapping):
+        raise WriterError(f"output format {w.name!r} rendered a {type(files).__name__}, not {{path: bytes}}")
+    for rel, data in files.items():
+        if not isinstance(rel, str) or not w.produces(rel):
+            raise WriterError(f"output format {w.name!r} renders {rel!r}, which is none of its files "
+                              f"({', '.join(w.files)})")
+        if not isinstance(data, bytes):
+            raise WriterError(f"output format {w.name!r} renders {rel} as a {type(data).__name__}, not bytes")
+    return files
 
 
 def write_dossier(results: Any, out_dir: str | os.PathLike[str], formats: Iterable[str] = FORMATS,

@@ -155,9 +155,9 @@ def test_a_registered_kind_runs_from_schema_to_dossier(speed_drop, tmp_path):
     assert (ev.quantity.name, ev.lower, ev.upper, ev.exact) == ("speed drop", 5.0, None, False)
 
     results = analyse(model, batch, seed=11, created="2031-02-03T04:05:06Z")
-    entry = next(e for e in results.to_dict()["requirements"] if e["id"] == "ECREQ-9")
-    assert entry["constraint"]["kind"] == "speed_drop"
-    assert entry["constraint"]["formal"] == "v(t2) - v(t4) >= 5 m/s"
+    entry = next(e for e in results.requirements if e.id == "ECREQ-9")
+    assert entry.constraint.kind == "speed_drop"
+    assert entry.constraint.formal == "v(t2) - v(t4) >= 5 m/s"
     assert evidence.measured_term(entry) == "speed drop from t2 to t4"
     assert evidence.limits(entry) == (5.0, None)
     md = render_dossier(results, tmp_path, formats=("md",))["dossier.md"].decode("utf-8")

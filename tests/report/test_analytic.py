@@ -3,11 +3,12 @@ error, bounds, design quantities, and what it says when nothing is available."""
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 from pathlib import Path
 
 from aebcheck.analysis import Results
+from aebcheck.analysis.analytic.derived import Quantity
+from aebcheck.analysis.results import CrossCheck
 from aebcheck.analysis.assemble import CROSSCHECK_CONFIDENCE, analytic_data, crosscheck
 from aebcheck.model import load_model
 from aebcheck.report.analytic import analytic_section, limit, ms, quantity_value
@@ -32,14 +33,17 @@ def test_crosscheck_uses_the_stricter_interval_and_the_error_bound(results):
     # the synthetic sensor detects with p = 0.55 per sample, not the model's p(d): 4.7 % exact
     assert abs(acq.exact - 0.0473057) < 1e-6 and not (lo <= acq.exact <= hi) and not acq.agrees
     # an exact value just outside the interval agrees only within its error bound
-    an = copy.deepcopy(results.analytic)
-    row = next(c for c in an["constraints"] if c["requirement"] == "ACQ-BUDGET")
-    row["probability"]["value"], row["probability"]["error_bound"] = hi + 1e-4, 2e-4
-    (moved,) = [c for c in crosscheck(an, results.budgets) if c.requirement == "ACQ-BUDGET"]
-    assert moved.agrees
-    row["probability"]["error_bound"] = 5e-5
-    (moved,) = [c for c in crosscheck(an, results.budgets) if c.requirement == "ACQ-BUDGET"]
-    assert not moved.agrees
+    def moved(value: float, error_bound: float) -> CrossCheck:
+        an = results.analytic
+        rows = tuple(dataclasses.replace(c, probability=dataclasses.replace(c.probability, value=value,
+                                                                            error_bound=error_bound))
+                     if c.requirement == "ACQ-BUDGET" else c for c in an.constraints)
+        (check,) = [c for c in crosscheck(dataclasses.replace(an, constraints=rows), results.budgets)
+                    if c.requirement == "ACQ-BUDGET"]
+        return check
+
+    assert moved(hi + 1e-4, 2e-4).agrees
+    assert not moved(hi + 1e-4, 5e-5).agrees
 
 
 def test_section_shows_exact_beside_monte_carlo_and_flags_disagreement_in_red(results, dossier_dir):
@@ -75,13 +79,12 @@ def test_bounds_and_design_quantities_with_their_equations(dossier_dir):
 
 
 def test_simulated_range_outside_the_bounds_is_an_error(results):
-    data = copy.deepcopy(results.to_dict())
-    trj = next(b for b in data["budgets"] if b["id"] == "TRJ-BUDGET")
-    trj["summary"]["max"] = 31.0  # the analysis says exactly 30 ms
-    before = {b["id"] for b in analytic_section(results.to_dict())["outside"]}
+    budgets = tuple(dataclasses.replace(b, summary=dataclasses.replace(b.summary, max=31.0))
+                    if b.id == "TRJ-BUDGET" else b for b in results.budgets)  # the analysis says exactly 30 ms
+    before = {b["id"] for b in analytic_section(results)["outside"]}
     # the synthetic batch is not physical: its warning comes before the sensor model allows
     assert "WRN-BUDGET" in before and "TRJ-BUDGET" not in before
-    sec = analytic_section(data)
+    sec = analytic_section(dataclasses.replace(results, budgets=budgets))
     assert {b["id"] for b in sec["outside"]} == before | {"TRJ-BUDGET"} and sec["headline"]["status"] == "error"
     assert {b["id"]: b["within"] for b in sec["bounds"]}["ECREQ-2"] is None  # conditional basis: not required
 
@@ -101,15 +104,17 @@ def test_uniform_speed_says_why_there_is_no_exact_probability(results):
     model = load_model(ROOT / "models" / "aeb_highway_baseline.yaml",
                        overrides={"scenario.ego.speed": "{uniform: {min: 25 m/s, max: 35 m/s}}"})
     an = analytic_data(model)
-    assert an["exact_note"] and all(c["probability"] is None for c in an["constraints"])
-    data = {**copy.deepcopy(results.to_dict()), "analytic": an, "crosscheck": []}
-    html = render_dossier(data, Path("."), ("html",))["dossier.html"].decode()
-    assert "no exact violation probability for this model: " + an["exact_note"] in _section(html)
+    assert an.exact_note and all(c.probability is None for c in an.constraints)
+    html = render_dossier(dataclasses.replace(results, analytic=an, crosscheck=()), Path("."),
+                          ("html",))["dossier.html"].decode()
+    assert "no exact violation probability for this model: " + an.exact_note in _section(html)
     assert "no exact probability to compare" in html
 
 
 def test_formatting_helpers():
     assert ms(810_000_000) == "810 ms" and ms(810_000_000, True) == "< 810 ms" and ms(None) == "\u2013"
-    assert limit({"min_ns": 800_000_000, "max_ns": None}) == "\u2265 800 ms"
-    assert quantity_value({"value": 0.09, "unit": "s"}) == "90 ms"
-    assert quantity_value({"value": 121.44, "unit": "m"}) == "121.44 m"
+    bound = next(c for c in analytic_data(load_model(ROOT / "models" / "aeb_highway_baseline.yaml")).constraints
+                 if c.min_ns is not None and c.max_ns is None)
+    assert limit(dataclasses.replace(bound, min_ns=800_000_000)) == "\u2265 800 ms"
+    assert quantity_value(Quantity("t", "t", 0.09, "s", "", "")) == "90 ms"
+    assert quantity_value(Quantity("s", "s", 121.44, "m", "", "")) == "121.44 m"

@@ -2,32 +2,41 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 
+from aebcheck.analysis.counterexample import Counterexample, Lane
+from aebcheck.model.build import build_model
+from aebcheck.model.types import EventChain, Observation, Step
 from aebcheck.report.timeline import chain_steps, counterexample_figure
+from synthetic import baseline_document
 
 MS = 1_000_000
-DOC = {"chains": {
-    "bb": {"view": "black-box", "steps": {"t0": {}, "t1": {"depends_on": ["t0"]}, "t9": {"depends_on": ["t0"]}}},
-    "wb": {"view": "white-box", "steps": {"seen": {"observes": {"scenario": "object_in_range"}},
-                                           "hit": {"observes": {"function": "sense", "event": "detection"}},
-                                           "warn": {"observes": {"function": "judge", "event": "warning"}}}}}}
-CX = {"requirement": "REQ-<1>", "run": 42, "value": 512.5, "unit": "ms",
-      "steps": {"t0": 100 * MS, "t1": 260 * MS, "t9": -1, "seen": 100 * MS, "hit": 200 * MS, "warn": 260 * MS},
-      "window": [0, 400 * MS],
-      "lanes": [{"function": "sense", "title": "Sensor <script>", "component": "radar & co",
-                 "jobs": [[100 * MS, None, False], [200 * MS, 200 * MS, True]]},
-                {"function": "judge", "title": "Judge", "component": "ecu",
-                 "jobs": [[250 * MS, 260 * MS, True], [300 * MS, None, False], [350 * MS, 355 * MS, False]]}]}
+CHAINS = (
+    EventChain("bb", "", "black-box", (Step("t0", "bb", ""), Step("t1", "bb", "", ("t0",)),
+                                       Step("t9", "bb", "", ("t0",)))),
+    EventChain("wb", "", "white-box", (Step("seen", "wb", "", observes=Observation("object_in_range")),
+                                       Step("hit", "wb", "", observes=Observation("detection", "sense")),
+                                       Step("warn", "wb", "", observes=Observation("warning", "judge")))),
+)
+BASELINE = build_model(baseline_document())
+#: the chains above and no function: no lane is a sensor's
+MODEL = dataclasses.replace(BASELINE, chains=CHAINS, functions=())
+CX = Counterexample(
+    "REQ-<1>", 42, 512.5, "ms",
+    {"t0": 100 * MS, "t1": 260 * MS, "t9": -1, "seen": 100 * MS, "hit": 200 * MS, "warn": 260 * MS},
+    (0, 400 * MS),
+    (Lane("sense", "Sensor <script>", "radar & co", ((100 * MS, None, False), (200 * MS, 200 * MS, True))),
+     Lane("judge", "Judge", "ecu", ((250 * MS, 260 * MS, True), (300 * MS, None, False), (350 * MS, 355 * MS, False)))))
 
 
 def test_chain_steps_split_black_box_ids_and_observed_functions():
-    observed, black = chain_steps(DOC)
+    observed, black = chain_steps(CHAINS)
     assert black == ["t0", "t1", "t9"] and observed == {"hit": "sense", "warn": "judge"}
 
 
 def test_figure_draws_lanes_jobs_steps_and_escapes_text():
-    svg = counterexample_figure(CX, DOC, "REQ-<1>: run 42")
+    svg = counterexample_figure(CX, MODEL, "REQ-<1>: run 42")
     assert svg.startswith("<svg") and "<script>" not in svg and "Sensor &lt;script&gt;" in svg
     assert "radar &amp; co" in svg and "REQ-&lt;1&gt; measured 512.5 ms" in svg
     # black-box steps that occurred are labelled, one that did not is not
@@ -42,7 +51,7 @@ def test_figure_draws_lanes_jobs_steps_and_escapes_text():
 
 
 def test_figure_bytes_are_deterministic():
-    assert counterexample_figure(CX, DOC, "x") == counterexample_figure(CX, DOC, "x")
+    assert counterexample_figure(CX, MODEL, "x") == counterexample_figure(CX, MODEL, "x")
 
 
 def test_the_dossier_has_a_counterexample_for_a_failing_requirement_only(tmp_path):
@@ -66,9 +75,11 @@ def test_the_dossier_has_a_counterexample_for_a_failing_requirement_only(tmp_pat
 
 
 def test_a_missed_sample_is_crossed_on_the_sensor_lane_only():
-    plain = counterexample_figure(CX, DOC, "x")
-    with_sensor = counterexample_figure(CX, {**DOC, "functions": {"sense": {"behavior": "sensor.truncated_exponential"},
-                                                                  "judge": {"behavior": "assessment.warning"}}}, "x")
+    plain = counterexample_figure(CX, MODEL, "x")
+    sensor, judge = BASELINE.function("data_acquisition"), BASELINE.function("warning_assessment")
+    assert sensor.behavior.startswith("sensor.") and not judge.behavior.startswith("sensor.")
+    functions = (dataclasses.replace(sensor, id="sense"), dataclasses.replace(judge, id="judge"))
+    with_sensor = counterexample_figure(CX, dataclasses.replace(MODEL, functions=functions), "x")
     muted = 'stroke="#5f6b76"'
     # the sensor has one job without effect (a missed sample): one cross stroke more; judge's idle job gets none
     assert with_sensor.count(muted) == plain.count(muted) + 1

@@ -8,7 +8,7 @@ from html.parser import HTMLParser
 import pytest
 
 from aebcheck.report import write_dossier
-from aebcheck.report import write as write_mod
+from aebcheck.report import writers
 from aebcheck.report.context import SECTIONS
 from aebcheck.report.write import ReportError, parse_formats, render_dossier
 from synthetic import HOSTILE, mask_date
@@ -119,7 +119,7 @@ def test_failed_render_writes_nothing(results, tmp_path, monkeypatch):
     def boom(data):
         raise RuntimeError("render failed")
 
-    monkeypatch.setattr(write_mod, "junit_xml", boom)
+    monkeypatch.setattr(writers.writer("junit"), "render", boom)
     out = tmp_path / "out"
     with pytest.raises(RuntimeError):
         write_dossier(results, out)

@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
+from aebcheck.model.build import build_model
 from aebcheck.report import diagrams, figures, svg
 from synthetic import baseline_document
 
@@ -70,8 +71,8 @@ def test_rate_and_bar_charts_are_wellformed():
 
 
 def test_chain_and_swimlane_diagrams_from_the_model():
-    doc = baseline_document()
-    (fig,) = diagrams.chain_figures(doc)
+    model = build_model(baseline_document())
+    (fig,) = diagrams.chain_figures(model)
     root = ET.fromstring(fig["svg"])
     labels = {t.text for t in root.iter("{http://www.w3.org/2000/svg}text")}
     assert {"t0", "t4", "in_range", "acquired", "brake_onset", "standstill"} <= labels
@@ -80,7 +81,7 @@ def test_chain_and_swimlane_diagrams_from_the_model():
     assert len(refinement) == 5 + 1  # five realizes pairs + the legend sample
     for ln in refinement[:5]:  # each black-box step sits above the step that realizes it
         assert ln.get("x1") == ln.get("x2")
-    lanes = diagrams.swimlanes(doc)
+    lanes = diagrams.swimlanes(model)
     ET.fromstring(lanes)
     assert "periodic 10 Hz (100 ms), random phase" in lanes and "execution 30 ms" in lanes
     assert lanes.count("<a href=\"#function-") == 6

@@ -14,7 +14,8 @@ Each constraint says on what its bound rests (``basis``):
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Mapping
 
 from aebcheck.analysis.analytic import exact
 from aebcheck.analysis.analytic.bounds import chain_bounds, classify
@@ -43,7 +44,7 @@ class ConstraintAnalysis:
     worst_is_supremum: bool  # worst approached but not reached
     davare_ns: int | None
     duerr_ns: int | None
-    enumeration: dict | None
+    enumeration: Mapping[str, Any] | None  # JSON data (bounds.Enumeration as a mapping)
     classification: str  # feasible | infeasible | depends on phase | depends on detection | not applicable
     probability: exact.ExactProbability | None
     max_violation_rate: float
@@ -59,12 +60,34 @@ class AnalyticReport:
     quantities: tuple[Quantity, ...]
     exact_note: str  # why exact probabilities are missing, if they are
 
-    def to_dict(self) -> dict:
-        """Plain JSON-ready data (nested dataclasses become dicts, tuples lists)."""
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON-ready data (nested dataclasses become dicts)."""
         return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> AnalyticReport:
+        """The report of its :meth:`to_dict` data after a JSON round trip (results.json's
+        ``analytic``): lists become tuples, ``enumeration`` stays a mapping. A missing
+        field raises KeyError, an unknown one ValueError."""
+        return _typed(cls, data,
+                      constraints=tuple(_typed(ConstraintAnalysis, c, probability=None if c["probability"] is None
+                                               else _typed(exact.ExactProbability, c["probability"]))
+                                        for c in data["constraints"]),
+                      quantities=tuple(_typed(Quantity, q) for q in data["quantities"]))
 
     def constraint(self, rid: str) -> ConstraintAnalysis:
         return next(c for c in self.constraints if c.requirement == rid)
+
+
+def _typed(cls: type[Any], data: Mapping[str, Any], **nested: Any) -> Any:
+    """``cls`` from the JSON object ``data`` of exactly its fields (lists as tuples),
+    ``nested`` giving the fields that hold dataclasses."""
+    names = [f.name for f in fields(cls)]
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        raise ValueError(f"unknown field(s) {unknown} in {cls.__name__}")
+    return cls(**{n: nested[n] if n in nested else tuple(data[n]) if isinstance(data[n], list) else data[n]
+                  for n in names})
 
 
 def _ns(seconds: float) -> int:

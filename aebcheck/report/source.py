@@ -1,0 +1,50 @@
+"""What a dossier is rendered from: the typed :class:`~aebcheck.analysis.results.Results`
+and the :class:`~aebcheck.model.types.Model` built once from the snapshot they carry.
+
+The results hold the statistics and verdicts; the model snapshot
+(``results.model.document``, the composed model after ``extends`` and ``--set``)
+holds the structure the dossier draws: requirements, chains, functions,
+components. :meth:`Source.of` builds that snapshot into a typed model at the
+boundary (:func:`aebcheck.model.model_from_document`), so every renderer reads
+typed fields; only the values as written (a period as ``"10 Hz"``, a parameter
+table's text) come from the document itself. A snapshot that does not build is
+a :class:`~aebcheck.analysis.results.ResultsError` naming the pointer of each
+problem below ``/model/document``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from aebcheck.analysis.results import Results, ResultsError
+from aebcheck.model import ModelError, model_from_document
+from aebcheck.model.types import Model
+
+
+@dataclass(frozen=True, kw_only=True)
+class Source:
+    """The results of one analysis and the model they were made from."""
+
+    results: Results
+    model: Model
+
+    @classmethod
+    def of(cls, results: Source | Results | Mapping[str, Any]) -> Source:
+        """The source of ``results`` (a Results, or its ``to_dict()`` data, read with
+        :meth:`Results.from_dict`); ResultsError when the snapshot is not a model."""
+        if isinstance(results, Source):
+            return results
+        typed = typed_results(results)
+        try:
+            model = model_from_document(typed.model.document, source=typed.model.path, origins=typed.model.origins)
+        except ModelError as exc:
+            shown = "; ".join(f"/model/document{p.pointer}: {p.message}" if p.pointer else p.message
+                              for p in exc.problems)
+            raise ResultsError(f"the model snapshot is not a valid model: {shown}") from None
+        return cls(results=typed, model=model)
+
+
+def typed_results(results: Results | Mapping[str, Any]) -> Results:
+    """``results`` as :class:`Results` (JSON data read with :meth:`Results.from_dict`)."""
+    return results if isinstance(results, Results) else Results.from_dict(results)
