@@ -1,4 +1,4 @@
-"""Regenerate the shipped dossiers: ``python -m aebcheck.report.regenerate --timestamp T``.
+"""Regenerate the shipped dossiers: ``python -m aebcheck.regenerate --timestamp T``.
 
 For every ``models/*.yaml`` of the repository: the model's own runs and seed,
 simulated and analysed exactly as ``aebcheck run MODEL --out reports/<name>``
@@ -10,11 +10,14 @@ regeneration that are no longer produced are gone.
 
 ``created`` is pinned by ``--timestamp YYYY-MM-DDTHH:MM:SSZ`` or by
 ``SOURCE_DATE_EPOCH``; with the committed dossiers' date the output is byte for
-byte the committed one (tests/report/test_regenerate.py checks that). Model
+byte the committed one (tests/test_regenerate.py checks that). Model
 paths are relative to the repository root, as in the dossiers' Reproduce
 commands; ``--shown-reports`` is how those commands name the reports directory
 (default: relative to the repository root).
 Options: ``--models DIR`` and ``--reports DIR`` (defaults: the repository's).
+
+It simulates, so it is no part of the report layer (which only renders): like the
+command line, it puts the layers together (``docs/architecture.md``).
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ import re
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[1]
 _CREATED = re.compile(r"\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z")  # fullmatch: "$" would let "...Z\n" pass
 
 
@@ -88,7 +91,7 @@ def created_from(timestamp: str | None, environ=os.environ) -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m aebcheck.report.regenerate", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m aebcheck.regenerate", description=__doc__.splitlines()[0])
     parser.add_argument("--models", type=Path, default=ROOT / "models")
     parser.add_argument("--reports", type=Path, default=ROOT / "reports")
     parser.add_argument("--timestamp", help="the dossiers' 'created' date, YYYY-MM-DDTHH:MM:SSZ "

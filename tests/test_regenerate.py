@@ -5,14 +5,18 @@ from __future__ import annotations
 
 import re
 import shlex
+import sys
 import time
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
 from aebcheck.cli import app
-from aebcheck.report.regenerate import created_from, regenerate
-from synthetic import ROOT, mask_date
+from aebcheck.regenerate import created_from, regenerate
+
+sys.path.insert(0, str(Path(__file__).parent / "report"))
+from synthetic import ROOT, mask_date  # noqa: E402
 
 REPORTS = ROOT / "reports"
 MODELS = sorted(p.stem for p in (ROOT / "models").glob("*.yaml"))
