@@ -26,8 +26,8 @@ import argparse
 import contextlib
 import os
 import re
-import sys
 from pathlib import Path
+from typing import Mapping
 
 ROOT = Path(__file__).resolve().parents[1]
 _CREATED = re.compile(r"\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z")  # fullmatch: "$" would let "...Z\n" pass
@@ -76,7 +76,7 @@ def regenerate(models: Path, reports: Path, created: str, shown_reports: str | N
     return out
 
 
-def created_from(timestamp: str | None, environ=os.environ) -> str:
+def created_from(timestamp: str | None, environ: Mapping[str, str] = os.environ) -> str:
     """``--timestamp`` if given (checked), else SOURCE_DATE_EPOCH or now."""
     from aebcheck.analysis import CreatedError, created_timestamp
 
@@ -104,4 +104,4 @@ def main(argv: list[str] | None = None) -> None:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    main()

@@ -70,13 +70,13 @@ def _trigger_source(fn: t.Function, job: Job, timeline: Timeline) -> tuple[str, 
     return (best[2], best[3]) if best else (fn.inputs[0], 0)
 
 
-def btf_lines(model: t.Model, timeline: Timeline) -> list[tuple[tuple, str]]:
+def btf_lines(model: t.Model, timeline: Timeline) -> list[tuple[tuple[object, ...], str]]:
     """``(sort key, line)`` of the trace body. The key is the causal order of the
     engine: at one instant, values published by jobs started earlier come first,
     then activations in the engine's order, each job's zero-time output right
     after its start (``docs/semantics.md``); step triggers last."""
     tasks = _names([f.id for f in model.functions], "function")
-    out: list[tuple[tuple, str]] = []
+    out: list[tuple[tuple[object, ...], str]] = []
     for fn in model.functions:
         task = tasks[fn.id]
         core = f"{_name(fn.component)}_{task}"  # the model has no contention: one execution resource each

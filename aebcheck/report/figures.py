@@ -13,7 +13,7 @@ All inputs are plain numbers; all outputs are deterministic bytes.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Any, Mapping, Sequence
 
 from aebcheck.report.svg import (
     ACCENT, BAD_FILL, BAD_ZONE, GRID, INK, MUTED, OK_FILL, line, nice_ticks, num, polygon,
@@ -85,19 +85,23 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
 
     W, H, L, R, T, B = 760.0, 346.0, 70.0, 20.0, 62.0, 58.0
     pw, ph = W - L - R, H - T - B
-    xs = lambda v: L + (v - lo_v) / (hi_v - lo_v) * pw  # noqa: E731
+    def xs(v: float) -> float:
+        return L + (v - lo_v) / (hi_v - lo_v) * pw
+
     ymax = max(max(counts), 1)
     positive = [c for c in counts if c > 0]
     # a log axis when a linear one would flatten the tail (where violations usually sit)
     logy = ymax >= 100 and min(positive) * 50 < ymax
     if logy:
         yt = [0.0] + [10.0 ** k for k in range(0, int(math.ceil(math.log10(ymax * 1.05))) + 1)]
-        ys = lambda c: T + ph - math.log10(1 + c) / math.log10(1 + yt[-1]) * ph  # noqa: E731
+        def ys(c: float) -> float:
+            return T + ph - math.log10(1 + c) / math.log10(1 + yt[-1]) * ph
     else:
         yt = nice_ticks(0, ymax * 1.08, 5)
         if yt[-1] < ymax * 1.02:  # the top tick must clear the highest bar
             yt.append(yt[-1] + (yt[1] - yt[0] if len(yt) > 1 else ymax))
-        ys = lambda c: T + ph - c / yt[-1] * ph  # noqa: E731
+        def ys(c: float) -> float:
+            return T + ph - c / yt[-1] * ph
     xt = [v for v in nice_ticks(lo_v, hi_v, 8) if lo_v <= v <= hi_v]
 
     body = [rect(L, T, pw, ph, fill="#ffffff", stroke="none")]
@@ -154,7 +158,7 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
     return svg(W, H, title, "".join(body), desc)
 
 
-def rate_chart(rows: Sequence[dict], title: str) -> str:
+def rate_chart(rows: Sequence[Mapping[str, Any]], title: str) -> str:
     """Violation rate per requirement: bar (rate), whisker (interval), diamond (accepted maximum).
 
     ``rows``: dicts with ``id``, ``rate``, ``interval`` (lo, hi), ``max_rate``, ``verdict``.
@@ -169,7 +173,9 @@ def rate_chart(rows: Sequence[dict], title: str) -> str:
     xt = nice_ticks(0, top, 6)
     if xt[-1] < top:  # the last tick ends the axis: it must clear the longest bar and whisker
         xt.append(round(xt[-1] + (xt[1] - xt[0] if len(xt) > 1 else top), 12))
-    xs = lambda p: L + p / xt[-1] * pw  # noqa: E731
+    def xs(p: float) -> float:
+        return L + p / xt[-1] * pw
+
     colour = {"pass": OK_FILL, "fail": BAD_FILL}
     body = []
     for v in xt:
@@ -219,7 +225,9 @@ def bar_chart(labels: Sequence[str], values: Sequence[float], *, title: str, axi
     H = T + rowh * len(labels) + 44
     pw = W - L - R
     xt = nice_ticks(0, 100, 5)
-    xs = lambda p: L + p / 100 * pw  # noqa: E731
+    def xs(p: float) -> float:
+        return L + p / 100 * pw
+
     body = []
     for v in xt:
         body.append(line(xs(v), T - 4, xs(v), T + rowh * len(labels), stroke=GRID, stroke_width="1"))

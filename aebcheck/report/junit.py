@@ -80,7 +80,8 @@ def junit_xml(results: Results | Mapping[str, Any]) -> bytes:
     if checks:
         _crosscheck_suite(root, name, timestamp, checks, disagree)
     ET.indent(root)
-    return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+    text: bytes = ET.tostring(root, encoding="utf-8", xml_declaration=True)
+    return text + b"\n"
 
 
 def _attrs(counts: Mapping[str, int]) -> dict[str, str]:

@@ -21,6 +21,9 @@ from aebcheck.analysis.results import Results, ResultsError
 from aebcheck.model import ModelError, model_from_document
 from aebcheck.model.types import Model
 
+#: problems of a snapshot named in the error; the rest are counted
+SHOWN = 5
+
 
 @dataclass(frozen=True, kw_only=True)
 class Source:
@@ -39,9 +42,11 @@ class Source:
         try:
             model = model_from_document(typed.model.document, source=typed.model.path, origins=typed.model.origins)
         except ModelError as exc:
-            shown = "; ".join(f"/model/document{p.pointer}: {p.message}" if p.pointer else p.message
-                              for p in exc.problems)
-            raise ResultsError(f"the model snapshot is not a valid model: {shown}") from None
+            shown = [f"/model/document{p.pointer}: {p.message}" if p.pointer else p.message
+                     for p in exc.problems[:SHOWN]]
+            more = len(exc.problems) - SHOWN
+            shown += [f"and {more} more"] if more > 0 else []
+            raise ResultsError(f"the model snapshot is not a valid model: {'; '.join(shown)}") from None
         return cls(results=typed, model=model)
 
 

@@ -58,8 +58,12 @@ def lever_chart(series: Sequence[Mapping[str, Any]], *, title: str, axis: str, m
     yt = nice_ticks(0.0, max(top, 1e-3), 5)
     if yt[-1] < top:  # nice_ticks stops at the last tick inside the range: the axis must cover it
         yt.append(round(yt[-1] + (yt[1] - yt[0]), 12))
-    xs = lambda x: L + (float(x) - x_lo) / (x_hi - x_lo) * pw  # noqa: E731
-    ys = lambda rate: T + ph - rate * 100 / yt[-1] * ph  # noqa: E731
+    def xs(x: float) -> float:
+        return L + (float(x) - x_lo) / (x_hi - x_lo) * pw
+
+    def ys(rate: float) -> float:
+        return T + ph - rate * 100 / yt[-1] * ph
+
     body = []
     for v in yt:
         body.append(line(L, ys(v / 100), L + pw, ys(v / 100), stroke=GRID, stroke_width="1"))

@@ -90,6 +90,11 @@ def names() -> tuple[str, ...]:
     return tuple(w.name for w in writers())
 
 
+def registered() -> tuple[str, ...]:
+    """The format names registered so far, loading no plugin."""
+    return tuple(_BY_NAME)
+
+
 def advertised() -> tuple[str, ...]:
     """The registered format names and those of installed plugins, without importing
     any plugin (for ``--help``, which must stay fast and work beside a broken one)."""
@@ -144,5 +149,7 @@ def _load(ep: EntryPoint) -> Writer:
 for _w in SHIPPED:
     register(_w)
 
-__all__ = ["DEFAULT", "GROUP", "SHIPPED", "ReportError", "Request", "UnknownFormat", "Writer", "WriterError", "advertised",
-           "load_plugins", "names", "register", "unregister", "writer", "writers"]
+__all__ = [
+    "DEFAULT", "GROUP", "SHIPPED", "ReportError", "Request", "UnknownFormat", "Writer", "WriterError", "advertised",
+    "load_plugins", "names", "register", "registered", "unregister", "writer", "writers",
+]

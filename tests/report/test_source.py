@@ -1,0 +1,62 @@
+"""The report's boundary: typed results and the model built once from their snapshot;
+a snapshot that is not a model is a clear error (exit 2 for aebcheck report)."""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from aebcheck.analysis.results import Results, ResultsError
+from aebcheck.cli import app
+from aebcheck.report.source import Source
+from aebcheck.report.write import render_dossier
+
+
+def test_the_model_is_built_from_the_snapshot_once(results):
+    source = Source.of(results)
+    assert Source.of(source) is source
+    assert source.model.document == results.model.document and source.model.origins == results.model.origins
+    assert [r.id for r in source.model.requirements][:2] == ["LREQ-1", "LREQ-2"]
+    from_data = Source.of(results.to_dict())
+    assert from_data.results == results and from_data.model == source.model
+
+
+def _broken(results, edit) -> dict:
+    data = copy.deepcopy(results.to_dict())
+    edit(data["model"]["document"])
+    return data
+
+
+def _unknown_component(doc: dict) -> None:
+    doc["functions"]["data_acquisition"]["component"] = "nowhere"
+
+
+def test_a_snapshot_that_is_not_a_model_is_a_results_error(results, tmp_path):
+    data = _broken(results, _unknown_component)
+    with pytest.raises(ResultsError, match=r"the model snapshot is not a valid model: "
+                                           r"/model/document/functions/data_acquisition/component: .*'nowhere'"):
+        render_dossier(data, tmp_path)
+    unit = _broken(results, lambda doc: doc["vehicle"]["braking"].update(t_response="fast"))
+    with pytest.raises(ResultsError, match=r"/model/document/vehicle/braking/t_response: "):
+        Source.of(unit)
+    gone = _broken(results, lambda doc: doc.pop("scenario"))
+    with pytest.raises(ResultsError, match=r"not a valid model: not a model \(KeyError"):
+        Source.of(gone)
+
+
+def test_aebcheck_report_of_a_snapshot_that_is_not_a_model_exits_2(results, tmp_path):
+    data = _broken(results, _unknown_component)
+    Results.from_dict(data)  # the results themselves read: it is the snapshot that fails
+    many = _broken(results, lambda doc: doc.pop("functions"))  # every step observes an unknown function
+    with pytest.raises(ResultsError, match=r"observes unknown function 'data_acquisition'; .*; and 6 more$"):
+        Source.of(many)
+    src = tmp_path / "results.json"
+    src.write_text(json.dumps(data), encoding="utf-8")
+    out = tmp_path / "d"
+    res = CliRunner().invoke(app, ["report", str(src), "--out", str(out)], env={"COLUMNS": "300"})
+    assert res.exit_code == 2, res.output
+    assert res.output.startswith("error: the model snapshot is not a valid model: /model/document/functions/")
+    assert "Traceback" not in res.output and not out.exists()
