@@ -8,20 +8,21 @@ their position, together with every other schema error.
 
 from __future__ import annotations
 
-import json
-from functools import lru_cache
-from importlib import resources
+from typing import Mapping
 
 from jsonschema import Draft7Validator, ValidationError, validators
 
+from aebcheck.model import registry, schemadef
 from aebcheck.model.problems import Problem, did_you_mean, dotted, pointer
 from aebcheck.model.units import UnitError, parse_quantity
 from aebcheck.model.yamlsafe import Tree
 
 
 def schema_text() -> str:
-    """The packaged ``model.schema.json`` (identical to ``schemas/model.schema.json``)."""
-    return resources.files("aebcheck").joinpath("data/model.schema.json").read_text(encoding="utf-8")
+    """The schema of the registry in use: the packaged ``model.schema.json`` (and
+    ``schemas/model.schema.json``) when no plugin is installed, with the plugins'
+    behaviors when some are."""
+    return schemadef.dumps()
 
 
 def _x_dimension(validator, dimension, instance, schema):
@@ -37,23 +38,29 @@ def _x_dimension(validator, dimension, instance, schema):
         yield ValidationError(f"{instance!r} must be greater than zero")
 
 
-@lru_cache(maxsize=1)
+_built: list[tuple[registry.Registry, Draft7Validator]] = []  # the last registry's validator
+
+
 def _validator() -> Draft7Validator:
-    cls = validators.extend(Draft7Validator, {"x-dimension": _x_dimension})
-    return cls(json.loads(schema_text()))
+    """The validator of the registry in use (built once per registry)."""
+    behaviors = registry.current()
+    if not _built or _built[0][0] is not behaviors:
+        cls = validators.extend(Draft7Validator, {"x-dimension": _x_dimension})
+        _built[:] = [(behaviors, cls(schemadef.model_schema(behaviors)))]
+    return _built[0][1]
 
 
 _KIND = {"string": "a string", "object": "a mapping", "array": "a list", "number": "a number",
          "integer": "a whole number", "boolean": "true or false", "null": "empty"}
 
 
-def _kind_of(value: object) -> str:
-    if value is None:
-        return "empty"
-    if isinstance(value, bool):
-        return "true/false"
-    return {str: "a string", dict: "a mapping", list: "a list", int: "a number", float: "a number"}.get(
-        type(value), type(value).__name__)
+#: a value's type in a message, in YAML's words (results.json's reader uses JSON's)
+KINDS = {type(None): "empty", bool: "true/false", str: "a string", dict: "a mapping", list: "a list",
+         int: "a number", float: "a number"}
+
+
+def kind_of(value: object, kinds: Mapping[type, str] = KINDS) -> str:
+    return kinds.get(type(value), type(value).__name__)
 
 
 def _message(err: ValidationError, where: str) -> str:
@@ -73,7 +80,7 @@ def _message(err: ValidationError, where: str) -> str:
         if hint:
             return f"{where} {hint}"
         expected = " or ".join(_KIND.get(t, t) for t in ([value] if isinstance(value, str) else value))
-        return f"{where} must be {expected}, not {_kind_of(inst)}"
+        return f"{where} must be {expected}, not {kind_of(inst)}"
     if v == "enum":
         hint = did_you_mean(inst, value)
         return f"{where}: {inst!r} is not allowed{hint}" + ("" if hint else f" (one of {', '.join(map(repr, value))})")

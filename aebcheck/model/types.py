@@ -198,10 +198,10 @@ class Link:
 
 @dataclass(frozen=True)
 class Function:
-    """A function allocated to a component, implemented by a library behavior.
+    """A function allocated to a component, implemented by a registered behavior.
 
-    ``params`` are normalised to SI (times as int ns) by the behavior's
-    parameter spec in :mod:`aebcheck.model.behaviors`.
+    ``params`` are normalised to SI (times as int ns; a list parameter as a tuple)
+    by the behavior's declaration (:mod:`aebcheck.behaviors`).
     """
 
     id: str
@@ -269,11 +269,23 @@ class Vehicle:
     braking: Braking
 
 
+#: the largest seed (``simulation.seed``, ``--seed``) and run index (``replay --run``):
+#: signed 64-bit integers, as numpy's run columns and every JSON reader hold them
+MAX_SEED = MAX_RUN_INDEX = 2**63 - 1
+
+
 @dataclass(frozen=True)
 class Simulation:
     runs: int = 10_000
     seed: int = 0
     horizon_ns: int = 60 * 10**9
+
+
+#: The engine processes at most this many events (heap entries) per run; one more
+#: is an error naming the function that floods the queue, and validation rejects a
+#: model whose periodic activations within the horizon alone exceed it
+#: (``docs/semantics.md``, section 1, "Bounded work").
+MAX_EVENTS_PER_RUN: int = 10_000_000
 
 
 # --- the model -------------------------------------------------------------------------

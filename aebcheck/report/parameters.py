@@ -14,9 +14,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Iterator, Mapping
 
-from aebcheck.model.behaviors import BEHAVIORS
+from aebcheck.model import registry
 from aebcheck.model.types import Model
-from aebcheck.model.units import SI_UNIT, UNITS, UnitError, format_ns, parse_quantity
+from aebcheck.model.units import SI_UNIT, UNITS, UnitError, format_value, parse_quantity
 
 _DIMENSIONS = tuple(UNITS)
 #: keys whose values are never parameters, even when they look numeric
@@ -103,35 +103,36 @@ def parameters(model: Model) -> list[Parameter]:
 
 
 def _describe(model: Model, path: tuple[str, ...]) -> str:
-    """The behavior library's description of a function parameter."""
-    if len(path) == 4 and path[0] == "functions" and path[2] == "params":
-        for param in BEHAVIORS[model.function(path[1]).behavior].params:
-            if param.name == path[3]:
-                return param.description
+    """The behavior's description of a function parameter (``params/<name>`` or an
+    element ``params/<name>/<i>`` of a list)."""
+    if len(path) in (4, 5) and path[0] == "functions" and path[2] == "params":
+        param = registry.current()[model.function(path[1]).behavior].param(path[3])
+        if param is not None and (len(path) == 4 or param.many):
+            return param.description
     return ""
 
 
 def _defaults(model: Model) -> list[Parameter]:
-    """Behavior parameters that the model leaves at the library's default."""
+    """Behavior parameters that the model leaves at the behavior's default (a list
+    default: one parameter per element, as written ones)."""
     functions: Mapping[str, Mapping[str, Any]] = model.document["functions"]  # type: ignore[assignment]
     out = []
     for fn in model.functions:
-        behavior = BEHAVIORS[fn.behavior]
+        behavior = registry.current()[fn.behavior]
         written = functions[fn.id].get("params", {})
         for param in behavior.params:
             if param.name in written or param.default is None:
                 continue
-            default = param.default
-            assert isinstance(default, (int, float))  # normalised: SI, times in int ns
-            if param.dimension == "time":
-                text, si_value, unit = format_ns(int(default)), int(default) / 1e9, "s"
-            else:
-                si_value = float(default)
-                unit = SI_UNIT.get(param.dimension, "")
-                text = f"{si_value:g} {unit}".strip()
-            out.append(Parameter(f"/functions/{_escape(fn.id)}/params/{_escape(param.name)}", "functions", fn.id,
-                                 f"params/{param.name}", text, param.dimension, si_value, unit,
-                                 origin=f"default of {behavior.name}", description=param.description))
+            values = param.default if param.many and isinstance(param.default, tuple) else (param.default,)
+            for i, value in enumerate(values):
+                suffix = f"/{i}" if param.many else ""
+                assert isinstance(value, (int, float))
+                si_value = value / 1e9 if param.dimension == "time" else float(value)
+                unit = "s" if param.dimension == "time" else SI_UNIT.get(param.dimension, "")
+                out.append(Parameter(f"/functions/{_escape(fn.id)}/params/{_escape(param.name)}{suffix}", "functions",
+                                     fn.id, f"params/{param.name}{suffix}", format_value(value, param.dimension),
+                                     param.dimension, si_value, unit, origin=f"default of {behavior.name}",
+                                     description=param.description))
     return out
 
 

@@ -9,7 +9,8 @@ boundary (:func:`aebcheck.model.model_from_document`), so every renderer reads
 typed fields; only the values as written (a period as ``"10 Hz"``, a parameter
 table's text) come from the document itself. A snapshot that does not build is
 a :class:`~aebcheck.analysis.results.ResultsError` naming the pointer of each
-problem below ``/model/document``.
+problem below ``/model/document`` (results read from JSON had their snapshot
+checked against the schema too: :mod:`aebcheck.analysis.resultscheck`).
 """
 
 from __future__ import annotations
@@ -21,9 +22,6 @@ from aebcheck.analysis.results import Results, ResultsError
 from aebcheck.model import ModelError, model_from_document
 from aebcheck.model.types import Model
 
-#: problems of a snapshot named in the error; the rest are counted
-SHOWN = 5
-
 
 @dataclass(frozen=True, kw_only=True)
 class Source:
@@ -34,22 +32,21 @@ class Source:
 
     @classmethod
     def of(cls, results: Source | Results | Mapping[str, Any]) -> Source:
-        """The source of ``results`` (a Results, or its ``to_dict()`` data, read with
-        :meth:`Results.from_dict`); ResultsError when the snapshot is not a model."""
+        """The source of ``results`` (a Results, or its ``to_dict()`` data:
+        :func:`typed_results`); ResultsError when the snapshot is not a model."""
         if isinstance(results, Source):
             return results
         typed = typed_results(results)
         try:
             model = model_from_document(typed.model.document, source=typed.model.path, origins=typed.model.origins)
-        except ModelError as exc:
-            shown = [f"/model/document{p.pointer}: {p.message}" if p.pointer else p.message
-                     for p in exc.problems[:SHOWN]]
-            more = len(exc.problems) - SHOWN
-            shown += [f"and {more} more"] if more > 0 else []
-            raise ResultsError(f"the model snapshot is not a valid model: {'; '.join(shown)}") from None
+        except ModelError as exc:  # as the results check words the snapshot's problems
+            raise ResultsError(problems=[("/model/document" + p.pointer, f"the model snapshot: {p.message}")
+                                         for p in exc.problems]) from None
         return cls(results=typed, model=model)
 
 
 def typed_results(results: Results | Mapping[str, Any]) -> Results:
-    """``results`` as :class:`Results` (JSON data read with :meth:`Results.from_dict`)."""
-    return results if isinstance(results, Results) else Results.from_dict(results)
+    """``results`` as :class:`Results`: data (``Results.to_dict()``) read into its
+    dataclasses as they are; judging a results.json is its reader's
+    (:meth:`Results.from_json`), so a renderer given data shows what it holds."""
+    return results if isinstance(results, Results) else Results.from_dict(results, validate=False)

@@ -13,6 +13,7 @@ the top. The time axis is in ms after the first black-box step that occurred
 
 from __future__ import annotations
 
+import math
 from typing import Iterable, Mapping
 
 from aebcheck.analysis.counterexample import Counterexample
@@ -54,6 +55,7 @@ def counterexample_figure(cx: Counterexample, model: Model, title: str) -> str:
     start, stop = cx.window
     first, origin = time_origin(steps, black, ("the window start", start))
     lo, hi = (start - origin) / 1e6, (stop - origin) / 1e6
+    hi = max(hi, math.nextafter(lo, math.inf))  # a window narrower than a float's step this far from t0
     ticks = nice_ticks(lo, hi, 10)
     lanes = cx.lanes
     plot_w = WIDTH - LEFT - 20

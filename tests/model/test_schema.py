@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 from jsonschema import Draft7Validator
 
-from aebcheck.model.schemadef import dumps
+from aebcheck.model.schemadef import builtin_dumps, dumps
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -15,7 +15,7 @@ def test_committed_schema_is_current_and_packaged_copy_identical():
     committed = (ROOT / "schemas" / "model.schema.json").read_text(encoding="utf-8")
     packaged = (ROOT / "aebcheck" / "data" / "model.schema.json").read_text(encoding="utf-8")
     assert committed == packaged
-    assert committed == dumps(), "run: python -m aebcheck.model.schemadef"
+    assert committed == builtin_dumps(), "run: python -m aebcheck.model.schemadef"
 
 
 def _objects(node, path="#"):
@@ -123,10 +123,10 @@ def test_every_schema_pattern_matches_whole_strings_under_python_re(name):
                 assert not re.search(pattern, bad), (pattern, bad)
 
 
-@pytest.mark.parametrize("old, new, message", [
-    ("  ECREQ-2:\n", '  "ECREQ-2\\n":\n', "invalid id 'ECREQ-2\\n' in requirements"),
-    ("name: aeb_highway_baseline", 'name: "aeb_highway_baseline\\n"', "must start with a letter or digit and have only"),
-    ("activation: triggered", 'activation: "triggered\\n"', "must be 'triggered' or {periodic"),
+@pytest.mark.parametrize("old, new, message", [  # refused when read (model/chars.py), before the patterns above
+    ("  ECREQ-2:\n", '  "ECREQ-2\\n":\n', "key 'ECREQ-2\\n': line break at character 8"),
+    ("name: aeb_highway_baseline", 'name: "aeb_highway_baseline\\n"', "line break at character 21 in a one-line value"),
+    ("activation: triggered", 'activation: "triggered\\n"', "line break at character 10 in a one-line value"),
 ])
 def test_a_trailing_newline_does_not_make_a_valid_id_or_name(variant, old, new, message):
     path, text, model, problems = variant(old, new)
