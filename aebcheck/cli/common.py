@@ -132,7 +132,7 @@ def dossier_dir_or_exit(out: str, err: Console, owned: Callable[[str], bool] | N
     except OutDirError as exc:
         err.print(f"error: --out: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
-    except ReportError as exc:  # an output format plugin that cannot be loaded
+    except ReportError as exc:  # output format plugins whose names clash
         err.print(f"error: {exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
 

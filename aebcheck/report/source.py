@@ -18,7 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from aebcheck.analysis.results import Results, ResultsError
+from aebcheck.analysis.results import Results
+from aebcheck.analysis.resultscheck import ResultsError
 from aebcheck.model import ModelError, model_from_document
 from aebcheck.model.types import Model
 

@@ -28,10 +28,13 @@ __all__ = ["FORMATS", "ReportError", "dossier_owned", "owned", "owned_by", "pars
 
 def parse_formats(text: str) -> tuple[str, ...]:
     """``"html,md"`` -> ``("html", "md")``, in registry order; ReportError naming the
-    registered formats for an unknown one (or none)."""
+    registered formats for an unknown one (or none), or why a plugin's was skipped."""
     wanted = [f.strip().lower() for f in text.split(",") if f.strip()]
     known = writers.names()
     unknown = sorted(set(wanted) - set(known))
+    for name in unknown:
+        if name in writers.skipped():  # say why, not "unknown"
+            writers.writer(name)
     if unknown or not wanted:
         raise ReportError(f"unknown format(s) {', '.join(unknown) or '(none)'}; choose from {','.join(known)}")
     return tuple(f for f in known if f in wanted)
@@ -59,7 +62,7 @@ def _owned(files: tuple[str, ...]) -> Callable[[str], bool]:
 def dossier_owned() -> Callable[[str], bool]:
     """:func:`owned_by` the files of every registered format (plugins loaded: a
     directory may hold a plugin format's files of an earlier dossier);
-    WriterError for a plugin that cannot be loaded."""
+    WriterError for plugins whose format names clash."""
     return _owned(tuple(f for w in writers.writers() for f in w.files))
 
 

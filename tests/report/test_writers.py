@@ -1,7 +1,7 @@
 """Output formats as a registry of writers: the shipped four, one registered in the
 test through the API, third-party writers through the entry-point group
-``aebcheck.writers`` (a dist-info shim on sys.path), and broken ones, which give
-one clear error and no traceback."""
+``aebcheck.writers`` (a dist-info shim on sys.path), and broken ones: skipped with
+one warning line, an error when chosen, a name clash an error; never a traceback."""
 
 from __future__ import annotations
 
@@ -155,14 +155,13 @@ def _install(site: Path, module: str, source: str, entry: str) -> None:
 
 @pytest.fixture
 def site(tmp_path, monkeypatch):
-    """A site directory on sys.path; whatever its plugins registered is removed afterwards."""
+    """A site directory on sys.path; whatever its plugins registered is forgotten afterwards."""
     path = tmp_path / "site"
     path.mkdir()
     monkeypatch.syspath_prepend(str(path))
     before = set(sys.modules)
     yield path
-    for name in set(writers.registered()) - set(writers.DEFAULT):
-        writers.unregister(name)
+    writers.forget_plugins()
     for name in set(sys.modules) - before:
         if name.startswith("aebcheck_plugin_"):
             del sys.modules[name]
@@ -199,19 +198,42 @@ def test_a_plugin_may_name_its_writer_class(site, results, tmp_path):
     (PLUGIN, "csv = aebcheck_plugin_broken:NOT_A_WRITER",
      "is not a writer: aebcheck_plugin_broken:NOT_A_WRITER is a builtin_function_or_method"),
     (PLUGIN, "xml = aebcheck_plugin_broken:WRITER", "names format 'csv', not its entry point's 'xml'"),
+    (PLUGIN.replace('("verdicts.csv",)', '("../verdicts.csv",)'), "csv = aebcheck_plugin_broken:WRITER",
+     "its file '../verdicts.csv' is not a relative path"),
     (PLUGIN.replace('("verdicts.csv",)', '("junit.xml",)'), "csv = aebcheck_plugin_broken:WRITER",
      "would write junit.xml, which format 'junit' writes"),
 ])
-def test_a_broken_plugin_is_one_clear_error(site, results, tmp_path, source, entry, says):
+def test_a_broken_plugin_is_skipped_with_a_warning_and_choosing_it_is_an_error(site, results, tmp_path, source,
+                                                                               entry, says):
     _install(site, "aebcheck_plugin_broken", source, entry)
     name, value = (part.strip() for part in entry.split("="))
-    prefix = f"error: output format plugin '{name}' ({value}, from aebcheck_plugin_broken 1.0)"
+    plugin = f"output format plugin '{name}' ({value}, from aebcheck_plugin_broken 1.0)"
+    src, out = _results_file(results, tmp_path), tmp_path / "d"
+    res = runner.invoke(app, ["report", str(src), "--out", str(out)], env={"COLUMNS": "500"})
+    assert res.exit_code == 0, res.output  # the default formats do not need it
+    assert f"warning: {plugin}" in res.stderr and says in res.stderr and "Traceback" not in res.output
+    assert sorted(p.name for p in out.iterdir()) == ["dossier.html", "dossier.md", "figures", "junit.xml",
+                                                     "results.json"]
+    for args in (["report", str(src), "--out", str(tmp_path / "e"), "--format", f"html,{name}"],
+                 ["run", str(ROOT / "models" / "aeb_highway_baseline.yaml"), "--runs", "5",
+                  "--out", str(tmp_path / "e"), "--format", name]):  # before it simulates
+        res = runner.invoke(app, args, env={"COLUMNS": "500"})
+        assert res.exit_code == 2, res.output
+        assert f"error: {plugin}" in res.stderr and says in res.stderr and "Traceback" not in res.output
+        assert f"so format '{name}' cannot be written" in res.stderr and not (tmp_path / "e").exists()
+    assert name in writers.advertised()  # --help still names it
+    assert runner.invoke(app, ["report", "--help"]).exit_code == 0
+
+
+def test_a_plugin_with_the_name_of_a_format_is_an_error(site, results, tmp_path):
+    _install(site, "aebcheck_plugin_clash", PLUGIN.replace('name = "csv"', 'name = "html"'),
+             "html = aebcheck_plugin_clash:WRITER")
     out = tmp_path / "d"
-    for args in (["report", str(_results_file(results, tmp_path)), "--out", str(out)],  # the default formats too
+    for args in (["report", str(_results_file(results, tmp_path)), "--out", str(out)],
                  ["run", str(ROOT / "models" / "aeb_highway_baseline.yaml"), "--runs", "5", "--out", str(out)]):
         res = runner.invoke(app, args, env={"COLUMNS": "500"})
         assert res.exit_code == 2, res.output
-        assert prefix in res.output and says in res.output and "Traceback" not in res.output
-        assert not out.exists()
-    assert name in writers.advertised()  # --help still works and names it
-    assert runner.invoke(app, ["report", "--help"]).exit_code == 0
+        assert ("error: output format plugin 'html' (aebcheck_plugin_clash:WRITER, from aebcheck_plugin_clash 1.0): "
+                "output format 'html' is already registered (built-in); uninstall one of them") in res.stderr
+        assert "Traceback" not in res.output and not out.exists()
+    assert "aebcheck_plugin_clash" not in sys.modules  # refused by its name, never imported

@@ -13,17 +13,23 @@ Third-party writers are installed Python packages that declare an entry point
 in the group :data:`GROUP` (``aebcheck.writers``): its name is the format name,
 its value (``package.module:attribute``) a :class:`Writer` instance or
 subclass. Plugins are loaded the first time the registry is consulted in full
-(:func:`writers`, or :func:`writer` of a name not yet registered); one that
-does not import, is not a writer, names another format than its entry point,
-or declares files another format writes is a :class:`WriterError` naming the
-plugin and its distribution, never a traceback. ``docs/extending.md``.
+(:func:`writers`, or :func:`writer` of a name not yet registered). As for
+behavior plugins (:mod:`aebcheck.model.registry`), one that cannot be used
+(it does not import, is not a writer, names another format than its entry
+point, declares files outside the dossier or files another format writes) is
+skipped with a :class:`~aebcheck.model.registry.PluginWarning` naming it and
+its distribution, and choosing its format is an error saying why; one whose
+name is already a format's is a :class:`WriterError`, since ``--format`` would
+not say which it means. Never a traceback. ``docs/dossier.md``.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import warnings
+from typing import TYPE_CHECKING, Mapping
 
 from aebcheck.model.problems import did_you_mean
+from aebcheck.model.registry import PluginWarning
 from aebcheck.report.writers import html, json, junit, markdown
 from aebcheck.report.writers.base import ReportError, Request, Writer, WriterError, overlap, problems
 
@@ -38,7 +44,9 @@ SHIPPED: tuple[Writer, ...] = (html.WRITER, markdown.WRITER, json.WRITER, junit.
 DEFAULT: tuple[str, ...] = tuple(w.name for w in SHIPPED)
 
 _BY_NAME: dict[str, Writer] = {}
-_LOADED: set[str] = set()  # entry points (by name) already registered
+_PLUGINS: dict[str, str] = {}  # format name -> the plugin that registered it (as _plugin names it)
+_SKIPPED: dict[str, str] = {}  # format name -> why its plugin was skipped
+_SEEN: set[str] = set()  # the plugins handled (as _plugin names them)
 
 
 class UnknownFormat(ReportError):
@@ -65,7 +73,16 @@ def register(w: Writer) -> Writer:
 def unregister(name: str) -> None:
     """Remove the writer ``name`` (for tests that register one of their own)."""
     del _BY_NAME[writer(name).name]
-    _LOADED.discard(name)
+    _SEEN.discard(_PLUGINS.pop(name, ""))
+
+
+def forget_plugins() -> None:
+    """Unregister every plugin's writer and forget the skipped ones, so that the next
+    consult discovers the installed plugins again (for tests)."""
+    for name in list(_PLUGINS):
+        unregister(name)
+    _SKIPPED.clear()
+    _SEEN.clear()
 
 
 def writers() -> tuple[Writer, ...]:
@@ -75,14 +92,22 @@ def writers() -> tuple[Writer, ...]:
 
 
 def writer(name: str) -> Writer:
-    """The writer of format ``name``; :class:`UnknownFormat` listing the registered ones."""
+    """The writer of format ``name``; :class:`UnknownFormat` listing the registered
+    ones, or saying why the plugin of that name was skipped."""
     if name not in _BY_NAME:
         load_plugins()
-    try:
+    if name in _BY_NAME:
         return _BY_NAME[name]
-    except KeyError:
-        raise UnknownFormat(f"unknown format {name!r}{did_you_mean(name, _BY_NAME)}; "
-                            f"choose from {','.join(_BY_NAME)}") from None
+    if name in _SKIPPED:
+        raise UnknownFormat(f"{_SKIPPED[name]}; so format {name!r} cannot be written")
+    raise UnknownFormat(f"unknown format {name!r}{did_you_mean(name, _BY_NAME)}; "
+                        f"choose from {','.join(_BY_NAME)}")
+
+
+def skipped() -> Mapping[str, str]:
+    """The formats whose plugin was skipped, with why (plugins loaded)."""
+    load_plugins()
+    return dict(_SKIPPED)
 
 
 def names() -> tuple[str, ...]:
@@ -102,17 +127,25 @@ def advertised() -> tuple[str, ...]:
 
 
 def load_plugins() -> None:
-    """Register every installed writer of :data:`GROUP` not yet registered;
-    :class:`WriterError` for the first that cannot be used."""
+    """Register every installed writer of :data:`GROUP` not yet handled: one that
+    cannot be used is skipped with a PluginWarning (once); one whose name another
+    format has is a :class:`WriterError`."""
     for ep in _entry_points():
-        if ep.name in _LOADED:
+        what = _plugin(ep)
+        if what in _SEEN:
             continue
-        w = _load(ep)
+        if ep.name in _BY_NAME:
+            other = _PLUGINS.get(ep.name) or ("built-in" if _BY_NAME[ep.name] in SHIPPED else "registered in-process")
+            raise WriterError(f"{what}: output format {ep.name!r} is already registered ({other}); "
+                              "uninstall one of them")
+        _SEEN.add(what)
         try:
-            register(w)
+            register(_load(ep))
         except WriterError as exc:
-            raise WriterError(f"{_plugin(ep)}: {exc}") from None
-        _LOADED.add(ep.name)
+            _SKIPPED[ep.name] = str(exc) if str(exc).startswith(what) else f"{what}: {exc}"
+            warnings.warn(_SKIPPED[ep.name], PluginWarning, stacklevel=2)
+            continue
+        _PLUGINS[ep.name] = what
 
 
 def _entry_points() -> list[EntryPoint]:
@@ -151,5 +184,5 @@ for _w in SHIPPED:
 
 __all__ = [
     "DEFAULT", "GROUP", "SHIPPED", "ReportError", "Request", "UnknownFormat", "Writer", "WriterError", "advertised",
-    "load_plugins", "names", "register", "registered", "unregister", "writer", "writers",
+    "forget_plugins", "load_plugins", "names", "register", "registered", "skipped", "unregister", "writer", "writers",
 ]
