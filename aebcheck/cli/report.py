@@ -12,7 +12,8 @@ from pathlib import Path
 
 import typer
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_OK
+from aebcheck.cli import EXIT_OK
+from aebcheck.errors import FileError
 from aebcheck.report.writers import DEFAULT, advertised
 
 FORMAT_HELP = f"Comma-separated outputs: {', '.join(advertised())} (default: {','.join(DEFAULT)})."
@@ -25,26 +26,20 @@ def report(
 ) -> None:
     """Render the homologation dossier from results.json (no simulation)."""
     from aebcheck.analysis.results import Results, ResultsError
-    from aebcheck.cli.common import dossier_dir_or_exit, stderr_console, write_dossier_or_exit
-    from aebcheck.report import ReportError, parse_formats
+    from aebcheck.cli.common import check_out_dir, write_dossier_into
+    from aebcheck.report import parse_formats
     from aebcheck.report.source import Source
 
-    dossier_dir_or_exit(str(out), stderr_console())
+    check_out_dir(str(out))
     try:
         chosen = parse_formats(formats)
         text = results.read_text(encoding="utf-8")
         data = Source.of(Results.from_json(text))  # the model snapshot built once: not a model, exit 2
-    except ReportError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
     except ResultsError as exc:  # one line per problem: "error: FILE: /json/pointer: message"
-        for line in str(exc).splitlines():
-            typer.echo(f"error: {results}: {line}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        raise exc.within(str(results)) from None
     except (OSError, UnicodeDecodeError) as exc:
-        typer.echo(f"error: cannot read {results}: {exc}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    written = write_dossier_or_exit(data, str(out), chosen, stderr_console())
+        raise FileError(f"cannot read {results}: {exc}") from None
+    written = write_dossier_into(data, str(out), chosen)
     for path in written:
         typer.echo(str(path))
     raise typer.Exit(EXIT_OK)

@@ -14,6 +14,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
 
+from aebcheck.errors import AebcheckError
 from aebcheck.model.names import slug_collisions
 from aebcheck.outdir import OutDirError, check_target, replace_directory
 from aebcheck.report import writers

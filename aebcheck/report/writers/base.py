@@ -23,6 +23,8 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, Iterable, Mapping
 
+from aebcheck.errors import AebcheckError
+
 if TYPE_CHECKING:  # the analysis layer is imported when a dossier is rendered: a fast --help
     from aebcheck.report.source import Source
 
@@ -33,9 +35,9 @@ NAME = re.compile(r"[a-z][a-z0-9_-]{0,31}")
 _SEGMENT = re.compile(r"[A-Za-z0-9_*-][A-Za-z0-9_.*-]{0,99}")
 
 
-class ReportError(ValueError):
-    """Bad report request (unknown format, unusable output directory, a snapshot
-    that is not a model's, a writer that cannot be used)."""
+class ReportError(AebcheckError, ValueError):
+    """Bad report request (unknown format, unusable output directory, a writer that
+    cannot be used); exit 2."""
 
 
 class WriterError(ReportError):
