@@ -88,10 +88,10 @@ def check_out_dir(out: str, owned: Callable[[str], bool] | None = None) -> None:
     (checked before any work): a directory of its own (not ``""``, ``.``, ``..``), new
     or holding only what ``owned`` accepts (default: the files of the main dossier)."""
     from aebcheck.outdir import OutDirError, check_target
-    from aebcheck.report.write import owned as dossier_files
+    from aebcheck.report.write import dossier_owned
 
     try:
-        check_target(out, owned or dossier_files)
+        check_target(out, owned or dossier_owned())  # every format's files: plugins loaded
     except OutDirError as exc:  # the option it came from, for the message
         raise OutDirError(f"--out: {exc}") from None
 
