@@ -23,6 +23,7 @@ from aebcheck.files import write_file
 if TYPE_CHECKING:
     from aebcheck.analysis.results import Results
     from aebcheck.model.types import Model
+    from aebcheck.report.source import Source
 
 
 def console(stderr: bool = False) -> Console:
@@ -89,15 +90,15 @@ def check_out_dir(out: str, owned: Callable[[str], bool] | None = None) -> None:
     (checked before any work): a directory of its own (not ``""``, ``.``, ``..``), new
     or holding only what ``owned`` accepts (default: the files of the main dossier)."""
     from aebcheck.outdir import OutDirError, check_target
-    from aebcheck.report.write import owned as dossier_files
+    from aebcheck.report.write import dossier_owned
 
     try:
-        check_target(out, owned or dossier_files)
+        check_target(out, owned or dossier_owned())  # every format's files: plugins loaded
     except OutDirError as exc:  # the option it came from, for the message
         raise OutDirError(f"--out: {exc}") from None
 
 
-def write_dossier_into(results: Results, out: str, formats: tuple[str, ...] | None) -> list:
+def write_dossier_into(results: Results | Source, out: str, formats: tuple[str, ...] | None) -> list:
     """The dossier as the directory ``out`` (every file rendered first, the whole
     directory swapped in at once); its Reproduce section names ``out`` as typed.
     Returns the paths written; an unusable or busy directory is an ``OutDirError``

@@ -14,6 +14,7 @@ from typer.testing import CliRunner
 from aebcheck.cli import app
 from aebcheck.model import registry
 from aebcheck.report.parameters import parameters
+from aebcheck.report.source import Source
 
 
 def invoke(*args):
@@ -29,7 +30,7 @@ def test_a_model_using_the_plugin_validates_runs_and_analyses(camera_model, tmp_
     assert res.exit_code in (0, 1), res.output
     results = json.loads((out / "results.json").read_text(encoding="utf-8"))
     assert results["runs"] == 200
-    params = {p.pointer: p for p in parameters(results["model"]["document"], results["model"]["origins"])}
+    params = {p.pointer: p for p in parameters(Source.of(results).model)}
     assert params["/functions/data_acquisition/params/distances/2"].written == "160 m"
     assert params["/functions/data_acquisition/params/probabilities/1"].description == \
         "detection probability at each distance"
