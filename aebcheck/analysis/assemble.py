@@ -10,7 +10,7 @@ from collections.abc import Iterable, Mapping
 from aebcheck import __version__
 from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import counterexample
-from aebcheck.analysis.evaluate import Evaluation, evaluate_model
+from aebcheck.analysis.evaluate import Evaluation, constraint_of, evaluate_model
 from aebcheck.analysis.results import (
     FORMAT,
     ConstraintInfo,
@@ -67,7 +67,7 @@ def constraint_info(c: Constraint) -> ConstraintInfo:
 def requirement_result(req: Requirement, ev: Evaluation, d: Decision) -> RequirementResult:
     return RequirementResult(
         req.id, req.level, req.title, req.text, req.rationale, req.derives_from,
-        constraint_info(req.constraint), ev.quantity,  # type: ignore[arg-type]
+        constraint_info(constraint_of(req)), ev.quantity,
         d.verdict, d.runs, d.violations, d.missing, d.violation_rate, d.interval, d.confidence,
         d.max_violation_rate, d.runs_to_decide, summarize(ev), histogram(ev))
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from aebcheck.model.constraints import Constraint, kind_of
 from aebcheck.model.constraints.base import Quantity, StepColumns, tolerance_band
-from aebcheck.model.types import Model
+from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import NEVER, Batch
 
 __all__ = ["Evaluation", "Quantity", "evaluate", "evaluate_model", "formal", "limits", "quantity_of",
@@ -101,5 +101,12 @@ def evaluate(constraint: Constraint, batch: Batch, resolve: Callable[[str], str]
 
 def evaluate_model(model: Model, batch: Batch) -> dict[str, Evaluation]:
     """Every constrained requirement of ``model`` (ECREQs and budgets, file order)."""
-    return {r.id: evaluate(r.constraint, batch, model.realization)  # type: ignore[arg-type]
-            for r in model.constrained}
+    return {r.id: evaluate(constraint_of(r), batch, model.realization) for r in model.constrained}
+
+
+def constraint_of(req: Requirement) -> Constraint:
+    """The constraint of an ECREQ or budget (``Model.constrained``); ValueError for
+    a requirement without one."""
+    if req.constraint is None:
+        raise ValueError(f"requirement {req.id} has no constraint")
+    return req.constraint

@@ -21,6 +21,7 @@ from aebcheck.analysis.resultscheck import FORMAT as FORMAT  # re-exported: the 
 from aebcheck.analysis.resultscheck import ResultsError as ResultsError  # re-exported: what from_json raises
 from aebcheck.analysis.resultscheck import check, parse
 from aebcheck.analysis.rootcause import RootCause
+from aebcheck.analysis.stats import Verdict
 from aebcheck.analysis.summary import Histogram, Summary
 from aebcheck.analysis.verdicts import compliant
 from aebcheck.model import constraints
@@ -93,7 +94,7 @@ class RequirementResult:
     derives_from: tuple[str, ...]
     constraint: ConstraintInfo
     quantity: Quantity
-    verdict: str  # pass | fail | inconclusive
+    verdict: Verdict
     runs: int
     violations: int  # including missing
     missing: int
@@ -187,7 +188,7 @@ class Results:
 
     def compliant(self, allow_inconclusive: bool = False) -> bool:
         """Every requirement (ECREQ) passes; budgets do not decide."""
-        return compliant([r.verdict for r in self.requirements], allow_inconclusive)  # type: ignore[misc]
+        return compliant([r.verdict for r in self.requirements], allow_inconclusive)
 
     def to_dict(self) -> dict[str, Any]:
         data: dict[str, Any] = _plain(self)

@@ -118,7 +118,7 @@ def _plugin_warnings() -> None:
         else:
             shown(message, category, filename, lineno, file, line)
 
-    show.aebcheck = True  # type: ignore[attr-defined]
+    show.aebcheck = True  # type: ignore[attr-defined]  # marks ours: installed once
     warnings.showwarning = show
 
 

@@ -109,7 +109,7 @@ def optimize(
     pool = make_executor(executor, jobs=jobs, scheduler=scheduler)
     interrupted = False
     try:
-        opt = search(str(model), lever, values, goal=goal, runs=runs, max_runs=cap,  # type: ignore[arg-type]
+        opt = search(str(model), lever, values, goal="max" if goal == "max" else "min", runs=runs, max_runs=cap,
                      seed=seed, executor=pool, jobs=jobs, base_overrides=base_sets, on_point=progress)
     except (Interrupted, KeyboardInterrupt):
         interrupted = True

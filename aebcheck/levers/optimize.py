@@ -21,7 +21,9 @@ from aebcheck.levers.grid import Configuration, LeverError, Value, format_value,
 from aebcheck.levers.search import Boundary, Point, find_boundary
 from aebcheck.levers.sweep import ConfigurationResult, extend_runs, judge_configuration
 from aebcheck.model import load_model
+from aebcheck.model.types import Model
 from aebcheck.sim import interrupt
+from aebcheck.sim.trace import Batch
 
 #: candidate steps when no tolerance is given: (HI - LO) / 2^6, so ~6 bisections
 DEFAULT_DIVISIONS = 64
@@ -148,18 +150,18 @@ def optimize(path: str, lever_path: str, values: tuple[Value, ...], *, goal: Lit
     base_overrides = dict(base_overrides or {})
     base = load_model(path, overrides=base_overrides)
     seed = base.simulation.seed if seed is None else seed
-    models: dict[int, object] = {}
+    models: dict[int, Model] = {}
     evidence: dict[int, ConfigurationResult] = {}
-    batches: dict[int, object] = {}  # per candidate: the runs 0..m-1 simulated so far
+    batches: dict[int, Batch] = {}  # per candidate: the runs 0..m-1 simulated so far
 
     def evaluate(index: int, n: int) -> Point:
         interrupt.checkpoint()
         configuration = Configuration(index, ((lever_path, values[index]),))
         if index not in models:
             models[index] = load_model(path, overrides={**base_overrides, **configuration.overrides})
-        batch = batches[index] = extend_runs(models[index], batches.get(index), n, seed,  # type: ignore[arg-type]
+        batch = batches[index] = extend_runs(models[index], batches.get(index), n, seed,
                                              executor=executor, jobs=jobs, chunk_size=chunk_size)
-        result = judge_configuration(models[index], configuration, batch, n)  # type: ignore[arg-type]
+        result = judge_configuration(models[index], configuration, batch, n)
         evidence[index] = result
         if on_point is not None:
             on_point(values[index], result)

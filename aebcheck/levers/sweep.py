@@ -190,8 +190,8 @@ def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None 
     runs = plan.base.simulation.runs if runs is None else runs
     seed = plan.base.simulation.seed if seed is None else seed
     results: list[ConfigurationResult] = []
-    own = executor is None and jobs != 1
-    pool = local_executor(jobs) if own else executor
+    own = local_executor(jobs) if executor is None and jobs != 1 else None
+    pool = own if own is not None else executor
     try:
         with interrupt.deferred_sigint(), \
                 contextlib.closing(_batches(plan.models, runs, seed, pool, jobs, chunk_size)) as batches:
@@ -204,8 +204,8 @@ def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None 
     except (Interrupted, KeyboardInterrupt):
         raise SweepInterrupted(tuple(results)) from None
     finally:
-        if own:  # outside the deferred block: a Ctrl-C now must not turn results into a traceback
-            shutdown_pool(pool)  # type: ignore[arg-type]
+        if own is not None:  # outside the deferred block: a Ctrl-C now must not turn results into a traceback
+            shutdown_pool(own)
     return make_sweep(plan, runs, seed, tuple(results))
 
 

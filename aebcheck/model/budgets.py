@@ -114,21 +114,21 @@ def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) 
                     todo.append(z)
         return False
 
-    starting: dict[str, tuple[Requirement, str]] = {}
+    starting: dict[str, tuple[Requirement, str, int]] = {}  # from step -> (budget, its to step, max)
     for k in kids:
         c = _latency_max(k)
-        assert c is not None  # kids have one
+        assert c is not None and c.max_ns is not None  # kids have one
         to = model.realization(c.to_step)
         if reaches(to, b):
-            starting.setdefault(model.realization(c.from_step), (k, to))
+            starting.setdefault(model.realization(c.from_step), (k, to, c.max_ns))
     segments: list[Segment] = []
     cur = a
     for _ in range(len(chain.steps) + 1):
         if cur == b:
             return BudgetPath(req.id, a, b, limit.max_ns or 0, tuple(segments))
         if cur in starting:
-            k, to = starting[cur]
-            segments.append(Segment(cur, to, k.id, _latency_max(k).max_ns))  # type: ignore[union-attr]
+            k, to, max_ns = starting[cur]
+            segments.append(Segment(cur, to, k.id, max_ns))
             cur = to
             continue
         nxt = _nearest(cur, dependents, lambda x: x == b or (x in starting and reaches(x, b)))

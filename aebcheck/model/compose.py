@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from typing import Any
 
 from aebcheck.model.chars import bad_character, printable
 from aebcheck.model.problems import Mark, ModelError, Problem, did_you_mean, pointer
@@ -139,7 +140,10 @@ def apply_overrides(tree: Tree, overrides: Mapping[str, object], path: str) -> l
         except ValueError as exc:
             problems.append(Problem(path, 0, 0, "", f"{note}: {exc}"))
             continue
-        container[key] = value  # type: ignore[index]
+        if isinstance(container, list):
+            container[int(key)] = value
+        else:
+            container[str(key)] = value
         mark = Mark(path, 0, 0, note)
         for table in (tree.marks, tree.keymarks):
             for p in [p for p in table if p == ptr or p.startswith(ptr + "/")]:
@@ -166,8 +170,9 @@ def _mark_all(value: object, ptr: str, mark: Mark, marks: dict[str, Mark]) -> No
         _mark_all(item, ptr + pointer(key), mark, marks)
 
 
-def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
-    """(container, key, pointer) that ``dotted_path`` assigns to.
+def _resolve(doc: object, dotted_path: str) -> tuple[list[Any] | dict[str, Any], int | str, str]:
+    """(container, key, pointer) that ``dotted_path`` assigns to: a list and an index
+    in it, or a mapping and a key.
 
     Every segment but the last must exist; the last may be a new mapping key: one
     the schema allows there (:func:`~aebcheck.model.schema.allowed_keys`, e.g. a
@@ -186,7 +191,7 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
             if not seg.isdigit() or int(seg) >= len(node):
                 raise ValueError(f"unknown path {dotted_path!r}: {where} is a list of {len(node)}, "
                                  f"{seg!r} is not an index in it")
-            key: object = int(seg)
+            key: int | str = int(seg)
             child = node[int(seg)]
             j = i + 1
         elif isinstance(node, dict):

@@ -61,16 +61,17 @@ def check_document(doc: object) -> list[Problem]:
     return [p for p in problems if p.severity == "error"]
 
 
-def _judge(tree: Tree, **info: object) -> tuple[Model | None, list[Problem]]:
-    """Schema, normalisation (``info``: the :func:`build_model` keywords besides the
-    document and its sha256) and semantic checks of a composed tree."""
+def _judge(tree: Tree, source: str = "", sources: tuple[str, ...] = (),
+           origins: dict[str, str] | None = None) -> tuple[Model | None, list[Problem]]:
+    """Schema, normalisation (``source``, ``sources``, ``origins``: as for
+    :func:`build_model`) and semantic checks of a composed tree."""
     problems = validate(tree)
     if problems:
         return None, problems
     doc = tree.data
     assert isinstance(doc, dict)  # the schema demands a mapping
     try:
-        model = build_model(doc, sha256=canonical_sha256(doc), **info)  # type: ignore[arg-type]
+        model = build_model(doc, source=source, sha256=canonical_sha256(doc), sources=sources, origins=origins)
     except BuildError as exc:
         return None, [Problem.at(tree.mark(exc.pointer), exc.pointer, exc.message)]
     problems = semantics.check(model, tree)

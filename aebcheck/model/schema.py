@@ -184,7 +184,7 @@ def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
     None when any key is allowed there (a mapping keyed by id) or the schema does
     not say."""
     schemas = [cast(Mapping[str, Any], _validator().schema)["definitions"]["complete"]]
-    node = doc
+    node: Any = doc  # JSON data, which ``path`` indexes
     for key in path:
         below = []
         for s in (a for schema in schemas for a in _applicable(schema, node)):
@@ -195,7 +195,7 @@ def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
             elif isinstance(s.get("additionalProperties"), dict):
                 below.append(s["additionalProperties"])
         schemas = [s for s in below if isinstance(s, dict)]
-        node = node[key]  # type: ignore[index]
+        node = node[key]
     closed = []  # each applicable schema that closes the mapping: its keys
     for s in (a for schema in schemas for a in _applicable(schema, node)):
         if s.get("additionalProperties") is False:
