@@ -16,6 +16,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from aebcheck.model.constraints import Span, latency_span
+from aebcheck.model.graph import reachable
 from aebcheck.model.types import Model, Requirement
 from aebcheck.model.units import format_ns
 
@@ -102,16 +103,7 @@ def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) 
             dependents.setdefault(d, []).append(s.id)
 
     def reaches(x: str, target: str) -> bool:
-        seen, todo = {x}, [x]
-        while todo:
-            y = todo.pop()
-            if y == target:
-                return True
-            for z in dependents.get(y, ()):
-                if z not in seen:
-                    seen.add(z)
-                    todo.append(z)
-        return False
+        return target in reachable(dependents, x)
 
     starting: dict[str, tuple[Requirement, str]] = {}
     for k in kids:

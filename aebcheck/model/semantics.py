@@ -7,59 +7,25 @@ names (:mod:`aebcheck.model.names`), and the budget sums.
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping
-
-from aebcheck.model import types as t
 from aebcheck.behaviors.declaration import GENERIC_EVENTS, Role
 from aebcheck.model import registry
+from aebcheck.model import types as t
 from aebcheck.model.budgets import BudgetPath, Segment, budget_paths
 from aebcheck.model.constraints import kind_of
+from aebcheck.model.findings import Report
+from aebcheck.model.graph import find_cycle, reachable
 from aebcheck.model.names import slug_collisions
 from aebcheck.model.problems import Problem, did_you_mean, pointer
 from aebcheck.model.semantics_arch import check_architecture
 from aebcheck.model.yamlsafe import Tree
 
-__all__ = ["check", "budget_paths", "BudgetPath", "Segment", "find_cycle"]
+__all__ = ["check", "budget_paths", "BudgetPath", "Segment"]
 
 #: level -> levels its parents may have ("paragraph" = a regulation paragraph)
 PARENT_LEVELS: dict[str, tuple[str, ...]] = {
     "LREQ": ("paragraph",), "TREQ": ("LREQ",), "ECREQ": ("TREQ",), "budget": ("ECREQ", "budget")}
 _A = {"paragraph": "a regulation paragraph", "LREQ": "an LREQ", "TREQ": "a TREQ", "ECREQ": "an ECREQ",
       "budget": "a budget"}
-
-
-class Report:
-    """Collects problems, placing each at the mark of its pointer."""
-
-    def __init__(self, tree: Tree):
-        self.tree = tree
-        self.problems: list[Problem] = []
-
-    def error(self, ptr: str, message: str, key: bool = False, severity: str = "error") -> None:
-        self.problems.append(Problem.at(self.tree.mark(ptr, key), ptr, message, severity))  # type: ignore[arg-type]
-
-
-def find_cycle(graph: Mapping[str, Iterable[str]]) -> list[str] | None:
-    """A cycle ``[a, b, a]`` in ``graph`` (node -> successors), or None. Iterative DFS."""
-    state: dict[str, int] = {}  # 1 on the stack, 2 done
-    for root in graph:
-        if state.get(root):
-            continue
-        stack: list[tuple[str, Iterable[str]]] = [(root, iter(graph.get(root, ())))]
-        state[root] = 1
-        while stack:
-            node, it = stack[-1]
-            nxt = next((n for n in it if n in graph), None)
-            if nxt is None:
-                state[node] = 2
-                stack.pop()
-            elif state.get(nxt) == 1:
-                path = [n for n, _ in stack]
-                return path[path.index(nxt):] + [nxt]
-            elif not state.get(nxt):
-                state[nxt] = 1
-                stack.append((nxt, iter(graph.get(nxt, ()))))
-    return None
 
 
 def check(model: t.Model, tree: Tree) -> list[Problem]:
@@ -130,13 +96,7 @@ def _start_step(chain: t.EventChain, graph: dict[str, list[str]], r: Report) -> 
         r.error(pointer("chains", chain.id, "steps", extra), f"chain {chain.id!r} has more than one start step "
                 f"({', '.join(starts)}); only {starts[0]!r} may have no depends_on", key=True)
     for s in chain.steps:
-        seen, todo = set(), [s.id]
-        while todo:
-            x = todo.pop()
-            if x not in seen:
-                seen.add(x)
-                todo.extend(graph.get(x, ()))
-        if starts[0] not in seen and s.id not in starts:
+        if s.id not in starts and starts[0] not in reachable(graph, s.id):
             r.error(pointer("chains", chain.id, "steps", s.id), f"step {s.id!r} does not depend, directly or "
                     f"transitively, on the start step {starts[0]!r}", key=True)
 

@@ -9,21 +9,17 @@ from __future__ import annotations
 
 import math
 from functools import partial
-from typing import TYPE_CHECKING
 
 from aebcheck import physics
-from aebcheck.model import types as t
 from aebcheck.model import registry
+from aebcheck.model import types as t
+from aebcheck.model.findings import Report
+from aebcheck.model.graph import find_cycle
 from aebcheck.model.problems import did_you_mean, pointer
 from aebcheck.model.units import format_ns, format_value
 
-if TYPE_CHECKING:  # pragma: no cover
-    from aebcheck.model.semantics import Report
 
-
-def check_architecture(model: t.Model, r: "Report") -> None:
-    from aebcheck.model.semantics import find_cycle  # shared helper; avoids an import cycle
-
+def check_architecture(model: t.Model, r: Report) -> None:
     cids = [c.id for c in model.components]
     fids = [f.id for f in model.functions]
     for link in model.links:
@@ -73,7 +69,7 @@ def check_architecture(model: t.Model, r: "Report") -> None:
         r.error("/vehicle/braking/t_response", "t_response must not be negative")
 
 
-def _activation_budget(model: t.Model, r: "Report") -> None:
+def _activation_budget(model: t.Model, r: Report) -> None:
     """The periodic activations within the horizon fit the engine's bound on the
     events of one run (:data:`types.MAX_EVENTS_PER_RUN`, ``docs/semantics.md``, "Bounded
     work"); the error is at the period of the function activated most often."""
@@ -95,7 +91,7 @@ def _activation_budget(model: t.Model, r: "Report") -> None:
             "run may process; lengthen the period or shorten simulation.horizon")
 
 
-def _value_kind(f: t.Function, slot: int, src: t.Function, ptr: str, r: "Report") -> None:
+def _value_kind(f: t.Function, slot: int, src: t.Function, ptr: str, r: Report) -> None:
     """The input publishes the kind of value the behavior reads there (else the job misreads it)."""
     spec, given = registry.current().get(f.behavior), registry.current().get(src.behavior)
     if spec is None or given is None or slot >= len(spec.inputs) or spec.inputs[slot].reads == given.publishes:
@@ -121,7 +117,7 @@ def _quiet_over_latency(model: t.Model, f: t.Function, slot: int, a: str, b: str
     return lat is not None and not (isinstance(lat, t.Fixed) and lat.value_ns == 0)
 
 
-def _params(f: t.Function, base: str, r: "Report") -> None:
+def _params(f: t.Function, base: str, r: Report) -> None:
     """Each parameter within its declared range, then the behavior's own checks."""
     spec = registry.current().get(f.behavior)
     if spec is None:
@@ -147,7 +143,7 @@ def _params(f: t.Function, base: str, r: "Report") -> None:
         r.error(f"{base}/{name}" if name else base, message)
 
 
-def _input_count(f: t.Function, base: str, r: "Report") -> None:
+def _input_count(f: t.Function, base: str, r: Report) -> None:
     """The behavior reads a fixed number of inputs (the engine gives it one register each)."""
     spec = registry.current().get(f.behavior)
     n = len(spec.inputs) if spec is not None else 0
@@ -161,14 +157,14 @@ def _input_count(f: t.Function, base: str, r: "Report") -> None:
                 key=True)
 
 
-def _non_negative(dist: t.TimeDistribution, ptr: str, what: str, r: "Report") -> None:
+def _non_negative(dist: t.TimeDistribution, ptr: str, what: str, r: Report) -> None:
     if isinstance(dist, t.Fixed) and dist.value_ns < 0:
         r.error(ptr, f"{what} must not be negative")
     if isinstance(dist, t.UniformTime) and dist.min_ns < 0:
         r.error(ptr + "/uniform/min", f"{what} must not be negative")
 
 
-def _phase(f: t.Function, ptr: str, r: "Report") -> None:
+def _phase(f: t.Function, ptr: str, r: Report) -> None:
     act = f.activation
     assert isinstance(act, t.Periodic)
     lo, hi = (act.phase.value_ns,) * 2 if isinstance(act.phase, t.Fixed) else (act.phase.min_ns, act.phase.max_ns)
@@ -194,7 +190,7 @@ def normal_mass(mean: float, sd: float, lo: float | None, hi: float | None) -> f
     return 0.5 * (math.erf(b / math.sqrt(2)) - math.erf(a / math.sqrt(2)))
 
 
-def _speed(dist: t.ValueDistribution, ptr: str, limit: float, r: "Report") -> None:
+def _speed(dist: t.ValueDistribution, ptr: str, limit: float, r: Report) -> None:
     """Every speed the scenario can draw must be > 0 and > ``limit`` = a_const t_response / 2 [m/s]
     (else the vehicle would stop within the ramp, outside the profile's closed forms)."""
     values: list[tuple[float, str]] = []  # (the smallest values it can draw, their pointer)

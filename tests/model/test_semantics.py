@@ -2,8 +2,6 @@
 
 import pytest
 
-from aebcheck.model.semantics import find_cycle
-
 WB_RANGE = "      in_range:\n        description: The object is at r_max, the sensor's maximum range.\n"
 
 
@@ -105,10 +103,3 @@ def test_derives_from_cycle_is_printed(variant):
 def test_duplicate_step_ids_across_chains(variant):
     _, _, model, problems = variant("      in_range:\n", "      t0:\n", "t0: in_range", "t0: t0")
     assert any("step id 't0' is also a step of chain 'ec_black_box'" in p.message for p in problems)
-
-
-def test_find_cycle():
-    assert find_cycle({"a": ["b"], "b": ["c"], "c": []}) is None
-    assert find_cycle({"a": ["b"], "b": ["a"]}) == ["a", "b", "a"]
-    assert find_cycle({"a": ["a"]}) == ["a", "a"]
-    assert find_cycle({"x": ["y"], "y": [], "a": ["b"], "b": ["c"], "c": ["b"]}) == ["b", "c", "b"]
