@@ -43,7 +43,7 @@ def regenerate_one(model_path: Path, target: Path, created: str, shown_out: str)
     """Simulate and analyse one model with its own runs and seed, write its dossier
     into ``target``; returns the paths written. A model that does not comply is a
     result, not an error; a model that does not load raises SystemExit."""
-    from aebcheck.analysis import analyse
+    from aebcheck.analysis import judge
     from aebcheck.analysis.assemble import analytic_data
     from aebcheck.model import ModelError, load_model
     from aebcheck.report.write import ReportError, write_dossier
@@ -57,8 +57,8 @@ def regenerate_one(model_path: Path, target: Path, created: str, shown_out: str)
             raise SystemExit("\n".join(str(p) for p in exc.problems)) from None
         runs, seed = model.simulation.runs, model.simulation.seed
         batch = simulate(model, runs, seed)
-        results = analyse(model, batch, seed=seed, runs_requested=runs, created=created,
-                          analytic=analytic_data(model))
+        results = judge(model, batch, seed=seed, runs_requested=runs, created=created,
+                        analytic=analytic_data(model))
         try:
             return write_dossier(results, target, shown_out=shown_out)
         except ReportError as exc:  # e.g. the directory holds other files, or another run writes it

@@ -6,12 +6,13 @@
 * :mod:`~aebcheck.analysis.rootcause`: budgets that co-occur with violations;
 * :mod:`~aebcheck.analysis.verdicts`: verdicts and the roll-up to paragraphs;
 * :mod:`~aebcheck.analysis.results`: :class:`Results`, lossless to/from results.json;
-* :mod:`~aebcheck.analysis.assemble`: :func:`analyse` puts them together.
+* :mod:`~aebcheck.analysis.assemble`: :func:`judge` puts them together (the runs
+  judged against the requirements: :class:`Results`).
 
 Semantics in ``docs/statistics.md``; the JSON format in ``docs/results-format.md``.
 """
 
-from aebcheck.analysis.assemble import CreatedError, analyse, created_timestamp
+from aebcheck.analysis.assemble import CreatedError, created_timestamp, judge
 from aebcheck.analysis.results import Results, ResultsError
 
-__all__ = ["CreatedError", "Results", "ResultsError", "analyse", "created_timestamp"]
+__all__ = ["CreatedError", "Results", "ResultsError", "created_timestamp", "judge"]

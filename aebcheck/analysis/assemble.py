@@ -78,12 +78,12 @@ CROSSCHECK_CONFIDENCE = 0.999
 
 
 def analytic_data(model: Model) -> AnalyticReport:
-    """The analytic evaluation of ``model`` (:func:`aebcheck.analysis.analytic.analyze`)
+    """The analytic evaluation of ``model`` (:func:`aebcheck.analysis.analytic.evaluate_analytically`)
     as it survives results.json (its JSON data read back), so that the Results it
     goes into equal their own round trip. No simulation: cheap."""
-    from aebcheck.analysis.analytic import analyze
+    from aebcheck.analysis.analytic import evaluate_analytically
 
-    data = json.loads(json.dumps(analyze(model).to_dict(), ensure_ascii=False, allow_nan=False))
+    data = json.loads(json.dumps(evaluate_analytically(model).to_dict(), ensure_ascii=False, allow_nan=False))
     return AnalyticReport.from_dict(data)
 
 
@@ -106,15 +106,16 @@ def crosscheck(analytic: AnalyticReport, entries: Iterable[RequirementResult],
     return tuple(out)
 
 
-def analyse(model: Model, batch: Batch, *, seed: int, runs_requested: int | None = None,
-            partial: bool = False, created: str | None = None, overrides: Mapping[str, str] | None = None,
-            analytic: AnalyticReport | None = None) -> Results:
-    """Evaluate every constrained requirement of ``model`` on ``batch`` and roll
-    the verdicts up to the paragraphs; root causes for every ECREQ that does not
-    pass. ``created`` defaults to :func:`created_timestamp`; ``overrides`` are the
-    ``--set`` assignments the model was loaded with (recorded for the command
-    line); ``analytic`` is :func:`analytic_data` of the model, if computed, and
-    then checked against the simulated rates (:func:`crosscheck`)."""
+def judge(model: Model, batch: Batch, *, seed: int, runs_requested: int | None = None,
+          partial: bool = False, created: str | None = None, overrides: Mapping[str, str] | None = None,
+          analytic: AnalyticReport | None = None) -> Results:
+    """Judge the simulated runs: evaluate every constrained requirement of ``model``
+    on ``batch``, decide its verdict and roll the verdicts up to the paragraphs;
+    root causes for every ECREQ that does not pass. ``created`` defaults to
+    :func:`created_timestamp`; ``overrides`` are the ``--set`` assignments the model
+    was loaded with (recorded for the command line); ``analytic`` is
+    :func:`analytic_data` of the model, if computed, and then checked against the
+    simulated rates (:func:`crosscheck`)."""
     evaluations = evaluate_model(model, batch)
     decisions = {rid: decide(ev, model.requirement(rid).acceptance) for rid, ev in evaluations.items()}
     results = {rid: requirement_result(model.requirement(rid), evaluations[rid], decisions[rid])

@@ -22,11 +22,11 @@ from typing import Callable
 import numpy as np
 
 from aebcheck.model.constraints import Constraint, kind_of
-from aebcheck.model.constraints.base import Quantity, StepColumns, tolerance_band
+from aebcheck.model.constraints.base import MeasuredQuantity, StepColumns, tolerance_band
 from aebcheck.model.types import Model
 from aebcheck.sim.trace import NEVER, Batch
 
-__all__ = ["Evaluation", "Quantity", "evaluate", "evaluate_model", "formal", "limits", "quantity_of",
+__all__ = ["Evaluation", "MeasuredQuantity", "evaluate", "evaluate_model", "formal", "limits", "quantity_of",
            "tolerance_band"]
 
 
@@ -41,7 +41,7 @@ class Evaluation:
     False when with :func:`tolerance_band`.
     """
 
-    quantity: Quantity
+    quantity: MeasuredQuantity
     values: np.ndarray  # float64
     violated: np.ndarray  # bool
     missing: np.ndarray  # bool
@@ -62,7 +62,7 @@ class Evaluation:
         return int(np.count_nonzero(self.missing))
 
 
-def quantity_of(constraint: Constraint) -> Quantity:
+def quantity_of(constraint: Constraint) -> MeasuredQuantity:
     """The measured quantity of a constraint and its display unit."""
     return kind_of(constraint).quantity(constraint)
 

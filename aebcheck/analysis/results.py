@@ -15,7 +15,7 @@ from typing import Any, Mapping
 
 from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import Counterexample, Lane
-from aebcheck.analysis.evaluate import Quantity
+from aebcheck.analysis.evaluate import MeasuredQuantity
 from aebcheck.analysis.resultscheck import FORMAT, ResultsError, check, parse  # noqa: F401 (FORMAT: re-exported)
 from aebcheck.analysis.rootcause import RootCause
 from aebcheck.analysis.summary import Histogram, Summary
@@ -83,7 +83,7 @@ class RequirementResult:
     rationale: str
     derives_from: tuple[str, ...]
     constraint: ConstraintInfo
-    quantity: Quantity
+    quantity: MeasuredQuantity
     verdict: str  # pass | fail | inconclusive
     runs: int
     violations: int  # including missing
@@ -248,7 +248,7 @@ def _build(cls: type, data: Mapping[str, Any], **nested: Any) -> Any:
 def _requirement(d: Mapping[str, Any]) -> RequirementResult:
     constraints.kind(d["constraint"]["kind"])  # the dossier shows it through its kind: unknown is malformed
     return _build(RequirementResult, d, constraint=_build(ConstraintInfo, d["constraint"]),
-                  quantity=_build(Quantity, d["quantity"]), summary=_build(Summary, d["summary"]),
+                  quantity=_build(MeasuredQuantity, d["quantity"]), summary=_build(Summary, d["summary"]),
                   histogram=_build(Histogram, d["histogram"]), interval=tuple(d["interval"]))
 
 

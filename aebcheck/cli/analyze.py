@@ -70,13 +70,13 @@ def analyze(
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. functions.data_acquisition.activation.periodic.frequency=20Hz (repeatable)."),
 ) -> None:
     """Analytic bounds, design quantities and exact violation probabilities."""
-    from aebcheck.analysis.analytic import analyze as run_analysis
+    from aebcheck.analysis.analytic import evaluate_analytically
     from aebcheck.cli.common import console, load, parse_sets, stderr_console, write_output
 
     err = stderr_console()
     model = load(model_path, parse_sets(sets))
     with interrupted_exit("during the analytic evaluation"):
-        report = run_analysis(model)
+        report = evaluate_analytically(model)
     out = err if json_out == "-" else console()
     out.print(bounds_table(report))
     out.print(quantities_table(report))

@@ -64,12 +64,12 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
 def _judge(model: "Model", batch, err: Console, opts: dict) -> "Results":
     """The simulated runs analysed, with the analytic evaluation beside them; a Ctrl-C
     in either step exits 130 saying which (nothing is written yet)."""
-    from aebcheck.analysis import analyse
+    from aebcheck.analysis import judge
 
     with interrupted_exit("during the analytic evaluation"):
         analytic = _analytic(model, err)
     with interrupted_exit("while judging the runs"):
-        return analyse(model, batch, analytic=analytic, **opts)
+        return judge(model, batch, analytic=analytic, **opts)
 
 
 def _analytic(model: "Model", err: Console) -> "AnalyticReport | None":
@@ -86,13 +86,13 @@ def _analytic(model: "Model", err: Console) -> "AnalyticReport | None":
 
 
 def _partial(model: "Model", exc, opts: dict) -> "Results | None":
-    from aebcheck.analysis import analyse
+    from aebcheck.analysis import judge
 
     batch = getattr(exc, "partial", None)
     if batch is None or batch.runs == 0:
         return None
     with interrupted_exit("while judging the completed runs"):
-        return analyse(model, batch, partial=True, **opts)
+        return judge(model, batch, partial=True, **opts)
 
 
 #: the --out and --format help, from the registry of output formats

@@ -44,7 +44,7 @@ class UnitError(AebcheckError, ValueError):
 
 
 @dataclass(frozen=True)
-class Quantity:
+class ParsedQuantity:
     """A parsed quantity: exact value in SI units of ``dimension``."""
 
     value: Fraction
@@ -64,7 +64,7 @@ def _lookup_unit(unit: str) -> tuple[str, Fraction]:
     raise UnitError(f"unknown unit {unit!r} (known units: {known})")
 
 
-def parse_quantity(text: object, expected: str | tuple[str, ...]) -> Quantity:
+def parse_quantity(text: object, expected: str | tuple[str, ...]) -> ParsedQuantity:
     """Parse ``text`` as a quantity of one of the ``expected`` dimensions.
 
     Raises :class:`UnitError` for a missing/unknown unit, a unit of another
@@ -89,7 +89,7 @@ def parse_quantity(text: object, expected: str | tuple[str, ...]) -> Quantity:
     dimension, factor = _lookup_unit(unit)
     if dimension not in expected_dims:
         raise UnitError(f"{text!r} is {'an' if dimension[0] in 'aeiou' else 'a'} {dimension}, but {article} {want} is expected here")
-    return Quantity(Fraction(num) * factor, dimension, text.strip())
+    return ParsedQuantity(Fraction(num) * factor, dimension, text.strip())
 
 
 def to_ns(value: Fraction) -> int:

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import asdict
 from typing import Any, Mapping
 
-from aebcheck.analysis.analytic.derived import Quantity
+from aebcheck.analysis.analytic.derived import DerivedQuantity
 from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis
 from aebcheck.analysis.results import CrossCheck, RequirementResult, Results
 from aebcheck.report.figures import fmt_value
@@ -40,7 +40,7 @@ def limit(c: ConstraintAnalysis) -> str:
     return " and ".join(parts) or "\u2013"
 
 
-def quantity_value(q: Quantity) -> str:
+def quantity_value(q: DerivedQuantity) -> str:
     """A design quantity with its unit; times under a second in ms (500 ms, not 0.5 s)."""
     if q.unit == "s" and abs(q.value) < 1:
         return f"{fmt_value(q.value * 1e3, 6)} ms"

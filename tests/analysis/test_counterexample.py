@@ -7,14 +7,14 @@ import json
 import numpy as np
 import pytest
 
-from aebcheck.analysis import analyse
+from aebcheck.analysis import judge
 from aebcheck.analysis.counterexample import MARGIN_NS, MAX_SPAN_NS, counterexample, worst_row
-from aebcheck.analysis.evaluate import Evaluation, Quantity, evaluate_model
+from aebcheck.analysis.evaluate import Evaluation, MeasuredQuantity, evaluate_model
 from aebcheck.analysis.results import Results
 from aebcheck.model import load_model
 from aebcheck.sim import simulate
 
-LATENCY = Quantity("latency", "ms")
+LATENCY = MeasuredQuantity("latency", "ms")
 
 
 def ev(values, violated, missing=None, lower=None, upper=None) -> Evaluation:
@@ -41,7 +41,7 @@ def test_worst_row_is_the_widest_margin_missing_first_lowest_index_on_ties():
 def baseline_analysed():
     model = load_model("models/aeb_highway_baseline.yaml")
     batch = simulate(model, 1500, 20251001, jobs=1)
-    return model, batch, analyse(model, batch, seed=20251001)
+    return model, batch, judge(model, batch, seed=20251001)
 
 
 def test_the_failing_warning_requirement_gets_its_shortest_lead_time(baseline_analysed):

@@ -9,7 +9,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from aebcheck.analysis import CreatedError, Results, ResultsError, analyse, created_timestamp
+from aebcheck.analysis import CreatedError, Results, ResultsError, created_timestamp, judge
 from aebcheck.sim.trace import NEVER
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -20,7 +20,7 @@ CREATED = "2025-10-01T00:00:00Z"
 
 @pytest.fixture
 def results(baseline, baseline_runs) -> Results:
-    return analyse(baseline, baseline_runs, seed=11, created=CREATED)
+    return judge(baseline, baseline_runs, seed=11, created=CREATED)
 
 
 def test_baseline_shape_verdicts_and_root_cause(results, baseline_runs):
@@ -60,7 +60,7 @@ def test_packaged_schema_is_the_published_one():
 
 
 def test_json_is_deterministic_and_carries_the_snapshot(baseline, baseline_runs, results):
-    again = analyse(baseline, baseline_runs, seed=11, created=CREATED)
+    again = judge(baseline, baseline_runs, seed=11, created=CREATED)
     assert again.to_json() == results.to_json()
     data = json.loads(results.to_json())
     assert data["format"] == 1 and data["tool"]["name"] == "aebcheck"
@@ -74,7 +74,7 @@ def test_missing_runs_give_valid_json_without_nan(baseline, baseline_runs):
     times[:5, baseline_runs.col("t4")] = NEVER
     times[5:, :] = NEVER  # everything else never happened
     broken = dataclasses.replace(baseline_runs, times=times)
-    r = analyse(baseline, broken, seed=1, created=CREATED, runs_requested=5000, partial=True)
+    r = judge(baseline, broken, seed=1, created=CREATED, runs_requested=5000, partial=True)
     text = r.to_json()  # allow_nan=False would raise on NaN/inf
     assert Results.from_json(text) == r
     jsonschema.validate(json.loads(text), json.loads(SCHEMA.read_text(encoding="utf-8")))

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from jsonschema import Draft7Validator
 
-from aebcheck.analysis.assemble import analyse
+from aebcheck.analysis.assemble import judge
 from aebcheck.analysis.evaluate import evaluate_model
 from aebcheck.model import constraints, semantics
 from aebcheck.model.build import build_model
@@ -88,8 +88,8 @@ class SpeedDrop(base.ConstraintKind[SpeedDropConstraint]):
     def check(self, c: SpeedDropConstraint) -> tuple[tuple[str, str], ...]:
         return (("min", "a speed drop needs a positive min"),) if c.min <= 0 else ()
 
-    def quantity(self, c: SpeedDropConstraint) -> base.Quantity:
-        return base.Quantity("speed drop", "m/s")
+    def quantity(self, c: SpeedDropConstraint) -> base.MeasuredQuantity:
+        return base.MeasuredQuantity("speed drop", "m/s")
 
     def formal(self, c: SpeedDropConstraint) -> str:
         return f"v({c.from_step}) - v({c.to_step}) >= {c.min:g} m/s"
@@ -154,7 +154,7 @@ def test_a_registered_kind_runs_from_schema_to_dossier(speed_drop, tmp_path):
     assert np.array_equal(ev.violated, ev.values < 5.0 - 1e-9 * 5.0)
     assert (ev.quantity.name, ev.lower, ev.upper, ev.exact) == ("speed drop", 5.0, None, False)
 
-    results = analyse(model, batch, seed=11, created="2031-02-03T04:05:06Z")
+    results = judge(model, batch, seed=11, created="2031-02-03T04:05:06Z")
     entry = next(e for e in results.requirements if e.id == "ECREQ-9")
     assert entry.constraint.kind == "speed_drop"
     assert entry.constraint.formal == "v(t2) - v(t4) >= 5 m/s"

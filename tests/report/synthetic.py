@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from aebcheck.analysis.assemble import analyse, analytic_data
+from aebcheck.analysis.assemble import analytic_data, judge
 from aebcheck.model.build import build_model
 from aebcheck.sim.trace import Batch
 
@@ -69,8 +69,8 @@ def synthetic_results(runs: int = 2000, seed: int = 7, title: str | None = None,
         doc = copy.deepcopy(doc)
         doc["title"] = title
     model = build_model(doc, source="models/aeb_highway_baseline.yaml", sha256="0" * 64)
-    return analyse(model, synthetic_batch(model, runs, seed), seed=seed, created=created, overrides=overrides,
-                   analytic=analytic_data(model) if analytic else None)
+    return judge(model, synthetic_batch(model, runs, seed), seed=seed, created=created, overrides=overrides,
+                 analytic=analytic_data(model) if analytic else None)
 
 #: a model title that tries HTML, Markdown and link injection
 HOSTILE = "AEB <script>alert('x')</script> | *bold* & [link](http://evil)"

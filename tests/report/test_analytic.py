@@ -7,7 +7,7 @@ import dataclasses
 from pathlib import Path
 
 from aebcheck.analysis import Results
-from aebcheck.analysis.analytic.derived import Quantity
+from aebcheck.analysis.analytic.derived import DerivedQuantity
 from aebcheck.analysis.results import CrossCheck
 from aebcheck.analysis.assemble import CROSSCHECK_CONFIDENCE, analytic_data, crosscheck
 from aebcheck.model import load_model
@@ -116,5 +116,5 @@ def test_formatting_helpers():
     bound = next(c for c in analytic_data(load_model(ROOT / "models" / "aeb_highway_baseline.yaml")).constraints
                  if c.min_ns is not None and c.max_ns is None)
     assert limit(dataclasses.replace(bound, min_ns=800_000_000)) == "\u2265 800 ms"
-    assert quantity_value(Quantity("t", "t", 0.09, "s", "", "")) == "90 ms"
-    assert quantity_value(Quantity("s", "s", 121.44, "m", "", "")) == "121.44 m"
+    assert quantity_value(DerivedQuantity("t", "t", 0.09, "s", "", "")) == "90 ms"
+    assert quantity_value(DerivedQuantity("s", "s", 121.44, "m", "", "")) == "121.44 m"

@@ -61,7 +61,7 @@ def test_figure_bytes_are_deterministic():
 
 
 def test_the_dossier_has_a_counterexample_for_a_failing_requirement_only(tmp_path):
-    from aebcheck.analysis import analyse
+    from aebcheck.analysis import judge
     from aebcheck.model import load_model
     from aebcheck.report.write import render_dossier
     from aebcheck.sim import simulate
@@ -69,7 +69,7 @@ def test_the_dossier_has_a_counterexample_for_a_failing_requirement_only(tmp_pat
 
     assert synthetic_results(runs=300).counterexamples == ()  # a synthetic batch is no seed's: no replay
     model = load_model("models/aeb_highway_literal.yaml")  # fails ECREQ-2 and ECREQ-1.2
-    results = analyse(model, simulate(model, 300, 1, jobs=1), seed=1)
+    results = judge(model, simulate(model, 300, 1, jobs=1), seed=1)
     files = render_dossier(results, tmp_path, ("html", "md"))
     md = files["dossier.md"].decode()
     failing = [r.id for r in results.requirements if r.verdict != "pass" and r.violations]

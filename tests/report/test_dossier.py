@@ -167,13 +167,13 @@ def test_figures_are_anchored_and_reproduce_names_the_overrides(tmp_path):
 def test_parameters_say_which_file_and_line_or_override_set_them(tmp_path):
     from pathlib import Path
 
-    from aebcheck.analysis import analyse
+    from aebcheck.analysis import judge
     from aebcheck.model import load_model
     from aebcheck.sim import simulate
 
     root = Path(__file__).resolve().parents[2]
     model = load_model(root / "models" / "aeb_highway_20hz.yaml", overrides={"simulation.runs": "300"})
-    results = analyse(model, simulate(model, 300, 1, jobs=1), seed=1, overrides={"simulation.runs": "300"})
+    results = judge(model, simulate(model, 300, 1, jobs=1), seed=1, overrides={"simulation.runs": "300"})
     files = render_dossier(results, tmp_path, ("html", "md"))
     md, html = files["dossier.md"].decode(), files["dossier.html"].decode()
 

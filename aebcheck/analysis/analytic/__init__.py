@@ -1,6 +1,6 @@
 """Analytical evaluation beside the simulation (docs/analytic.md).
 
-``analyze(model)`` returns an :class:`AnalyticReport`: for every latency
+``evaluate_analytically(model)`` returns an :class:`AnalyticReport`: for every latency
 constraint and budget the best/worst-case latency (exact over the phases, with
 the Davare et al. 2007 and Duerr et al. 2019 bounds), its classification
 against the constraint, the exact violation probability where the model allows
@@ -9,6 +9,6 @@ it, and the paper's design quantities. Modules: ``paths`` (steps -> functions),
 ``quadrature`` and ``exact`` (probabilities), ``report`` (assembly).
 """
 
-from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis, analyze
+from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis, evaluate_analytically
 
-__all__ = ["analyze", "AnalyticReport", "ConstraintAnalysis"]
+__all__ = ["AnalyticReport", "ConstraintAnalysis", "evaluate_analytically"]

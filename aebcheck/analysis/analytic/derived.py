@@ -31,7 +31,7 @@ NS = 1e-9
 
 
 @dataclass(frozen=True)
-class Quantity:
+class DerivedQuantity:
     """A derived value with its unit, its equation and how the inputs were found."""
 
     name: str
@@ -104,16 +104,17 @@ def horizon_path(model: Model) -> ChainPath | None:
     return ChainPath(tuple(fns), tuple(stages))
 
 
-def derive(model: Model) -> tuple[Quantity, ...]:
+def derive(model: Model) -> tuple[DerivedQuantity, ...]:
     """Every design quantity the model has the inputs for."""
     v = design_speed(model)
     b = model.vehicle.braking
     a, tr = b.a_const, b.t_response_ns * NS
     s_stop, t_stop = physics.stopping_distance(v, a, tr), physics.stopping_time(v, a, tr)
     out = [
-        Quantity("stopping distance", "s_stop", s_stop, "m", "s_stop = v t_r - a t_r^2/6 + (v - a t_r/2)^2/(2a)",
-                 f"v = {v:g} m/s (design speed), a_const = {a:g} m/s^2, t_response = {tr:g} s"),
-        Quantity("stopping time", "t_stop", t_stop, "s", "t_stop = t_r + (v - a t_r/2)/a", "as above"),
+        DerivedQuantity("stopping distance", "s_stop", s_stop, "m",
+                        "s_stop = v t_r - a t_r^2/6 + (v - a t_r/2)^2/(2a)",
+                        f"v = {v:g} m/s (design speed), a_const = {a:g} m/s^2, t_response = {tr:g} s"),
+        DerivedQuantity("stopping time", "t_stop", t_stop, "s", "t_stop = t_r + (v - a t_r/2)/a", "as above"),
     ]
     cast = roles(model)
     colliders, warners = cast.deciding(Decides.BRAKE_REQUEST), cast.deciding(Decides.WARNING)
@@ -123,28 +124,30 @@ def derive(model: Model) -> tuple[Quantity, ...]:
         if ids:
             t_proc = total * NS
             out += [
-                Quantity("processing budget before braking", "t_proc", t_proc, "s", "t_proc = sum of budget max",
-                         " + ".join(ids) + f" (budgets tiling the steps up to {req_step})"),
-                Quantity("distance during processing", "s_proc", v * t_proc, "m", "s_proc = v t_proc", "design speed"),
-                Quantity("implied guaranteed range", "r_g", s_stop + v * t_proc, "m", "r_g = s_stop + v t_proc",
-                         "compare with the sensor's r_g"),
+                DerivedQuantity("processing budget before braking", "t_proc", t_proc, "s",
+                                "t_proc = sum of budget max",
+                                " + ".join(ids) + f" (budgets tiling the steps up to {req_step})"),
+                DerivedQuantity("distance during processing", "s_proc", v * t_proc, "m", "s_proc = v t_proc",
+                                "design speed"),
+                DerivedQuantity("implied guaranteed range", "r_g", s_stop + v * t_proc, "m",
+                                "r_g = s_stop + v t_proc", "compare with the sensor's r_g"),
             ]
     hp = horizon_path(model)
     if hp is not None:
-        out.append(Quantity("minimum prediction horizon", "h_min", duerr_bound(hp) * NS, "s",
-                            "h_min = sum_periodic T_i + sum_i R_i (TTR crossing -> brake onset)",
-                            " -> ".join(hp.functions) + "; the crossing is sampled by the first"))
+        out.append(DerivedQuantity("minimum prediction horizon", "h_min", duerr_bound(hp) * NS, "s",
+                                   "h_min = sum_periodic T_i + sum_i R_i (TTR crossing -> brake onset)",
+                                   " -> ".join(hp.functions) + "; the crossing is sampled by the first"))
     if warners:
         warner, decision = warners[0]
         theta = decision.threshold_ns(warner.params) * NS
-        out.append(Quantity("warning distance", "d_w", physics.distance_for_ttr(theta, v, a, tr), "m",
-                            "d_w = s_stop + v theta_w (TTR = theta_w)", f"theta_w = {theta:g} s of {warner.id}"))
+        out.append(DerivedQuantity("warning distance", "d_w", physics.distance_for_ttr(theta, v, a, tr), "m",
+                                   "d_w = s_stop + v theta_w (TTR = theta_w)", f"theta_w = {theta:g} s of {warner.id}"))
     if cast.range_sources:
         sensor, source = cast.range_sources[0]
         profile = source.profile(sensor.params)
         if profile.certain_range is not None:
             certain, maximum = profile.labels
             zone = (profile.max_range - profile.certain_range) / v
-            out.append(Quantity("uncertain-zone crossing time", "t_zone", zone, "s",
-                                f"t_zone = ({maximum} - {certain})/v", f"{sensor.id} {certain}, {maximum}"))
+            out.append(DerivedQuantity("uncertain-zone crossing time", "t_zone", zone, "s",
+                                       f"t_zone = ({maximum} - {certain})/v", f"{sensor.id} {certain}, {maximum}"))
     return tuple(out)

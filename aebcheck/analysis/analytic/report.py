@@ -1,4 +1,4 @@
-"""``analyze(model) -> AnalyticReport``: bounds, design quantities and exact
+"""``evaluate_analytically(model) -> AnalyticReport``: bounds, design quantities and exact
 probabilities of every latency constraint and budget, as plain frozen data.
 
 Each constraint says on what its bound rests (``basis``):
@@ -20,7 +20,7 @@ from typing import Any, Mapping
 
 from aebcheck.analysis.analytic import exact
 from aebcheck.analysis.analytic.bounds import chain_bounds, classify
-from aebcheck.analysis.analytic.derived import Quantity, derive
+from aebcheck.analysis.analytic.derived import DerivedQuantity, derive
 from aebcheck.analysis.analytic.paths import resolve
 from aebcheck.model.constraints import Span, timing_span
 from aebcheck.model.types import Model, Requirement
@@ -58,7 +58,7 @@ class AnalyticReport:
     format: int
     model: str
     constraints: tuple[ConstraintAnalysis, ...]
-    quantities: tuple[Quantity, ...]
+    quantities: tuple[DerivedQuantity, ...]
     exact_note: str  # why exact probabilities are missing, if they are
 
     def to_dict(self) -> dict[str, Any]:
@@ -74,7 +74,7 @@ class AnalyticReport:
                       constraints=tuple(_typed(ConstraintAnalysis, c, probability=None if c["probability"] is None
                                                else _typed(exact.ExactProbability, c["probability"]))
                                         for c in data["constraints"]),
-                      quantities=tuple(_typed(Quantity, q) for q in data["quantities"]))
+                      quantities=tuple(_typed(DerivedQuantity, q) for q in data["quantities"]))
 
     def constraint(self, rid: str) -> ConstraintAnalysis:
         return next(c for c in self.constraints if c.requirement == rid)
@@ -97,7 +97,7 @@ def _ns(seconds: float) -> int:
 
 def _span(req: Requirement) -> Span:
     span = timing_span(req.constraint)
-    assert span is not None  # analyze() takes only these
+    assert span is not None  # evaluate_analytically() takes only these
     return span
 
 
@@ -106,7 +106,7 @@ def _prob_class(best: int, worst: int, lo, hi, p: exact.ExactProbability | None)
     return "depends on detection" if cls == "depends on phase" or (p is not None and p.value > 0 and cls != "infeasible") else cls
 
 
-def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, why_not: str) -> ConstraintAnalysis:
+def _constraint_analysis(model: Model, req: Requirement, ref: exact.ReferenceChain | None, why_not: str) -> ConstraintAnalysis:
     c = _span(req)
     lo, hi = c.min_ns, c.max_ns
     pair = resolve(model, c.from_step, c.to_step)
@@ -159,13 +159,13 @@ def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, w
                               probability=prob, meets_acceptance=meets, note=note)
 
 
-def analyze(model: Model) -> AnalyticReport:
+def evaluate_analytically(model: Model) -> AnalyticReport:
     """Analyse every latency and detection constraint of ``model`` (in file order)."""
     try:
         ref, why_not = exact.reference_chain(model), ""
     except exact.NotExact as exc:
         ref, why_not = None, str(exc)
-    rows = tuple(_analyse(model, r, ref, why_not) for r in model.constrained
+    rows = tuple(_constraint_analysis(model, r, ref, why_not) for r in model.constrained
                  if timing_span(r.constraint) is not None)
     return AnalyticReport(FORMAT, model.name, rows, derive(model), why_not)
 

@@ -23,7 +23,7 @@ from typing import Any, Union, assert_never, get_args
 
 from aebcheck.errors import AebcheckError
 from aebcheck.model.constraints import deceleration, detection, latency, quantity
-from aebcheck.model.constraints.base import ConstraintKind, Quantity, Span
+from aebcheck.model.constraints.base import ConstraintKind, MeasuredQuantity, Span
 from aebcheck.model.constraints.deceleration import DecelerationConstraint
 from aebcheck.model.constraints.detection import DetectionConstraint
 from aebcheck.model.constraints.latency import LatencyConstraint
@@ -123,6 +123,6 @@ for _k in _SHIPPED:
 
 __all__ = [
     "Constraint", "ConstraintKind", "DecelerationConstraint", "DetectionConstraint", "LatencyConstraint",
-    "QUANTITIES", "QUANTITY_DIMENSIONS", "Quantity", "QuantityConstraint", "Span", "UnknownKind", "kind",
+    "MeasuredQuantity", "QUANTITIES", "QUANTITY_DIMENSIONS", "QuantityConstraint", "Span", "UnknownKind", "kind",
     "kind_of", "kinds", "latency_span", "register", "timing_span", "unregister",
 ]

@@ -92,7 +92,7 @@ class Reader(Protocol):
 
 
 @dataclass(frozen=True)
-class Quantity:
+class MeasuredQuantity:
     """What a constraint measures and in which unit it is shown and summarised."""
 
     name: str  # "latency", "deceleration", "gap", "speed"
@@ -114,7 +114,7 @@ class StepColumns:
 @dataclass(frozen=True, eq=False)
 class Measured:
     """A kind's measurement over a batch: values in the display unit of its
-    :class:`Quantity`, the violated and missing masks, and whether the limits were
+    :class:`MeasuredQuantity`, the violated and missing masks, and whether the limits were
     compared exactly (integer ns) rather than with :func:`tolerance_band`."""
 
     values: NDArray[np.float64]
@@ -226,7 +226,7 @@ class ConstraintKind(ABC, Generic[C]):
 
     # analysis ---------------------------------------------------------------------------
     @abstractmethod
-    def quantity(self, c: C) -> Quantity:
+    def quantity(self, c: C) -> MeasuredQuantity:
         """What it measures and the unit the values and limits are shown in."""
 
     @abstractmethod

@@ -15,7 +15,7 @@ from aebcheck.model.constraints.base import (
     ConstraintKind,
     Field,
     Measured,
-    Quantity,
+    MeasuredQuantity,
     Reader,
     Shown,
     StepColumns,
@@ -56,8 +56,8 @@ class Deceleration(ConstraintKind[DecelerationConstraint]):
     def check(self, c: DecelerationConstraint) -> tuple[tuple[str, str], ...]:
         return ()  # one required bound: nothing to relate
 
-    def quantity(self, c: DecelerationConstraint) -> Quantity:
-        return Quantity("deceleration", UNIT)
+    def quantity(self, c: DecelerationConstraint) -> MeasuredQuantity:
+        return MeasuredQuantity("deceleration", UNIT)
 
     def formal(self, c: DecelerationConstraint) -> str:
         f, t = c.from_step, c.to_step

@@ -18,7 +18,7 @@ from aebcheck.model.constraints.base import (
     ConstraintKind,
     Field,
     Measured,
-    Quantity,
+    MeasuredQuantity,
     Reader,
     Shown,
     StepColumns,
@@ -57,8 +57,8 @@ class Detection(ConstraintKind[DetectionConstraint]):
     def check(self, c: DetectionConstraint) -> tuple[tuple[str, str], ...]:
         return ()  # one required bound: nothing to relate
 
-    def quantity(self, c: DetectionConstraint) -> Quantity:
-        return Quantity("latency", "ms")
+    def quantity(self, c: DetectionConstraint) -> MeasuredQuantity:
+        return MeasuredQuantity("latency", "ms")
 
     def formal(self, c: DetectionConstraint) -> str:
         # the bounded quantity is the probability of no detection in time

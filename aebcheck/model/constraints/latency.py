@@ -16,7 +16,7 @@ from aebcheck.model.constraints.base import (
     ConstraintKind,
     Field,
     Measured,
-    Quantity,
+    MeasuredQuantity,
     Reader,
     Shown,
     StepColumns,
@@ -65,8 +65,8 @@ class Latency(ConstraintKind[LatencyConstraint]):
     def check(self, c: LatencyConstraint) -> tuple[tuple[str, str], ...]:
         return min_max_problems(self.name, c.min_ns, c.max_ns)
 
-    def quantity(self, c: LatencyConstraint) -> Quantity:
-        return Quantity("latency", "ms")
+    def quantity(self, c: LatencyConstraint) -> MeasuredQuantity:
+        return MeasuredQuantity("latency", "ms")
 
     def formal(self, c: LatencyConstraint) -> str:
         term = f"{c.to_step} - {c.from_step}"

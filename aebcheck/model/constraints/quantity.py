@@ -14,7 +14,7 @@ from aebcheck.model.constraints.base import (
     ConstraintKind,
     Field,
     Measured,
-    Quantity,
+    MeasuredQuantity,
     Reader,
     Refinement,
     Shown,
@@ -79,8 +79,8 @@ class QuantityKind(ConstraintKind[QuantityConstraint]):
     def check(self, c: QuantityConstraint) -> tuple[tuple[str, str], ...]:
         return min_max_problems(self.name, c.min, c.max)
 
-    def quantity(self, c: QuantityConstraint) -> Quantity:
-        return Quantity(c.quantity, _UNITS[c.quantity])
+    def quantity(self, c: QuantityConstraint) -> MeasuredQuantity:
+        return MeasuredQuantity(c.quantity, _UNITS[c.quantity])
 
     def formal(self, c: QuantityConstraint) -> str:
         term, unit = f"{c.quantity}({c.step})", _UNITS[c.quantity]

@@ -3,7 +3,7 @@ interval of the exact probability, simulated latencies within the analytic bound
 
 import pytest
 
-from aebcheck.analysis.analytic import analyze
+from aebcheck.analysis.analytic import evaluate_analytically
 from aebcheck.analysis.assemble import CROSSCHECK_CONFIDENCE
 from aebcheck.analysis.stats import clopper_pearson
 from aebcheck.sim import simulate
@@ -15,7 +15,7 @@ RUNS = 3000
 @pytest.fixture(scope="module", params=["baseline", "model20"])
 def case(request):
     model = request.getfixturevalue(request.param)
-    return model, analyze(model), simulate(model, RUNS, 11, jobs=2)
+    return model, evaluate_analytically(model), simulate(model, RUNS, 11, jobs=2)
 
 
 def test_violation_rates_agree(case):
