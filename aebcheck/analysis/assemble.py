@@ -29,6 +29,7 @@ from aebcheck.analysis.verdicts import Decision, decide, decides, roll_up
 from aebcheck.errors import AebcheckError
 from aebcheck.model.chars import printable
 from aebcheck.model.constraints import Constraint, kind_of
+from aebcheck.model.frozen import thaw
 from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import Batch
 
@@ -138,7 +139,7 @@ def judge(model: Model, batch: Batch, *, seed: int, runs_requested: int | None =
     undecided = [rid for rid in ecreqs if deciding[rid] != "pass"]
     causes = root_causes(undecided, budgets, {rid: ev.violated for rid, ev in evaluations.items()}, parents)
     # the snapshot as JSON data, so that it survives results.json unchanged
-    document = json.loads(json.dumps(model.document, ensure_ascii=False))
+    document = json.loads(json.dumps(thaw(model.document), ensure_ascii=False))
     info = ModelInfo(model.source, model.sha256, model.name, model.title, model.description, document,
                      {str(k): str(v) for k, v in (overrides or {}).items()}, dict(sorted(model.origins.items())))
     entries = [results[rid] for rid in ecreqs + budgets]

@@ -28,7 +28,7 @@ from aebcheck.errors import Interruption
 from aebcheck.levers.executors import local_executor
 from aebcheck.levers.grid import Configuration, Lever, grid
 from aebcheck.model import load_model
-from aebcheck.model.types import Model
+from aebcheck.model.types import Model, UnknownId
 from aebcheck.sim import Interrupted, interrupt, simulate
 from aebcheck.sim.montecarlo import PendingBatch, shutdown_pool, submit_batch
 from aebcheck.sim.trace import Batch
@@ -65,7 +65,11 @@ class ConfigurationResult:
         return overall([o.decision.verdict for o in self.outcomes if decides(o.level)])
 
     def outcome(self, rid: str) -> Outcome:
-        return next(o for o in self.outcomes if o.id == rid)
+        """The outcome of requirement ``rid``; :class:`UnknownId` if it has none."""
+        for o in self.outcomes:
+            if o.id == rid:
+                return o
+        raise UnknownId.among("constrained requirement", rid, (o.id for o in self.outcomes))
 
 
 @dataclass(frozen=True)

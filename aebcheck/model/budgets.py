@@ -31,7 +31,7 @@ class Segment:
     max_ns: int | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class BudgetPath:
     """The budgets of ``requirement`` along the white-box path ``from_step`` -> ``to_step``."""
 
@@ -94,9 +94,10 @@ def budget_paths(model: Model) -> tuple[BudgetPath, ...]:
 
 def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) -> BudgetPath | None:
     a, b = model.realization(limit.from_step), model.realization(limit.to_step)
-    chain = next((c for c in model.chains if any(s.id == a for s in c.steps)), None)
-    if chain is None or not any(s.id == b for s in chain.steps):
+    start, end = model.index.steps.get(a), model.index.steps.get(b)
+    if start is None or end is None or start.chain != end.chain:
         return None
+    chain = model.chain(start.chain)
     dependents: dict[str, list[str]] = {s.id: [] for s in chain.steps}
     for s in chain.steps:
         for d in s.depends_on:
@@ -116,7 +117,8 @@ def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) 
     cur = a
     for _ in range(len(chain.steps) + 1):
         if cur == b:
-            return BudgetPath(req.id, a, b, limit.max_ns or 0, tuple(segments))
+            return BudgetPath(requirement=req.id, from_step=a, to_step=b, limit_ns=limit.max_ns or 0,
+                              segments=tuple(segments))
         if cur in starting:
             k, to = starting[cur]
             segments.append(Segment(cur, to, k.id, _latency_max(k).max_ns))  # type: ignore[union-attr]

@@ -142,9 +142,10 @@ def _chain(cid: str, raw: dict) -> t.EventChain:
                 observation = t.Observation(event=obs["scenario"])
             else:
                 observation = t.Observation(event=obs["event"], function=obs["function"], at=obs.get("at", "output"))
-        steps.append(t.Step(sid, cid, s.get("description", ""), tuple(s.get("depends_on", ())), observation))
-    return t.EventChain(cid, raw.get("title", cid), raw["view"], tuple(steps), raw.get("refines"),
-                        tuple(raw.get("realizes", {}).items()))
+        steps.append(t.Step(id=sid, chain=cid, description=s.get("description", ""),
+                            depends_on=tuple(s.get("depends_on", ())), observes=observation))
+    return t.EventChain(id=cid, title=raw.get("title", cid), view=raw["view"], steps=tuple(steps),
+                        refines=raw.get("refines"), realizes=tuple(raw.get("realizes", {}).items()))
 
 
 def build_model(doc: dict, source: str = "", sha256: str = "", sources: tuple[str, ...] = (),
@@ -152,7 +153,8 @@ def build_model(doc: dict, source: str = "", sha256: str = "", sources: tuple[st
     """Normalise a composed, schema-valid document into a :class:`Model`."""
     regulations = tuple(
         t.Regulation(rid, r.get("title", ""), r.get("series", ""), tuple(
-            t.Paragraph(pid, rid, p.get("title", ""), p.get("text", ""), bool(p.get("confirmed", True)))
+            t.Paragraph(id=pid, regulation=rid, title=p.get("title", ""), text=p.get("text", ""),
+                        confirmed=bool(p.get("confirmed", True)))
             for pid, p in r.get("paragraphs", {}).items()))
         for rid, r in doc.get("regulations", {}).items())
     requirements = []
@@ -160,19 +162,20 @@ def build_model(doc: dict, source: str = "", sha256: str = "", sources: tuple[st
         p = _ptr("requirements", rid)
         acc = r.get("acceptance", {})
         requirements.append(t.Requirement(
-            rid, r["level"], r.get("title", ""), r.get("text", ""), tuple(r.get("derives_from", ())),
-            _constraint(r["constraint"], p + "/constraint") if "constraint" in r else None,
-            t.Acceptance(float(acc.get("max_violation_rate", 0.0)), float(acc.get("confidence", 0.95))),
-            r.get("rationale", "")))
+            id=rid, level=r["level"], title=r.get("title", ""), text=r.get("text", ""),
+            derives_from=tuple(r.get("derives_from", ())),
+            constraint=_constraint(r["constraint"], p + "/constraint") if "constraint" in r else None,
+            acceptance=t.Acceptance(float(acc.get("max_violation_rate", 0.0)), float(acc.get("confidence", 0.95))),
+            rationale=r.get("rationale", "")))
     functions = []
     for fid, f in doc.get("functions", {}).items():
         p = _ptr("functions", fid)
         functions.append(t.Function(
-            fid, f.get("title", fid), f["component"], f["behavior"],
-            _params(f["behavior"], f.get("params", {}), p + "/params"),
-            _activation(f["activation"], p + "/activation"),
-            _time_dist(f.get("execution", "0 ms"), p + "/execution"),
-            tuple(f.get("inputs", ()))))
+            id=fid, title=f.get("title", fid), component=f["component"], behavior=f["behavior"],
+            params=_params(f["behavior"], f.get("params", {}), p + "/params"),
+            activation=_activation(f["activation"], p + "/activation"),
+            execution=_time_dist(f.get("execution", "0 ms"), p + "/execution"),
+            inputs=tuple(f.get("inputs", ()))))
     links = tuple(
         t.Link(lid, l["from"], l["to"], _time_dist(l.get("latency", "0 ms"), _ptr("links", lid, "latency")))
         for lid, l in doc.get("links", {}).items())
@@ -191,4 +194,4 @@ def build_model(doc: dict, source: str = "", sha256: str = "", sources: tuple[st
         chains=tuple(_chain(cid, c) for cid, c in doc.get("chains", {}).items()),
         components=tuple(t.Component(cid, c["kind"], c.get("title", "")) for cid, c in doc.get("components", {}).items()),
         links=links, functions=tuple(functions), scenario=scenario, vehicle=vehicle, simulation=simulation,
-        source=source, sha256=sha256, sources=sources, document=doc, origins=dict(origins or {}))
+        source=source, sha256=sha256, sources=sources, document=doc, origins=origins or {})

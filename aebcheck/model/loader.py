@@ -16,6 +16,7 @@ from aebcheck.model import registry, semantics
 from aebcheck.model.build import BuildError, build_model
 from aebcheck.model.chars import string_problems
 from aebcheck.model.compose import apply_overrides, compose_file, origins
+from aebcheck.model.frozen import thaw
 from aebcheck.model.problems import ModelError, Problem
 from aebcheck.model.schema import validate
 from aebcheck.model.types import Model
@@ -23,8 +24,9 @@ from aebcheck.model.yamlsafe import Tree
 
 
 def canonical_sha256(document: object) -> str:
-    """sha256 of the document's canonical JSON (sorted keys, no whitespace, UTF-8)."""
-    text = json.dumps(document, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    """sha256 of the document's canonical JSON (sorted keys, no whitespace, UTF-8);
+    ``document`` plain data or frozen (:attr:`Model.document`)."""
+    text = json.dumps(thaw(document), sort_keys=True, separators=(",", ":"), ensure_ascii=False)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 

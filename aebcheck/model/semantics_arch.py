@@ -113,8 +113,8 @@ def _quiet_over_latency(model: t.Model, f: t.Function, slot: int, a: str, b: str
     if not isinstance(f.activation, t.Triggered) or spec is None or slot >= len(spec.inputs) \
             or spec.inputs[slot].triggers:
         return False
-    lat = next((lk.latency for lk in model.links if (lk.source, lk.target) == (a, b)), None)
-    return lat is not None and not (isinstance(lat, t.Fixed) and lat.value_ns == 0)
+    link = model.link_between(a, b)
+    return link is not None and not (isinstance(link.latency, t.Fixed) and link.latency.value_ns == 0)
 
 
 def _params(f: t.Function, base: str, r: Report) -> None:

@@ -2,13 +2,21 @@
 
 Nothing downstream of :mod:`aebcheck.model` sees YAML or unit strings. Mappings
 in the YAML (keyed by id) become tuples in file order; use the ``Model`` lookup
-helpers to find an element by id.
+helpers to find an element by id (:class:`Index`, built once per model; an unknown
+id raises :class:`UnknownId`, a ``KeyError`` with a did-you-mean).
+
+Frozen all the way down: every sequence is a tuple and every mapping (a function's
+``params``, the composed ``document``) a :class:`~aebcheck.model.frozen.FrozenMap`,
+converted in ``__post_init__`` whatever the caller passed, so no layer can change
+the model another layer (or a later run) reads. The dataclasses with more than four
+fields are constructed by keyword (``kw_only``).
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Literal, Mapping, Union
+from typing import Any, Literal, TypeVar, Union
 
 from aebcheck.model.constraints import (  # noqa: F401 (re-exported)
     QUANTITIES,
@@ -19,6 +27,18 @@ from aebcheck.model.constraints import (  # noqa: F401 (re-exported)
     LatencyConstraint,
     QuantityConstraint,
 )
+from aebcheck.model.frozen import FrozenMap, freeze
+from aebcheck.model.problems import did_you_mean
+
+_T = TypeVar("_T")
+
+
+def _tuples(obj: object, *names: str) -> None:
+    """Make the named fields of a frozen dataclass tuples (a caller may pass lists)."""
+    for name in names:
+        value = getattr(obj, name)
+        if value is not None and not isinstance(value, tuple):
+            object.__setattr__(obj, name, tuple(value))
 
 # --- ontology -----------------------------------------------------------------
 
@@ -28,7 +48,7 @@ Level = Literal["LREQ", "TREQ", "ECREQ", "budget"]
 LEVELS: tuple[str, ...] = ("LREQ", "TREQ", "ECREQ", "budget")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Paragraph:
     """A digitized paragraph of a regulation: the root of a traceability chain.
 
@@ -50,6 +70,9 @@ class Regulation:
     series: str = ""
     paragraphs: tuple[Paragraph, ...] = ()
 
+    def __post_init__(self) -> None:
+        _tuples(self, "paragraphs")
+
 
 @dataclass(frozen=True)
 class Acceptance:
@@ -70,7 +93,7 @@ class Acceptance:
 # their closed union.
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Requirement:
     """One node of the ontology below the paragraphs.
 
@@ -86,6 +109,9 @@ class Requirement:
     constraint: Constraint | None = None
     acceptance: Acceptance = field(default_factory=Acceptance)
     rationale: str = ""
+
+    def __post_init__(self) -> None:
+        _tuples(self, "derives_from")
 
 
 # --- event chains ---------------------------------------------------------------
@@ -113,7 +139,7 @@ class Observation:
         return f"{owner}.{self.event}@{self.at}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Step:
     """A named event of a chain with its causal dependencies (``depends_on``)."""
 
@@ -123,8 +149,11 @@ class Step:
     depends_on: tuple[str, ...] = ()
     observes: Observation | None = None  # white-box steps only
 
+    def __post_init__(self) -> None:
+        _tuples(self, "depends_on")
 
-@dataclass(frozen=True)
+
+@dataclass(frozen=True, kw_only=True)
 class EventChain:
     """Steps plus a view. A white-box chain ``refines`` a black-box chain and maps
     each black-box step to the white-box step that realizes it (``realizes``:
@@ -136,6 +165,10 @@ class EventChain:
     steps: tuple[Step, ...]
     refines: str | None = None
     realizes: tuple[tuple[str, str], ...] = ()
+
+    def __post_init__(self) -> None:
+        _tuples(self, "steps")
+        object.__setattr__(self, "realizes", tuple((bb, wb) for bb, wb in self.realizes))
 
 
 # --- architecture ----------------------------------------------------------------
@@ -196,12 +229,13 @@ class Link:
     latency: TimeDistribution
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Function:
     """A function allocated to a component, implemented by a registered behavior.
 
     ``params`` are normalised to SI (times as int ns; a list parameter as a tuple)
-    by the behavior's declaration (:mod:`aebcheck.behaviors`).
+    by the behavior's declaration (:mod:`aebcheck.behaviors`); read-only (a
+    :class:`~aebcheck.model.frozen.FrozenMap`, whatever mapping was passed).
     """
 
     id: str
@@ -212,6 +246,10 @@ class Function:
     activation: Activation
     execution: TimeDistribution
     inputs: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "params", freeze(self.params))
+        _tuples(self, "inputs")
 
 
 # --- scenario, vehicle, simulation --------------------------------------------------
@@ -242,6 +280,9 @@ class Normal:
 class Choice:
     values: tuple[float, ...]
     weights: tuple[float, ...] | None = None
+
+    def __post_init__(self) -> None:
+        _tuples(self, "values", "weights")
 
 
 ValueDistribution = Union[FixedValue, Uniform, Normal, Choice]
@@ -291,9 +332,72 @@ MAX_EVENTS_PER_RUN: int = 10_000_000
 # --- the model -------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+class UnknownId(KeyError):
+    """No element of that kind and id (a lookup such as :meth:`Model.function`);
+    the message names the closest id."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+    @classmethod
+    def among(cls, what: str, key: str, known: Iterable[str], where: str = "") -> UnknownId:
+        """``no function 'x' in model 'm'; did you mean 'y'?``"""
+        return cls(f"no {what} {key!r}{where}{did_you_mean(key, known)}")
+
+
+def _by_id(items: tuple[Any, ...]) -> FrozenMap[str, Any]:
+    """Items by ``.id``; the first of a repeated id wins (the semantic checks report repeats)."""
+    table: dict[str, Any] = {}
+    for item in items:
+        table.setdefault(item.id, item)
+    return FrozenMap(table)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Index:
+    """A model's elements by id, built once with the model (:meth:`Model.__post_init__`)."""
+
+    functions: FrozenMap[str, Function]
+    components: FrozenMap[str, Component]
+    links: FrozenMap[str, Link]
+    #: (source component, target component) -> the first link between them
+    links_between: FrozenMap[tuple[str, str], Link]
+    chains: FrozenMap[str, EventChain]
+    steps: FrozenMap[str, Step]
+    requirements: FrozenMap[str, Requirement]
+    regulations: FrozenMap[str, Regulation]
+    paragraphs: FrozenMap[str, Paragraph]
+    #: black-box step id -> the white-box step that realizes it
+    realizes: FrozenMap[str, str]
+    all_steps: tuple[Step, ...]  # every step of every chain, in file order
+    all_paragraphs: tuple[Paragraph, ...]
+    constrained: tuple[Requirement, ...]
+
+    @classmethod
+    def of(cls, m: Model) -> Index:
+        steps = tuple(s for c in m.chains for s in c.steps)
+        paragraphs = tuple(p for r in m.regulations for p in r.paragraphs)
+        between: dict[tuple[str, str], Link] = {}
+        for lk in m.links:
+            between.setdefault((lk.source, lk.target), lk)
+        realizes: dict[str, str] = {}
+        for chain in m.chains:
+            for bb, wb in chain.realizes:
+                realizes.setdefault(bb, wb)
+        return cls(functions=_by_id(m.functions), components=_by_id(m.components), links=_by_id(m.links),
+                   links_between=FrozenMap(between), chains=_by_id(m.chains), steps=_by_id(steps),
+                   requirements=_by_id(m.requirements), regulations=_by_id(m.regulations),
+                   paragraphs=_by_id(paragraphs), realizes=FrozenMap(realizes), all_steps=steps,
+                   all_paragraphs=paragraphs, constrained=tuple(r for r in m.requirements if r.constraint is not None))
+
+
+@dataclass(frozen=True, kw_only=True)
 class Model:
-    """A fully resolved model (after ``extends`` composition)."""
+    """A fully resolved model (after ``extends`` composition).
+
+    Look elements up by id with :meth:`function`, :meth:`step`, ... (an unknown id
+    raises :class:`UnknownId`); :attr:`index` holds the tables for lookups that may
+    miss (``model.index.steps.get(sid)``)."""
 
     format: int
     name: str
@@ -311,46 +415,71 @@ class Model:
     source: str = ""  # path of the top-level file
     sha256: str = ""  # of the composed document's canonical JSON
     sources: tuple[str, ...] = ()  # every file read, base first
-    #: the composed document as plain data (after ``extends`` and ``--set``):
+    #: the composed document as plain data (after ``extends`` and ``--set``), read-only
+    #: (nested :class:`FrozenMap` and tuples; :func:`~aebcheck.model.frozen.thaw` for JSON):
     #: the snapshot that results.json carries so a dossier can be re-rendered
-    document: Mapping[str, object] = field(default_factory=dict, compare=False, repr=False)
+    document: Mapping[str, object] = field(default_factory=FrozenMap, compare=False, repr=False)
     #: where each scalar of ``document`` was written: JSON pointer -> ``"file:line"``,
     #: or the ``--set`` assignment that supplied it
-    origins: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
+    origins: Mapping[str, str] = field(default_factory=FrozenMap, compare=False, repr=False)
+    #: the elements by id, built here once (never passed in)
+    index: Index = field(init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        _tuples(self, "regulations", "requirements", "chains", "components", "links", "functions", "sources")
+        object.__setattr__(self, "document", freeze(self.document))
+        object.__setattr__(self, "origins", FrozenMap(self.origins))
+        object.__setattr__(self, "index", Index.of(self))
 
     # lookups ------------------------------------------------------------------
+    def _find(self, what: str, table: Mapping[str, _T], key: str) -> _T:
+        try:
+            return table[key]
+        except KeyError:
+            raise UnknownId.among(what, key, table, f" in model {self.name!r}") from None
+
     def function(self, fid: str) -> Function:
-        return next(f for f in self.functions if f.id == fid)
+        return self._find("function", self.index.functions, fid)
 
     def component(self, cid: str) -> Component:
-        return next(c for c in self.components if c.id == cid)
+        return self._find("component", self.index.components, cid)
+
+    def link(self, lid: str) -> Link:
+        return self._find("link", self.index.links, lid)
+
+    def link_between(self, source: str, target: str) -> Link | None:
+        """The link from component ``source`` to ``target`` (the first, if several), or None."""
+        return self.index.links_between.get((source, target))
 
     def chain(self, cid: str) -> EventChain:
-        return next(c for c in self.chains if c.id == cid)
+        return self._find("chain", self.index.chains, cid)
 
     def requirement(self, rid: str) -> Requirement:
-        return next(r for r in self.requirements if r.id == rid)
+        return self._find("requirement", self.index.requirements, rid)
+
+    def regulation(self, rid: str) -> Regulation:
+        return self._find("regulation", self.index.regulations, rid)
+
+    def paragraph(self, pid: str) -> Paragraph:
+        return self._find("paragraph", self.index.paragraphs, pid)
 
     @property
     def steps(self) -> tuple[Step, ...]:
-        return tuple(s for c in self.chains for s in c.steps)
+        """Every step of every chain, in file order."""
+        return self.index.all_steps
 
     def step(self, sid: str) -> Step:
-        return next(s for s in self.steps if s.id == sid)
+        return self._find("step", self.index.steps, sid)
 
     @property
     def paragraphs(self) -> tuple[Paragraph, ...]:
-        return tuple(p for r in self.regulations for p in r.paragraphs)
+        return self.index.all_paragraphs
 
     def realization(self, step_id: str) -> str:
         """The white-box step that realizes ``step_id`` (itself if white-box)."""
-        for chain in self.chains:
-            for bb, wb in chain.realizes:
-                if bb == step_id:
-                    return wb
-        return step_id
+        return self.index.realizes.get(step_id, step_id)
 
     @property
     def constrained(self) -> tuple[Requirement, ...]:
         """Requirements with a constraint (ECREQs and budgets), in file order."""
-        return tuple(r for r in self.requirements if r.constraint is not None)
+        return self.index.constrained

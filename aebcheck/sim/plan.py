@@ -1,12 +1,15 @@
 """A model compiled for the engine: indices, periods, readers, observers.
 
 Compiled once per model (per chunk of runs); everything per-run lives in
-:mod:`aebcheck.sim.run`.
+:mod:`aebcheck.sim.run`. A plan is built in the process that runs it (it is not
+sent to workers: they receive the model and compile their own).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Mapping
 
 from aebcheck.behaviors.declaration import Declaration, RangeSource
 from aebcheck.behaviors.runtime import Behavior
@@ -24,6 +27,9 @@ class Plan:
     model: t.Model
     functions: tuple[t.Function, ...]
     behavior_types: tuple[type[Behavior], ...]
+    #: per function, its parameters as each run's behavior receives them: read-only
+    #: views of plain dicts, copied once here, so a run reads them at dict speed
+    params: tuple[Mapping[str, object], ...]
     period: tuple[int, ...]  # ns; 0 for triggered functions
     fixed_exec: tuple[int | None, ...]  # ns; None when drawn per job
     fixed_phase: tuple[int | None, ...]  # per function: fixed phase ns (None: triggered or random)
@@ -132,6 +138,7 @@ def compile_plan(model: t.Model) -> Plan:
     wakes = tuple(c.wake is not Behavior.wake for c in types)  # overridden: may skip activations
     return Plan(
         model=model, functions=functions, behavior_types=tuple(types),
+        params=tuple(MappingProxyType(dict(f.params)) for f in functions),
         period=period,
         fixed_phase=tuple(f.activation.phase.value_ns if isinstance(f.activation, t.Periodic)
                           and isinstance(f.activation.phase, t.Fixed) else None for f in functions),

@@ -74,8 +74,8 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
         for (f, lo, hi), word in zip(plan.random_phases, words):
             phases[f] = lo + ((word * (hi - lo + 1)) >> 64)  # draws.phase_from_word, inline
     Stream = draws.Stream  # noqa: N806
-    behaviors = [cls(f.params, world, Stream(seed, run_index, draws.BEHAVIOR, k, heads.get(k)) if random else None)
-                 for k, (f, cls, random) in enumerate(zip(plan.functions, plan.behavior_types, plan.random))]
+    behaviors = [cls(params, world, Stream(seed, run_index, draws.BEHAVIOR, k, heads.get(k)) if random else None)
+                 for k, (params, cls, random) in enumerate(zip(plan.params, plan.behavior_types, plan.random))]
     # samplers only where something is random (fixed times never reach them)
     exec_time = _exec_sampler(plan, seed, run_index) if None in plan.fixed_exec else None
     latency = _latency_sampler(plan, seed, run_index) if plan.latent_links else None

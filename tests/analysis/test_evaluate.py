@@ -21,7 +21,7 @@ MS = 1_000_000
 def test_latency_is_exact_on_integer_ns(batch_of):
     lead = [800 * MS, 800 * MS - 1, 800 * MS + 1, NEVER]
     b = batch_of({"t1": [0, 0, 0, 0], "t2": lead[:3] + [NEVER]})
-    ev = evaluate(LatencyConstraint("t1", "t2", min_ns=800 * MS), b)
+    ev = evaluate(LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS), b)
     assert ev.violated.tolist() == [False, True, False, True]
     assert ev.missing.tolist() == [False, False, False, True]
     assert ev.values[:3].tolist() == [800.0, 800.0 - 1e-6, 800.0 + 1e-6]  # shown in ms
@@ -31,7 +31,7 @@ def test_latency_is_exact_on_integer_ns(batch_of):
 
 def test_latency_upper_bound_and_missing_start(batch_of):
     b = batch_of({"a": [0, 0, NEVER], "b": [450 * MS, 450 * MS + 1, 5]})
-    ev = evaluate(LatencyConstraint("a", "b", max_ns=450 * MS), b)
+    ev = evaluate(LatencyConstraint(from_step="a", to_step="b", max_ns=450 * MS), b)
     assert ev.violated.tolist() == [False, True, True]
     assert ev.missing.tolist() == [False, False, True]
     assert (ev.lower, ev.upper) == (None, 450.0)
@@ -54,7 +54,7 @@ def test_deceleration_tolerance_both_edges(batch_of):
 
 def test_gap_tolerance_both_edges_at_zero(batch_of):
     b = batch_of({"t4": [1, 1, 1, 1, NEVER]}, gap={"t4": [0.0, -0.5e-9, -2e-9, 1.5, 0.0]})
-    ev = evaluate(QuantityConstraint("t4", "gap", min=0.0), b)
+    ev = evaluate(QuantityConstraint(step="t4", quantity="gap", min=0.0), b)
     assert ev.violated.tolist() == [False, False, True, False, True]
     assert ev.missing.tolist() == [False, False, False, False, True]
     assert tolerance_band(0.0) == TOLERANCE  # absolute 1e-9 m near 0
@@ -62,7 +62,7 @@ def test_gap_tolerance_both_edges_at_zero(batch_of):
 
 def test_speed_upper_bound_relative_tolerance(batch_of):
     b = batch_of({"s": [1, 1, 1]}, speed={"s": [30.0 * (1 + 0.5e-9), 30.0 * (1 + 2e-9), 10.0]})
-    ev = evaluate(QuantityConstraint("s", "speed", max=30.0), b)
+    ev = evaluate(QuantityConstraint(step="s", quantity="speed", max=30.0), b)
     assert ev.violated.tolist() == [False, True, False]
     assert ev.quantity.unit == "m/s"
 
@@ -78,19 +78,20 @@ def test_detection_never_is_infinite_and_violated(batch_of):
 def test_black_box_steps_resolve_to_their_realization(batch_of):
     b = batch_of({"warned": [0], "brake_onset": [900 * MS]})
     realize = {"t1": "warned", "t2": "brake_onset"}.get
-    ev = evaluate(LatencyConstraint("t1", "t2", min_ns=800 * MS), b, realize)
+    ev = evaluate(LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS), b, realize)
     assert ev.values.tolist() == [900.0] and not ev.violated[0]
     with pytest.raises(ValueError, match="not recorded"):
-        evaluate(LatencyConstraint("t1", "nowhere", min_ns=1), b, realize)
+        evaluate(LatencyConstraint(from_step="t1", to_step="nowhere", min_ns=1), b, realize)
 
 
 def test_formal_notation():
-    assert formal(LatencyConstraint("t1", "t2", min_ns=800 * MS)) == "t2 - t1 >= 800 ms"
-    assert formal(LatencyConstraint("a", "b", max_ns=10 * MS)) == "b - a <= 10 ms"
-    assert formal(LatencyConstraint("a", "b", 5 * MS, 10 * MS)) == "5 ms <= b - a <= 10 ms"
+    assert formal(LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS)) == "t2 - t1 >= 800 ms"
+    assert formal(LatencyConstraint(from_step="a", to_step="b", max_ns=10 * MS)) == "b - a <= 10 ms"
+    both = LatencyConstraint(from_step="a", to_step="b", min_ns=5 * MS, max_ns=10 * MS)
+    assert formal(both) == "5 ms <= b - a <= 10 ms"
     assert formal(DecelerationConstraint("t3", "t4", 4.0)) == "(v(t3) - v(t4)) / (t4 - t3) >= 4 m/s^2"
-    assert formal(QuantityConstraint("t4", "gap", min=0.0)) == "gap(t4) >= 0 m"
-    assert formal(QuantityConstraint("t4", "speed", 1.0, 2.5)) == "1 m/s <= speed(t4) <= 2.5 m/s"
+    assert formal(QuantityConstraint(step="t4", quantity="gap", min=0.0)) == "gap(t4) >= 0 m"
+    assert formal(QuantityConstraint(step="t4", quantity="speed", min=1.0, max=2.5)) == "1 m/s <= speed(t4) <= 2.5 m/s"
     assert formal(DetectionConstraint("in_range", "acquired", 450 * MS)) == "P(acquired - in_range > 450 ms)"
 
 

@@ -19,7 +19,7 @@ def _lead_batch(batch_of, leads_ns):
 
 def test_summary_excludes_missing(batch_of):
     leads = [int(x) * MS for x in np.arange(100, 1100, 10)] + [NEVER]
-    ev = evaluate(LatencyConstraint("t1", "t2", min_ns=800 * MS), _lead_batch(batch_of, leads))
+    ev = evaluate(LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS), _lead_batch(batch_of, leads))
     s = summarize(ev)
     v = np.arange(100, 1100, 10, dtype=float)
     assert s.count == 100 and (s.min, s.max) == (100.0, 1090.0)
@@ -28,7 +28,7 @@ def test_summary_excludes_missing(batch_of):
 
 
 def test_summary_of_nothing(batch_of):
-    ev = evaluate(LatencyConstraint("t1", "t2", min_ns=1), _lead_batch(batch_of, [NEVER, NEVER]))
+    ev = evaluate(LatencyConstraint(from_step="t1", to_step="t2", min_ns=1), _lead_batch(batch_of, [NEVER, NEVER]))
     assert summarize(ev).count == 0 and summarize(ev).min is None
     h = histogram(ev)
     assert h.edges == () and h.counts == ()
@@ -45,7 +45,7 @@ def test_nice_width():
 def test_lower_limit_histogram_violating_side_is_clean(batch_of):
     rng = np.random.default_rng(3)
     leads = list(rng.integers(300, 1000, 500) * MS) + [800 * MS] * 7 + [NEVER]
-    ev = evaluate(LatencyConstraint("t1", "t2", min_ns=800 * MS), _lead_batch(batch_of, leads))
+    ev = evaluate(LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS), _lead_batch(batch_of, leads))
     h = histogram(ev)
     edges = np.array(h.edges)
     assert 800.0 in h.edges and h.closed == "left" and h.threshold == 800.0
@@ -59,7 +59,7 @@ def test_lower_limit_histogram_violating_side_is_clean(batch_of):
 def test_upper_limit_histogram_is_closed_right(batch_of):
     leads = [450 * MS] * 4 + [451 * MS] * 2 + [100 * MS]
     b = batch_of({"a": [0] * 7, "b": leads})
-    ev = evaluate(LatencyConstraint("a", "b", max_ns=450 * MS), b)
+    ev = evaluate(LatencyConstraint(from_step="a", to_step="b", max_ns=450 * MS), b)
     h = histogram(ev)
     assert h.closed == "right" and 450.0 in h.edges
     above = sum(c for c, left in zip(h.counts, h.edges[:-1]) if left >= 450.0)
@@ -78,12 +78,12 @@ def test_constant_values_on_the_limit_and_tolerance_snap(batch_of):
 
 def test_two_limits_are_both_edges(batch_of):
     b = batch_of({"s": [1] * 5}, speed={"s": [9.0, 10.0, 15.0, 20.0, 21.0]})
-    h = histogram(evaluate(QuantityConstraint("s", "speed", 10.0, 20.0), b))
+    h = histogram(evaluate(QuantityConstraint(step="s", quantity="speed", min=10.0, max=20.0), b))
     assert 10.0 in h.edges and any(e == pytest.approx(20.0) for e in h.edges)
     assert sum(h.counts) == 5
 
 
 def test_histogram_is_deterministic(batch_of):
     leads = list(np.random.default_rng(1).integers(0, 2000, 300) * MS)
-    ev = evaluate(LatencyConstraint("t1", "t2", min_ns=800 * MS), _lead_batch(batch_of, leads))
+    ev = evaluate(LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS), _lead_batch(batch_of, leads))
     assert histogram(ev) == histogram(ev)

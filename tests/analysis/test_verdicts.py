@@ -14,7 +14,8 @@ MS = 1_000_000
 
 def _ev(batch_of, violating: int, fine: int, missing: int = 0):
     leads = [700 * MS] * violating + [900 * MS] * fine + [NEVER] * missing
-    return evaluate(LatencyConstraint("t1", "t2", min_ns=800 * MS), batch_of({"t1": [0] * len(leads), "t2": leads}))
+    return evaluate(LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS),
+                    batch_of({"t1": [0] * len(leads), "t2": leads}))
 
 
 def test_decide_counts_missing_as_violations(batch_of):

@@ -45,10 +45,10 @@ def test_a_taken_name_or_dataclass_cannot_be_registered_again():
 
 
 def test_the_spans_the_timing_analyses_read():
-    lat = constraints.LatencyConstraint("a", "b", min_ns=5, max_ns=9)
+    lat = constraints.LatencyConstraint(from_step="a", to_step="b", min_ns=5, max_ns=9)
     det = constraints.DetectionConstraint("a", "b", 7)
     dec = constraints.DecelerationConstraint("a", "b", 4.0)
-    qty = constraints.QuantityConstraint("a", "gap", min=0.0)
+    qty = constraints.QuantityConstraint(step="a", quantity="gap", min=0.0)
     assert constraints.latency_span(lat) == constraints.Span("a", "b", 5, 9)
     assert [constraints.latency_span(c) for c in (det, dec, qty, None)] == [None] * 4
     assert constraints.timing_span(det) == constraints.Span("a", "b", None, 7)
@@ -75,8 +75,8 @@ class SpeedDrop(base.ConstraintKind[SpeedDropConstraint]):
     fields = (
         base.FROM,
         base.TO,
-        base.Field("min", "bound", "lower bound", base.Value("least speed drop", "speed", "5 m/s"), required=True,
-                   detail="a speed"),
+        base.Field(name="min", role="bound", phrase="lower bound",
+                   value=base.Value("least speed drop", "speed", "5 m/s"), required=True, detail="a speed"),
     )
 
     def build(self, fields: base.Reader) -> SpeedDropConstraint:

@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from aebcheck.model import ModelError, Problem, canonical_sha256, check_model, load_model
+from aebcheck.model.frozen import thaw
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = sorted((ROOT / "models").glob("*.yaml"))
@@ -32,8 +33,8 @@ def test_baseline_values_normalised():
 def test_sha256_is_of_the_canonical_composed_document():
     m = load_model(ROOT / "models" / "aeb_highway_20hz.yaml")
     assert m.sha256 == canonical_sha256(m.document)
-    text = json.dumps(m.document, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
-    assert len(m.sha256) == 64 and json.loads(text) == m.document
+    text = json.dumps(thaw(m.document), sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    assert len(m.sha256) == 64 and json.loads(text) == thaw(m.document)
     assert load_model(ROOT / "models" / "aeb_highway_20hz.yaml").sha256 == m.sha256  # deterministic
 
 

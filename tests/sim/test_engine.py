@@ -56,7 +56,8 @@ def echo_library():
 
 
 def fn(fid, behavior, activation, execution=0, inputs=(), component="ecu"):
-    return t.Function(fid, fid, component, behavior, {"name": fid}, activation, t.Fixed(execution), tuple(inputs))
+    return t.Function(id=fid, title=fid, component=component, behavior=behavior, params={"name": fid},
+                      activation=activation, execution=t.Fixed(execution), inputs=tuple(inputs))
 
 
 def periodic(period_ms, phase_ms=0):
@@ -66,8 +67,9 @@ def periodic(period_ms, phase_ms=0):
 def model_of(baseline, functions, links=(), horizon_ms=50, observe=None):
     # by default observe an event no behavior emits, so the run lasts to the horizon
     observe = [(functions[-1].id, "unheard", "output")] if observe is None else observe
-    steps = tuple(t.Step(f"s_{f}_{e}", "c", "", (), t.Observation(e, f, at)) for f, e, at in observe)
-    chain = t.EventChain("c", "c", "white-box", steps)
+    steps = tuple(t.Step(id=f"s_{f}_{e}", chain="c", description="", observes=t.Observation(e, f, at))
+                  for f, e, at in observe)
+    chain = t.EventChain(id="c", title="c", view="white-box", steps=steps)
     comps = tuple(t.Component(c, "ecu") for c in sorted({f.component for f in functions}))
     return dataclasses.replace(baseline, functions=tuple(functions), links=tuple(links), components=comps,
                                chains=(chain,), simulation=t.Simulation(1, 0, horizon_ms * MS))
@@ -259,7 +261,8 @@ def test_a_value_arriving_without_latency_is_not_overwritten_by_an_older_one(bas
 def test_a_triggered_activation_skipped_by_the_shortcut_still_counts_as_its_activation(baseline):
     # collision_assessment's first arrival has no effect (no TTR below the threshold yet),
     # so the shortcut path does not run it; its generic activation event is that arrival
-    step = t.Step("assessment_activated", "ec_white_box", "", (), t.Observation("activation", "collision_assessment"))
+    step = t.Step(id="assessment_activated", chain="ec_white_box", description="",
+                  observes=t.Observation("activation", "collision_assessment"))
     chains = tuple(dataclasses.replace(c, steps=c.steps + (step,)) if c.id == "ec_white_box" else c
                    for c in baseline.chains)
     m = dataclasses.replace(baseline, chains=chains)

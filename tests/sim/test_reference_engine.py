@@ -83,18 +83,20 @@ def models(draw) -> dict:
                     lambda ab: t.UniformTime(min(ab), max(ab)))))
             activation = t.Periodic(period, phase)
         component = f"c{draw(st.integers(0, n_components - 1))}"
-        built.append(t.Function(f"f{k}", f"f{k}", component, behavior, params(draw, spec, unit), activation,
-                                draw(times(unit, 0, 4)), inputs))
-    pairs = sorted({(next(g for g in built if g.id == i).component, f.component)
+        built.append(t.Function(id=f"f{k}", title=f"f{k}", component=component, behavior=behavior,
+                                params=params(draw, spec, unit), activation=activation,
+                                execution=draw(times(unit, 0, 4)), inputs=inputs))
+    component_of = {g.id: g.component for g in built}
+    pairs = sorted({(component_of[i], f.component)
                     for f in built for i in f.inputs} - {(c, c) for c in {f.component for f in built}})
     links = tuple(t.Link(f"l_{a}_{b}", a, b, draw(times(unit, 0, 6))) for a, b in pairs)
     functions = draw(st.permutations(built))  # model order differs from the data-flow order
-    steps = [t.Step(f"{f.id}.{event}.{at}", "c", "", (), t.Observation(event, f.id, at))
+    steps = [t.Step(id=f"{f.id}.{event}.{at}", chain="c", description="", observes=t.Observation(event, f.id, at))
              for f in functions for event in GENERIC_EVENTS + BEHAVIORS[f.behavior].event_names
              for at in ("activation", "output") if at == "output" or draw(st.booleans())]
     if any(isinstance(BEHAVIORS[f.behavior].role, RangeSource) for f in functions):
-        steps.append(t.Step("in_range", "c", "", (), t.Observation("object_in_range")))
-    chain = t.EventChain("c", "c", "white-box", tuple(steps))
+        steps.append(t.Step(id="in_range", chain="c", description="", observes=t.Observation("object_in_range")))
+    chain = t.EventChain(id="c", title="c", view="white-box", steps=tuple(steps))
     periodic = [f.activation for f in functions if isinstance(f.activation, t.Periodic)]
     t_pre = max(max(p.period_ns, getattr(p.phase, "max_ns", getattr(p.phase, "value_ns", 0))) for p in periodic)
     horizon = t_pre + draw(st.integers(0, 300)) * unit

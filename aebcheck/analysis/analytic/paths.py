@@ -92,7 +92,7 @@ def find_link(model: Model, src: Function, dst: Function) -> Link | None:
     component, or when none is modelled (the model layer checks connectivity)."""
     if src.component == dst.component:
         return None
-    return next((lk for lk in model.links if lk.source == src.component and lk.target == dst.component), None)
+    return model.link_between(src.component, dst.component)
 
 
 def _link(model: Model, src: Function, dst: Function) -> tuple[int, int]:

@@ -23,7 +23,7 @@ from aebcheck.analysis.analytic.bounds import chain_bounds, classify
 from aebcheck.analysis.analytic.derived import DerivedQuantity, derive
 from aebcheck.analysis.analytic.paths import resolve
 from aebcheck.model.constraints import Span, timing_span
-from aebcheck.model.types import Model, Requirement
+from aebcheck.model.types import Model, Requirement, UnknownId
 
 FORMAT = 1
 
@@ -77,7 +77,11 @@ class AnalyticReport:
                       quantities=tuple(_typed(DerivedQuantity, q) for q in data["quantities"]))
 
     def constraint(self, rid: str) -> ConstraintAnalysis:
-        return next(c for c in self.constraints if c.requirement == rid)
+        """The analysis of requirement ``rid``; :class:`UnknownId` if it has none."""
+        for c in self.constraints:
+            if c.requirement == rid:
+                return c
+        raise UnknownId.among("analysed requirement", rid, (c.requirement for c in self.constraints))
 
 
 def _typed(cls: type[Any], data: Mapping[str, Any], **nested: Any) -> Any:

@@ -41,7 +41,7 @@ class Value:
     example: str = ""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Field:
     """One field of a kind in the model file.
 
@@ -71,8 +71,10 @@ class Refinement:
 
 
 #: the two fields of every kind that measures between two steps
-FROM = Field("from", "step", "the step where the measured interval starts", Value("step"), required=True)
-TO = Field("to", "step", "the step where the measured interval ends", Value("step"), required=True)
+FROM = Field(name="from", role="step", phrase="the step where the measured interval starts", value=Value("step"),
+             required=True)
+TO = Field(name="to", role="step", phrase="the step where the measured interval ends", value=Value("step"),
+           required=True)
 
 
 class Reader(Protocol):

@@ -43,8 +43,9 @@ class Deceleration(ConstraintKind[DecelerationConstraint]):
     fields = (
         FROM,
         TO,
-        Field("min", "bound", "lower bound", Value("least mean deceleration", "acceleration", "4 m/s^2"),
-              required=True, detail="an acceleration"),
+        Field(name="min", role="bound", phrase="lower bound",
+              value=Value("least mean deceleration", "acceleration", "4 m/s^2"), required=True,
+              detail="an acceleration"),
     )
 
     def build(self, fields: Reader) -> DecelerationConstraint:

@@ -27,7 +27,7 @@ from aebcheck.model.constraints.base import (
 from aebcheck.model.units import format_ns
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class LatencyConstraint:
     """``min_ns <= t(to_step) - t(from_step) <= max_ns`` (either bound optional)."""
 
@@ -48,14 +48,14 @@ class Latency(ConstraintKind[LatencyConstraint]):
     fields = (
         FROM,
         TO,
-        Field("min", "bound", "lower bound", Value("lower bound of t(to) - t(from)", "time", "800 ms"),
-              detail="a time"),
-        Field("max", "bound", "upper bound", Value("upper bound of t(to) - t(from)", "time", "800 ms"),
-              detail="a time"),
+        Field(name="min", role="bound", phrase="lower bound",
+              value=Value("lower bound of t(to) - t(from)", "time", "800 ms"), detail="a time"),
+        Field(name="max", role="bound", phrase="upper bound",
+              value=Value("upper bound of t(to) - t(from)", "time", "800 ms"), detail="a time"),
     )
 
     def build(self, fields: Reader) -> LatencyConstraint:
-        return LatencyConstraint(fields.word("from"), fields.word("to"),
+        return LatencyConstraint(from_step=fields.word("from"), to_step=fields.word("to"),
                                  min_ns=fields.time_ns("min") if "min" in fields else None,
                                  max_ns=fields.time_ns("max") if "max" in fields else None)
 

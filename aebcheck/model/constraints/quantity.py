@@ -31,7 +31,7 @@ QUANTITIES: tuple[str, ...] = tuple(QUANTITY_DIMENSIONS)
 _UNITS = {q: SI_UNIT[d] for q, d in QUANTITY_DIMENSIONS.items()}  # gap: m, speed: m/s
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class QuantityConstraint:
     """A quantity recorded at a step within ``[min, max]``.
 
@@ -54,12 +54,13 @@ class QuantityKind(ConstraintKind[QuantityConstraint]):
     name = "quantity"
     type = QuantityConstraint
     fields = (
-        Field("step", "step", "the step at which the quantity is recorded", Value("step"), required=True),
-        Field("quantity", "selector",
-              "what is recorded (" + ", ".join(f"{q} in {u}" for q, u in _UNITS.items()) + ")",
-              Value("quantity"), required=True, choices=QUANTITIES),
-        Field("min", "bound", "lower bound", None, detail="the quantity's unit"),
-        Field("max", "bound", "upper bound", None, detail="the quantity's unit"),
+        Field(name="step", role="step", phrase="the step at which the quantity is recorded", value=Value("step"),
+              required=True),
+        Field(name="quantity", role="selector",
+              phrase="what is recorded (" + ", ".join(f"{q} in {u}" for q, u in _UNITS.items()) + ")",
+              value=Value("quantity"), required=True, choices=QUANTITIES),
+        Field(name="min", role="bound", phrase="lower bound", value=None, detail="the quantity's unit"),
+        Field(name="max", role="bound", phrase="upper bound", value=None, detail="the quantity's unit"),
     )
     refinements = tuple(
         Refinement("quantity", q, (("min", Value("lower bound", d, f"0 {SI_UNIT[d]}")),
@@ -69,7 +70,7 @@ class QuantityKind(ConstraintKind[QuantityConstraint]):
     def build(self, fields: Reader) -> QuantityConstraint:
         quantity = fields.word("quantity")
         dimension = QUANTITY_DIMENSIONS[quantity]
-        return QuantityConstraint(fields.word("step"), quantity,
+        return QuantityConstraint(step=fields.word("step"), quantity=quantity,
                                   min=fields.si("min", dimension) if "min" in fields else None,
                                   max=fields.si("max", dimension) if "max" in fields else None)
 
