@@ -62,6 +62,7 @@ def test_every_exception_class_is_an_aebcheck_error_or_a_documented_outsider():
     ("aebcheck.model.registry.UnknownBehavior", KeyError),
     ("aebcheck.model.registry.PluginError", ValueError),
     ("aebcheck.model.constraints.UnknownKind", KeyError),
+    ("aebcheck.model.types.UnknownId", KeyError),
     ("aebcheck.model.build.BuildError", ValueError),
     ("aebcheck.outdir.OutDirError", ValueError),
     ("aebcheck.report.btf.BTFError", ValueError),

@@ -18,17 +18,21 @@ import aebcheck
 ACYCLIC = ("model", "sim", "analysis", "behaviors")
 
 #: package -> the packages (and top-level modules) it must not import, except for
-#: type checking (``if TYPE_CHECKING:``); cli is the thin top and may import any
+#: type checking (``if TYPE_CHECKING:``); cli is the thin top and may import any, as
+#: may ``regenerate`` (the reports' regeneration: it simulates, judges and writes)
+_LAYERS = ("behaviors", "model", "sim", "analysis", "report", "levers", "cli", "regenerate")
 FORBIDDEN: dict[str, tuple[str, ...]] = {
-    "physics": ("behaviors", "model", "sim", "analysis", "report", "levers", "cli"),
-    "files": ("behaviors", "model", "sim", "analysis", "report", "levers", "cli"),
-    "outdir": ("behaviors", "model", "sim", "analysis", "report", "levers", "cli"),
-    "behaviors": ("model", "sim", "analysis", "report", "levers", "cli"),
-    "model": ("sim", "analysis", "report", "levers", "cli"),
-    "sim": ("analysis", "report", "levers", "cli"),
-    "analysis": ("report", "levers", "cli"),
-    "report": ("levers", "cli"),
-    "levers": ("cli",),
+    "errors": _LAYERS,
+    "crash": _LAYERS,
+    "physics": _LAYERS,
+    "files": _LAYERS,
+    "outdir": _LAYERS,
+    "behaviors": ("model", "sim", "analysis", "report", "levers", "cli", "regenerate"),
+    "model": ("sim", "analysis", "report", "levers", "cli", "regenerate"),
+    "sim": ("analysis", "report", "levers", "cli", "regenerate"),
+    "analysis": ("report", "levers", "cli", "regenerate"),
+    "report": ("levers", "cli", "regenerate"),
+    "levers": ("cli", "regenerate"),
 }
 
 

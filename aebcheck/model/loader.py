@@ -99,8 +99,9 @@ def model_from_document(document: Mapping[str, object], *, source: str = "",
     :mod:`aebcheck.analysis.resultscheck`), so a constraint kind registered at run
     time builds here as in :func:`build_model`.
     Raises :class:`ModelError` (problems with JSON pointers, no lines) for a
-    document that does not build or breaks a semantic rule."""
-    doc = dict(document)
+    document that does not build or breaks a semantic rule. A frozen document
+    (another model's :attr:`Model.document`) is read as its plain data."""
+    doc = thaw(document)
     try:
         model = build_model(doc, source=source, sha256=canonical_sha256(doc), origins=dict(origins or {}))
     except BuildError as exc:

@@ -18,6 +18,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal, TypeVar, Union
 
+from aebcheck.errors import AebcheckError
 from aebcheck.model.constraints import (  # noqa: F401 (re-exported)
     QUANTITIES,
     QUANTITY_DIMENSIONS,
@@ -332,7 +333,7 @@ MAX_EVENTS_PER_RUN: int = 10_000_000
 # --- the model -------------------------------------------------------------------------
 
 
-class UnknownId(KeyError):
+class UnknownId(AebcheckError, KeyError):
     """No element of that kind and id (a lookup such as :meth:`Model.function`);
     the message names the closest id."""
 

@@ -56,7 +56,7 @@ def _leaves(node: Any, path: tuple[str, ...]) -> Iterator[tuple[tuple[str, ...],
             if str(key) in _NOT_PARAMETERS:
                 continue
             yield from _leaves(value, path + (str(key),))
-    elif isinstance(node, list):
+    elif isinstance(node, (list, tuple)):  # the model's document is frozen: its lists are tuples
         for i, value in enumerate(node):
             yield from _leaves(value, path + (str(i),))
     else:

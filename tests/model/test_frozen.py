@@ -150,3 +150,13 @@ def _lead_of(model: t.Model) -> tuple[float, str]:
 def test_a_worker_process_receives_the_frozen_model(baseline):
     with ProcessPoolExecutor(1) as pool:
         assert pool.submit(_lead_of, baseline).result() == _lead_of(baseline)
+
+
+def test_a_model_builds_again_from_its_own_frozen_document(variant):
+    from aebcheck.model import model_from_document
+
+    # nested mappings in the document (a uniform latency) are FrozenMaps in the model
+    _, _, model, problems = variant("latency: 0 ms}", "latency: {uniform: {min: 1 ms, max: 2 ms}}}")
+    assert not problems and model.links[0].latency == t.UniformTime(1_000_000, 2_000_000)
+    again = model_from_document(model.document, source=model.source, origins=model.origins)
+    assert again == dataclasses.replace(model, sources=()) and again.sha256 == model.sha256

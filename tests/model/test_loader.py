@@ -57,7 +57,7 @@ def test_the_snapshot_builds_the_model_it_was_taken_of(path):
     from aebcheck.model import model_from_document
 
     loaded = load_model(path)
-    snapshot = json.loads(json.dumps(loaded.document))  # as results.json carries it
+    snapshot = json.loads(json.dumps(thaw(loaded.document)))  # as results.json carries it
     again = model_from_document(snapshot, source=loaded.source, origins=loaded.origins)
     assert again == dataclasses.replace(loaded, sources=())  # no file is read
     assert again.sha256 == loaded.sha256 and again.origins == loaded.origins
@@ -66,7 +66,7 @@ def test_the_snapshot_builds_the_model_it_was_taken_of(path):
 def test_a_snapshot_that_is_not_a_model_names_each_problem_by_pointer():
     from aebcheck.model import model_from_document
 
-    doc = json.loads(json.dumps(load_model(ROOT / "models" / "aeb_highway_baseline.yaml").document))
+    doc = json.loads(json.dumps(thaw(load_model(ROOT / "models" / "aeb_highway_baseline.yaml").document)))
     bad_unit = json.loads(json.dumps(doc))
     bad_unit["functions"]["data_acquisition"]["params"]["r_g"] = "3 s"
     with pytest.raises(ModelError) as exc:

@@ -12,12 +12,19 @@ from aebcheck.report.timeline import chain_steps, counterexample_figure
 from synthetic import baseline_document
 
 MS = 1_000_000
+
+
+def _step(sid: str, chain: str, depends_on: tuple[str, ...] = (), observes: Observation | None = None) -> Step:
+    return Step(id=sid, chain=chain, description="", depends_on=depends_on, observes=observes)
+
+
 CHAINS = (
-    EventChain("bb", "", "black-box", (Step("t0", "bb", ""), Step("t1", "bb", "", ("t0",)),
-                                       Step("t9", "bb", "", ("t0",)))),
-    EventChain("wb", "", "white-box", (Step("seen", "wb", "", observes=Observation("object_in_range")),
-                                       Step("hit", "wb", "", observes=Observation("detection", "sense")),
-                                       Step("warn", "wb", "", observes=Observation("warning", "judge")))),
+    EventChain(id="bb", title="", view="black-box",
+               steps=(_step("t0", "bb"), _step("t1", "bb", ("t0",)), _step("t9", "bb", ("t0",)))),
+    EventChain(id="wb", title="", view="white-box",
+               steps=(_step("seen", "wb", observes=Observation("object_in_range")),
+                      _step("hit", "wb", observes=Observation("detection", "sense")),
+                      _step("warn", "wb", observes=Observation("warning", "judge")))),
 )
 BASELINE = build_model(baseline_document())
 #: the chains above and no function: no lane is a sensor's

@@ -12,6 +12,7 @@ from typer.testing import CliRunner
 
 from aebcheck.analysis.results import Results, ResultsError
 from aebcheck.cli import app
+from aebcheck.model.frozen import thaw
 from aebcheck.report.source import Source
 from aebcheck.report.write import render_dossier
 
@@ -19,7 +20,7 @@ from aebcheck.report.write import render_dossier
 def test_the_model_is_built_from_the_snapshot_once(results):
     source = Source.of(results)
     assert Source.of(source) is source
-    assert source.model.document == results.model.document and source.model.origins == results.model.origins
+    assert thaw(source.model.document) == results.model.document and source.model.origins == results.model.origins
     assert [r.id for r in source.model.requirements][:2] == ["LREQ-1", "LREQ-2"]
     from_data = Source.of(results.to_dict())
     assert from_data.results == results and from_data.model == source.model
