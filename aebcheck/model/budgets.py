@@ -16,6 +16,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from aebcheck.model.constraints import Span, latency_span
+from aebcheck.model.graph import reachable
 from aebcheck.model.types import Model, Requirement
 from aebcheck.model.units import format_ns
 
@@ -30,7 +31,7 @@ class Segment:
     max_ns: int | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class BudgetPath:
     """The budgets of ``requirement`` along the white-box path ``from_step`` -> ``to_step``."""
 
@@ -93,25 +94,17 @@ def budget_paths(model: Model) -> tuple[BudgetPath, ...]:
 
 def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) -> BudgetPath | None:
     a, b = model.realization(limit.from_step), model.realization(limit.to_step)
-    chain = next((c for c in model.chains if any(s.id == a for s in c.steps)), None)
-    if chain is None or not any(s.id == b for s in chain.steps):
+    start, end = model.index.steps.get(a), model.index.steps.get(b)
+    if start is None or end is None or start.chain != end.chain:
         return None
+    chain = model.chain(start.chain)
     dependents: dict[str, list[str]] = {s.id: [] for s in chain.steps}
     for s in chain.steps:
         for d in s.depends_on:
             dependents.setdefault(d, []).append(s.id)
 
     def reaches(x: str, target: str) -> bool:
-        seen, todo = {x}, [x]
-        while todo:
-            y = todo.pop()
-            if y == target:
-                return True
-            for z in dependents.get(y, ()):
-                if z not in seen:
-                    seen.add(z)
-                    todo.append(z)
-        return False
+        return target in reachable(dependents, x)
 
     starting: dict[str, tuple[Requirement, str]] = {}
     for k in kids:
@@ -124,7 +117,8 @@ def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) 
     cur = a
     for _ in range(len(chain.steps) + 1):
         if cur == b:
-            return BudgetPath(req.id, a, b, limit.max_ns or 0, tuple(segments))
+            return BudgetPath(requirement=req.id, from_step=a, to_step=b, limit_ns=limit.max_ns or 0,
+                              segments=tuple(segments))
         if cur in starting:
             k, to = starting[cur]
             segments.append(Segment(cur, to, k.id, _latency_max(k).max_ns))  # type: ignore[union-attr]

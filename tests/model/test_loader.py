@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from aebcheck.model import ModelError, Problem, canonical_sha256, check_model, load_model
+from aebcheck.model.frozen import thaw
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = sorted((ROOT / "models").glob("*.yaml"))
@@ -32,8 +33,8 @@ def test_baseline_values_normalised():
 def test_sha256_is_of_the_canonical_composed_document():
     m = load_model(ROOT / "models" / "aeb_highway_20hz.yaml")
     assert m.sha256 == canonical_sha256(m.document)
-    text = json.dumps(m.document, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
-    assert len(m.sha256) == 64 and json.loads(text) == m.document
+    text = json.dumps(thaw(m.document), sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    assert len(m.sha256) == 64 and json.loads(text) == thaw(m.document)
     assert load_model(ROOT / "models" / "aeb_highway_20hz.yaml").sha256 == m.sha256  # deterministic
 
 
@@ -56,7 +57,7 @@ def test_the_snapshot_builds_the_model_it_was_taken_of(path):
     from aebcheck.model import model_from_document
 
     loaded = load_model(path)
-    snapshot = json.loads(json.dumps(loaded.document))  # as results.json carries it
+    snapshot = json.loads(json.dumps(thaw(loaded.document)))  # as results.json carries it
     again = model_from_document(snapshot, source=loaded.source, origins=loaded.origins)
     assert again == dataclasses.replace(loaded, sources=())  # no file is read
     assert again.sha256 == loaded.sha256 and again.origins == loaded.origins
@@ -65,7 +66,7 @@ def test_the_snapshot_builds_the_model_it_was_taken_of(path):
 def test_a_snapshot_that_is_not_a_model_names_each_problem_by_pointer():
     from aebcheck.model import model_from_document
 
-    doc = json.loads(json.dumps(load_model(ROOT / "models" / "aeb_highway_baseline.yaml").document))
+    doc = json.loads(json.dumps(thaw(load_model(ROOT / "models" / "aeb_highway_baseline.yaml").document)))
     bad_unit = json.loads(json.dumps(doc))
     bad_unit["functions"]["data_acquisition"]["params"]["r_g"] = "3 s"
     with pytest.raises(ModelError) as exc:

@@ -12,12 +12,19 @@ from aebcheck.report.timeline import chain_steps, counterexample_figure
 from synthetic import baseline_document
 
 MS = 1_000_000
+
+
+def _step(sid: str, chain: str, depends_on: tuple[str, ...] = (), observes: Observation | None = None) -> Step:
+    return Step(id=sid, chain=chain, description="", depends_on=depends_on, observes=observes)
+
+
 CHAINS = (
-    EventChain("bb", "", "black-box", (Step("t0", "bb", ""), Step("t1", "bb", "", ("t0",)),
-                                       Step("t9", "bb", "", ("t0",)))),
-    EventChain("wb", "", "white-box", (Step("seen", "wb", "", observes=Observation("object_in_range")),
-                                       Step("hit", "wb", "", observes=Observation("detection", "sense")),
-                                       Step("warn", "wb", "", observes=Observation("warning", "judge")))),
+    EventChain(id="bb", title="", view="black-box",
+               steps=(_step("t0", "bb"), _step("t1", "bb", ("t0",)), _step("t9", "bb", ("t0",)))),
+    EventChain(id="wb", title="", view="white-box",
+               steps=(_step("seen", "wb", observes=Observation("object_in_range")),
+                      _step("hit", "wb", observes=Observation("detection", "sense")),
+                      _step("warn", "wb", observes=Observation("warning", "judge")))),
 )
 BASELINE = build_model(baseline_document())
 #: the chains above and no function: no lane is a sensor's
@@ -61,7 +68,7 @@ def test_figure_bytes_are_deterministic():
 
 
 def test_the_dossier_has_a_counterexample_for_a_failing_requirement_only(tmp_path):
-    from aebcheck.analysis import analyse
+    from aebcheck.analysis import judge
     from aebcheck.model import load_model
     from aebcheck.report.write import render_dossier
     from aebcheck.sim import simulate
@@ -69,7 +76,7 @@ def test_the_dossier_has_a_counterexample_for_a_failing_requirement_only(tmp_pat
 
     assert synthetic_results(runs=300).counterexamples == ()  # a synthetic batch is no seed's: no replay
     model = load_model("models/aeb_highway_literal.yaml")  # fails ECREQ-2 and ECREQ-1.2
-    results = analyse(model, simulate(model, 300, 1, jobs=1), seed=1)
+    results = judge(model, simulate(model, 300, 1, jobs=1), seed=1)
     files = render_dossier(results, tmp_path, ("html", "md"))
     md = files["dossier.md"].decode()
     failing = [r.id for r in results.requirements if r.verdict != "pass" and r.violations]

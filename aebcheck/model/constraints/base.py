@@ -41,7 +41,7 @@ class Value:
     example: str = ""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Field:
     """One field of a kind in the model file.
 
@@ -71,8 +71,10 @@ class Refinement:
 
 
 #: the two fields of every kind that measures between two steps
-FROM = Field("from", "step", "the step where the measured interval starts", Value("step"), required=True)
-TO = Field("to", "step", "the step where the measured interval ends", Value("step"), required=True)
+FROM = Field(name="from", role="step", phrase="the step where the measured interval starts", value=Value("step"),
+             required=True)
+TO = Field(name="to", role="step", phrase="the step where the measured interval ends", value=Value("step"),
+           required=True)
 
 
 class Reader(Protocol):
@@ -92,7 +94,7 @@ class Reader(Protocol):
 
 
 @dataclass(frozen=True)
-class Quantity:
+class MeasuredQuantity:
     """What a constraint measures and in which unit it is shown and summarised."""
 
     name: str  # "latency", "deceleration", "gap", "speed"
@@ -114,7 +116,7 @@ class StepColumns:
 @dataclass(frozen=True, eq=False)
 class Measured:
     """A kind's measurement over a batch: values in the display unit of its
-    :class:`Quantity`, the violated and missing masks, and whether the limits were
+    :class:`MeasuredQuantity`, the violated and missing masks, and whether the limits were
     compared exactly (integer ns) rather than with :func:`tolerance_band`."""
 
     values: NDArray[np.float64]
@@ -226,7 +228,7 @@ class ConstraintKind(ABC, Generic[C]):
 
     # analysis ---------------------------------------------------------------------------
     @abstractmethod
-    def quantity(self, c: C) -> Quantity:
+    def quantity(self, c: C) -> MeasuredQuantity:
         """What it measures and the unit the values and limits are shown in."""
 
     @abstractmethod

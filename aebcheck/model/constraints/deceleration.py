@@ -15,7 +15,7 @@ from aebcheck.model.constraints.base import (
     ConstraintKind,
     Field,
     Measured,
-    Quantity,
+    MeasuredQuantity,
     Reader,
     Shown,
     StepColumns,
@@ -43,8 +43,9 @@ class Deceleration(ConstraintKind[DecelerationConstraint]):
     fields = (
         FROM,
         TO,
-        Field("min", "bound", "lower bound", Value("least mean deceleration", "acceleration", "4 m/s^2"),
-              required=True, detail="an acceleration"),
+        Field(name="min", role="bound", phrase="lower bound",
+              value=Value("least mean deceleration", "acceleration", "4 m/s^2"), required=True,
+              detail="an acceleration"),
     )
 
     def build(self, fields: Reader) -> DecelerationConstraint:
@@ -56,8 +57,8 @@ class Deceleration(ConstraintKind[DecelerationConstraint]):
     def check(self, c: DecelerationConstraint) -> tuple[tuple[str, str], ...]:
         return ()  # one required bound: nothing to relate
 
-    def quantity(self, c: DecelerationConstraint) -> Quantity:
-        return Quantity("deceleration", UNIT)
+    def quantity(self, c: DecelerationConstraint) -> MeasuredQuantity:
+        return MeasuredQuantity("deceleration", UNIT)
 
     def formal(self, c: DecelerationConstraint) -> str:
         f, t = c.from_step, c.to_step

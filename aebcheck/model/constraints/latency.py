@@ -16,7 +16,7 @@ from aebcheck.model.constraints.base import (
     ConstraintKind,
     Field,
     Measured,
-    Quantity,
+    MeasuredQuantity,
     Reader,
     Shown,
     StepColumns,
@@ -27,7 +27,7 @@ from aebcheck.model.constraints.base import (
 from aebcheck.model.units import format_ns
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class LatencyConstraint:
     """``min_ns <= t(to_step) - t(from_step) <= max_ns`` (either bound optional)."""
 
@@ -48,14 +48,14 @@ class Latency(ConstraintKind[LatencyConstraint]):
     fields = (
         FROM,
         TO,
-        Field("min", "bound", "lower bound", Value("lower bound of t(to) - t(from)", "time", "800 ms"),
-              detail="a time"),
-        Field("max", "bound", "upper bound", Value("upper bound of t(to) - t(from)", "time", "800 ms"),
-              detail="a time"),
+        Field(name="min", role="bound", phrase="lower bound",
+              value=Value("lower bound of t(to) - t(from)", "time", "800 ms"), detail="a time"),
+        Field(name="max", role="bound", phrase="upper bound",
+              value=Value("upper bound of t(to) - t(from)", "time", "800 ms"), detail="a time"),
     )
 
     def build(self, fields: Reader) -> LatencyConstraint:
-        return LatencyConstraint(fields.word("from"), fields.word("to"),
+        return LatencyConstraint(from_step=fields.word("from"), to_step=fields.word("to"),
                                  min_ns=fields.time_ns("min") if "min" in fields else None,
                                  max_ns=fields.time_ns("max") if "max" in fields else None)
 
@@ -65,8 +65,8 @@ class Latency(ConstraintKind[LatencyConstraint]):
     def check(self, c: LatencyConstraint) -> tuple[tuple[str, str], ...]:
         return min_max_problems(self.name, c.min_ns, c.max_ns)
 
-    def quantity(self, c: LatencyConstraint) -> Quantity:
-        return Quantity("latency", "ms")
+    def quantity(self, c: LatencyConstraint) -> MeasuredQuantity:
+        return MeasuredQuantity("latency", "ms")
 
     def formal(self, c: LatencyConstraint) -> str:
         term = f"{c.to_step} - {c.from_step}"
