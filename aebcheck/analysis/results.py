@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import Counterexample, Lane
-from aebcheck.analysis.evaluate import Quantity
+from aebcheck.analysis.evaluate import MeasuredQuantity
 from aebcheck.analysis.resultscheck import FORMAT as FORMAT  # re-exported: the format to_json writes
 from aebcheck.analysis.resultscheck import ResultsError as ResultsError  # re-exported: what from_json raises
 from aebcheck.analysis.resultscheck import check, parse
@@ -93,7 +93,7 @@ class RequirementResult:
     rationale: str
     derives_from: tuple[str, ...]
     constraint: ConstraintInfo
-    quantity: Quantity
+    quantity: MeasuredQuantity
     verdict: Verdict
     runs: int
     violations: int  # including missing
@@ -259,7 +259,7 @@ def _build(cls: type[D], data: Mapping[str, Any], **nested: Any) -> D:
 def _requirement(d: Mapping[str, Any]) -> RequirementResult:
     constraints.kind(d["constraint"]["kind"])  # the dossier shows it through its kind: unknown is malformed
     return _build(RequirementResult, d, constraint=_build(ConstraintInfo, d["constraint"]),
-                  quantity=_build(Quantity, d["quantity"]), summary=_build(Summary, d["summary"]),
+                  quantity=_build(MeasuredQuantity, d["quantity"]), summary=_build(Summary, d["summary"]),
                   histogram=_build(Histogram, d["histogram"]), interval=tuple(d["interval"]))
 
 

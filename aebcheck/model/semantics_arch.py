@@ -9,21 +9,17 @@ from __future__ import annotations
 
 import math
 from functools import partial
-from typing import TYPE_CHECKING
 
 from aebcheck import physics
 from aebcheck.model import registry
 from aebcheck.model import types as t
+from aebcheck.model.findings import Report
+from aebcheck.model.graph import find_cycle
 from aebcheck.model.problems import did_you_mean, pointer
 from aebcheck.model.units import format_ns, format_value
 
-if TYPE_CHECKING:  # pragma: no cover
-    from aebcheck.model.semantics import Report
-
 
 def check_architecture(model: t.Model, r: Report) -> None:
-    from aebcheck.model.semantics import find_cycle  # shared helper; avoids an import cycle
-
     cids = [c.id for c in model.components]
     fids = [f.id for f in model.functions]
     for link in model.links:
@@ -117,8 +113,8 @@ def _quiet_over_latency(model: t.Model, f: t.Function, slot: int, a: str, b: str
     if not isinstance(f.activation, t.Triggered) or spec is None or slot >= len(spec.inputs) \
             or spec.inputs[slot].triggers:
         return False
-    lat = next((lk.latency for lk in model.links if (lk.source, lk.target) == (a, b)), None)
-    return lat is not None and not (isinstance(lat, t.Fixed) and lat.value_ns == 0)
+    link = model.link_between(a, b)
+    return link is not None and not (isinstance(link.latency, t.Fixed) and link.latency.value_ns == 0)
 
 
 def _params(f: t.Function, base: str, r: Report) -> None:

@@ -70,7 +70,7 @@ def _layers(nodes: list[str], parents: Mapping[str, list[str]]) -> tuple[dict[st
 def written(model: Model, section: str, ident: str) -> Mapping[str, Any]:
     """The element ``ident`` of ``section`` (``"functions"``, ``"links"``) as the model
     document writes it: for the times as written, which the typed model holds in ns."""
-    elements: Mapping[str, Mapping[str, Any]] = model.document[section]  # type: ignore[assignment]
+    elements: Mapping[str, Mapping[str, Any]] = model.document[section]
     return elements[ident]
 
 

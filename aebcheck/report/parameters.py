@@ -57,7 +57,7 @@ def _leaves(node: Any, path: tuple[str, ...]) -> Iterator[tuple[tuple[str, ...],
             if str(key) in _NOT_PARAMETERS:
                 continue
             yield from _leaves(value, (*path, str(key)))
-    elif isinstance(node, list):
+    elif isinstance(node, (list, tuple)):  # the model's document is frozen: its lists are tuples
         for i, value in enumerate(node):
             yield from _leaves(value, (*path, str(i)))
     else:
@@ -116,7 +116,7 @@ def _describe(model: Model, path: tuple[str, ...]) -> str:
 def _defaults(model: Model) -> list[Parameter]:
     """Behavior parameters that the model leaves at the behavior's default (a list
     default: one parameter per element, as written ones)."""
-    functions: Mapping[str, Mapping[str, Any]] = model.document["functions"]  # type: ignore[assignment]
+    functions: Mapping[str, Mapping[str, Any]] = model.document["functions"]
     out = []
     for fn in model.functions:
         behavior = registry.current()[fn.behavior]

@@ -23,7 +23,7 @@ from typing import Any, assert_never, get_args
 
 from aebcheck.errors import AebcheckError
 from aebcheck.model.constraints import deceleration, detection, latency, quantity
-from aebcheck.model.constraints.base import ConstraintKind, Quantity, Span
+from aebcheck.model.constraints.base import ConstraintKind, MeasuredQuantity, Span
 from aebcheck.model.constraints.deceleration import DecelerationConstraint
 from aebcheck.model.constraints.detection import DetectionConstraint
 from aebcheck.model.constraints.latency import LatencyConstraint
@@ -129,7 +129,7 @@ __all__ = [
     "DecelerationConstraint",
     "DetectionConstraint",
     "LatencyConstraint",
-    "Quantity",
+    "MeasuredQuantity",
     "QuantityConstraint",
     "Span",
     "UnknownKind",

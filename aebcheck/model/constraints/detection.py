@@ -19,7 +19,7 @@ from aebcheck.model.constraints.base import (
     ConstraintKind,
     Field,
     Measured,
-    Quantity,
+    MeasuredQuantity,
     Reader,
     Shown,
     StepColumns,
@@ -45,8 +45,8 @@ class Detection(ConstraintKind[DetectionConstraint]):
     fields = (
         FROM,
         TO,
-        Field("within", "bound", "the time within which 'to' must follow 'from'",
-              Value("to must occur no later than this after from", "time", "800 ms"), required=True),
+        Field(name="within", role="bound", phrase="the time within which 'to' must follow 'from'",
+              value=Value("to must occur no later than this after from", "time", "800 ms"), required=True),
     )
 
     def build(self, fields: Reader) -> DetectionConstraint:
@@ -58,8 +58,8 @@ class Detection(ConstraintKind[DetectionConstraint]):
     def check(self, c: DetectionConstraint) -> tuple[tuple[str, str], ...]:
         return ()  # one required bound: nothing to relate
 
-    def quantity(self, c: DetectionConstraint) -> Quantity:
-        return Quantity("latency", "ms")
+    def quantity(self, c: DetectionConstraint) -> MeasuredQuantity:
+        return MeasuredQuantity("latency", "ms")
 
     def formal(self, c: DetectionConstraint) -> str:
         # the bounded quantity is the probability of no detection in time
