@@ -4,7 +4,9 @@
 is built from it here, so that:
 
 * the file size is bounded (refused by ``stat`` before anything is read),
-* nesting depth is bounded while composing (no RecursionError),
+* nesting depth and the number of nodes are bounded while composing (no
+  RecursionError; a file of a million list items is refused after
+  :data:`MAX_NODES` of them, before the rest is even parsed),
 * aliases are never expanded beyond :data:`MAX_NODES` nodes (a "billion laughs"
   file is refused after a few milliseconds) and a recursive alias is an error,
 * duplicate keys, merge keys, custom tags, NaN/inf and huge numbers are errors,
@@ -29,7 +31,7 @@ from aebcheck.model.problems import Mark, ModelError, Problem, pointer
 
 MAX_BYTES = 10 * 1024 * 1024  #: larger files are refused unread
 MAX_DEPTH = 64  #: nesting of mappings/lists
-MAX_NODES = 100_000  #: nodes after alias expansion (a real model has ~1000)
+MAX_NODES = 100_000  #: nodes, as written and after alias expansion (a real model has ~1000)
 MAX_INT = 2**63 - 1
 MAX_FLOAT = 1e15  #: larger plain numbers are typos, not parameters
 
@@ -69,20 +71,25 @@ class _Fatal(Exception):
 
 
 class _BoundedLoader(yaml.SafeLoader):
-    """SafeLoader that refuses nesting deeper than :data:`MAX_DEPTH` while composing."""
+    """SafeLoader that refuses, while composing, nesting deeper than :data:`MAX_DEPTH`
+    and more than :data:`MAX_NODES` nodes (keys, values and aliases as written):
+    the parser is lazy, so the rest of the file is never read."""
 
     def __init__(self, stream: str, path: str):
         super().__init__(stream)
         self._depth = 0
+        self._nodes = 0
         self._path = path
 
     def compose_node(self, parent, index):  # noqa: D401 (PyYAML API)
         self._depth += 1
+        self._nodes += 1
         try:
-            if self._depth > MAX_DEPTH:
+            if self._depth > MAX_DEPTH or self._nodes > MAX_NODES:
                 m = self.peek_event().start_mark
                 raise _Fatal(Mark(self._path, m.line + 1, m.column + 1),
-                             f"nesting deeper than {MAX_DEPTH} levels")
+                             f"nesting deeper than {MAX_DEPTH} levels" if self._depth > MAX_DEPTH else
+                             f"more than {MAX_NODES} nodes: too large for a model (a model has about 1000)")
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
@@ -209,8 +216,9 @@ class _Builder:
     def build(self, node: Node, ptr: str, depth: int, stack: tuple[int, ...]) -> object:
         self.count += 1
         if self.count > MAX_NODES:
+            # the composer counted at most MAX_NODES as written: the excess comes from aliases
             raise _Fatal(self._mark(node), f"the document expands to more than {MAX_NODES} nodes "
-                                          "(anchors and aliases repeated exponentially?)")
+                                          "through its aliases (anchors repeated exponentially?)")
         if id(node) in stack:
             raise _Fatal(self._mark(node), "recursive alias: a node contains itself")
         if depth > MAX_DEPTH:

@@ -43,7 +43,16 @@ def test_alias_bomb_stops_fast():
     start = time.monotonic()
     (msg,) = problems(text)
     assert time.monotonic() - start < 2
-    assert f"more than {MAX_NODES} nodes" in msg
+    assert f"more than {MAX_NODES} nodes through its aliases" in msg
+
+
+@pytest.mark.parametrize("head", ["a: [", "["])
+def test_too_many_nodes_stop_while_composing_and_do_not_blame_aliases(head):
+    # the file goes on past the limit and ends in a syntax error: refused at the limit,
+    # before the parser reaches the end (nothing is composed beyond MAX_NODES nodes)
+    (msg,) = problems(head + "1," * (MAX_NODES + 10) + " ]]]\n")
+    assert f"more than {MAX_NODES} nodes: too large for a model" in msg
+    assert "alias" not in msg and "invalid YAML" not in msg and "mapping" not in msg
 
 
 @pytest.mark.parametrize("text, fragment", [
