@@ -198,11 +198,11 @@ class Results:
 
     @classmethod
     def from_json(cls, text: str) -> "Results":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ResultsError(f"not JSON: {exc}") from None
-        return cls.from_dict(data)
+        """:meth:`from_dict` of the JSON ``text``, read within the limits of
+        :mod:`aebcheck.analysis.resultsfile`."""
+        from aebcheck.analysis.resultsfile import loads_bounded  # it imports this module
+
+        return cls.from_dict(loads_bounded(text))
 
 
 # --- serialisation -------------------------------------------------------------------

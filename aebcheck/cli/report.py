@@ -24,18 +24,15 @@ def report(
 ) -> None:
     """Render the homologation dossier from results.json (no simulation)."""
     from aebcheck.analysis.results import Results, ResultsError
+    from aebcheck.analysis.resultsfile import read_results_json
     from aebcheck.cli.common import stderr_console, write_dossier_or_exit
     from aebcheck.report import ReportError, parse_formats
 
     try:
         chosen = parse_formats(formats)
-        text = results.read_text(encoding="utf-8")
-        data = Results.from_json(text)
+        data = Results.from_dict(read_results_json(results))  # bounded: size, depth, values
     except (ReportError, ResultsError) as exc:
         typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        typer.echo(f"error: cannot read {results}: {exc}", err=True)
         raise typer.Exit(EXIT_BAD_INPUT) from None
     written = write_dossier_or_exit(data, str(out), chosen, stderr_console())
     for path in written:

@@ -18,15 +18,14 @@ Every failure is a :class:`~aebcheck.model.problems.Problem` with line and colum
 from __future__ import annotations
 
 import math
-import os
 import re
-import stat
 from dataclasses import dataclass, field
 
 import yaml
 from yaml.constructor import SafeConstructor
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
+from aebcheck.files import FileRefused, read_bounded
 from aebcheck.model.problems import Mark, ModelError, Problem, pointer
 
 MAX_BYTES = 10 * 1024 * 1024  #: larger files are refused unread
@@ -106,24 +105,9 @@ def read_text(path: str) -> str:
         return ModelError([Problem(path, line, col, "", message)])
 
     try:
-        st = os.stat(path)
-    except FileNotFoundError:
-        raise fail("no such file") from None
-    except OSError as exc:
-        raise fail(f"cannot read: {exc.strerror or exc}") from None
-    if stat.S_ISDIR(st.st_mode):
-        raise fail("is a directory, not a model file")
-    if not stat.S_ISREG(st.st_mode):
-        raise fail("not a regular file")  # a FIFO or device could block forever
-    if st.st_size > MAX_BYTES:
-        raise fail(f"file too large ({st.st_size} bytes; a model is at most {MAX_BYTES} bytes)")
-    try:
-        with open(path, "rb") as fh:
-            raw = fh.read(MAX_BYTES + 1)
-    except OSError as exc:
-        raise fail(f"cannot read: {exc.strerror or exc}") from None
-    if len(raw) > MAX_BYTES:  # grew since stat
-        raise fail(f"file too large (more than {MAX_BYTES} bytes)")
+        raw = read_bounded(path, MAX_BYTES, "a model")
+    except FileRefused as exc:
+        raise fail(str(exc)) from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
