@@ -18,9 +18,10 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import logging
-import os
 import threading
 from typing import Any, Callable
+
+from aebcheck.limits import available_cores
 
 #: the Dask extra's import error, turned into this message for the user
 DASK_MISSING = ("--executor dask needs the optional extra: pip install 'aebcheck[dask]' "
@@ -53,6 +54,15 @@ class DaskExecutor(cf.Executor):
     @property
     def client(self) -> Any:
         return self._client
+
+    @property
+    def max_workers(self) -> int | None:
+        """Threads of the cluster's workers now (how many chunks run at once; workers
+        may come and go), None when the scheduler does not say."""
+        try:
+            return sum(self._client.nthreads().values()) or None
+        except (OSError, TimeoutError, AttributeError):
+            return None
 
     def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> cf.Future:
         with self._lock:
@@ -98,7 +108,7 @@ def dask_executor(scheduler: str | None = None, *, workers: int | None = None,
                   retries: int = 2, timeout: float = 10.0) -> DaskExecutor:
     """Connect to the Dask scheduler at ``scheduler`` (``tcp://host:8786``), or
     start a :class:`distributed.LocalCluster` on loopback with ``workers``
-    single-threaded worker processes (default: the CPU count). ``timeout``:
+    single-threaded worker processes (default: the available cores). ``timeout``:
     seconds to wait for the scheduler."""
     try:
         from distributed import Client, LocalCluster
@@ -110,7 +120,7 @@ def dask_executor(scheduler: str | None = None, *, workers: int | None = None,
         except (OSError, TimeoutError) as exc:
             raise ExecutorError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
         return DaskExecutor(client, retries=retries)
-    n = workers or os.cpu_count() or 1
+    n = workers or available_cores()
     # loopback only: a sweep must not open ports to the network; no dashboard
     cluster = LocalCluster(host="127.0.0.1", n_workers=n, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=logging.ERROR)
@@ -118,11 +128,11 @@ def dask_executor(scheduler: str | None = None, *, workers: int | None = None,
 
 
 def local_executor(jobs: int | None = None) -> cf.Executor:
-    """Local worker processes (``jobs`` of them, default the CPU count) that ignore
+    """Local worker processes (``jobs`` of them, default the available cores) that ignore
     Ctrl-C, like the simulation's own pool: the main process stops them."""
     from aebcheck.sim.montecarlo import ignore_sigint
 
-    return cf.ProcessPoolExecutor(max_workers=jobs or os.cpu_count() or 1, initializer=ignore_sigint)
+    return cf.ProcessPoolExecutor(max_workers=jobs or available_cores(), initializer=ignore_sigint)
 
 
 def make_executor(kind: str = "local", *, jobs: int | None = None,

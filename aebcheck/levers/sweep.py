@@ -178,10 +178,10 @@ def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None 
     workers for the sweep, or inline when ``jobs == 1``); ``on_result(result, total)``
     is called after each, in grid order. Ctrl-C raises :class:`SweepInterrupted`.
 
-    With an executor the next configuration's chunks are queued before this one
-    is collected and judged, so the workers never wait for the judging nor for
-    the last chunk of a configuration; queues are FIFO, so configurations still
-    finish in order."""
+    With an executor the next configuration's first chunks (a window, see
+    :func:`~aebcheck.sim.montecarlo.submit_batch`) are queued before this one is
+    collected and judged, so the workers never wait for the judging nor for the
+    last chunks of a configuration; configurations are collected in order."""
     runs = plan.base.simulation.runs if runs is None else runs
     seed = plan.base.simulation.seed if seed is None else seed
     results: list[ConfigurationResult] = []
@@ -206,8 +206,8 @@ def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None 
 
 def _batches(models: tuple[Model, ...], runs: int, seed: int, pool: cf.Executor | None, jobs: int | None,
              chunk_size: int | None) -> Iterator[Batch]:
-    """Each model's batch, in order. With a pool the next model's chunks are queued
-    before this one's are collected; closing the generator cancels them."""
+    """Each model's batch, in order. With a pool the next model's first chunks are
+    queued before this one's are collected; closing the generator cancels them."""
     if pool is None:
         for model in models:
             yield simulate(model, runs, seed, jobs=1, chunk_size=chunk_size)

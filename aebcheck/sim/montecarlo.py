@@ -2,18 +2,24 @@
 
 Run ``i`` depends only on ``(model, seed, i)`` (see :mod:`aebcheck.sim.draws`), and
 :meth:`Batch.concat` orders rows by run index, so a batch is bit-identical
-whatever the executor, the number of workers or the chunking.
+whatever the executor, the number of workers or the chunking. Chunks are handed
+out lazily, at most a window of them in flight (:data:`WINDOW_PER_WORKER`), so
+that neither memory nor the wait for Ctrl-C grows with the number of runs.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import dataclasses
-import os
+import functools
 import signal
+import time
+from multiprocessing.connection import wait as wait_for_sentinels
+from typing import Callable, Iterator
 
 import numpy as np
 
+from aebcheck.limits import available_cores
 from aebcheck.model import types as t
 from aebcheck.sim import draws, interrupt
 from aebcheck.sim.run import plan_for, run_row
@@ -70,53 +76,100 @@ def default_chunk_size(runs: int, jobs: int) -> int:
     return max(1, min(5000, max(100, -(-runs // (8 * max(jobs, 1))))))
 
 
-def chunk_bounds(runs: int, start: int, jobs: int, chunk_size: int | None) -> list[tuple[int, int]]:
-    """``[(a, b), ...]``: runs ``start .. start + runs - 1`` in chunks (the last may be shorter)."""
+def chunk_bounds(runs: int, start: int, jobs: int, chunk_size: int | None) -> Iterator[tuple[int, int]]:
+    """``(a, b), ...``: runs ``start .. start + runs - 1`` in chunks (the last may be
+    shorter), made as they are taken, so that 10^12 runs cost no memory here."""
     if runs < 0 or start < 0:
         raise ValueError("runs and start must be >= 0")
     size = chunk_size or default_chunk_size(runs, jobs)
     stop = start + runs
-    return [(a, min(a + size, stop)) for a in range(start, stop, size)]
+    return ((a, min(a + size, stop)) for a in range(start, stop, size))
+
+
+#: chunks in flight (handed to the executor, not yet collected) per worker: each worker
+#: has a chunk queued behind the one it runs while results come back, and a sweep's
+#: batch queued ahead adds its own window; memory does not grow with the runs
+WINDOW_PER_WORKER = 4
+
+
+def workers(executor: cf.Executor, jobs: int | None) -> int:
+    """The workers to keep busy: ``jobs`` if given, else the executor's own number
+    (``max_workers`` of a Dask executor, ``_max_workers`` of the ``concurrent.futures``
+    pools), else the available cores."""
+    n = jobs or getattr(executor, "max_workers", None) or getattr(executor, "_max_workers", None)
+    return n if isinstance(n, int) and n > 0 else available_cores()
 
 
 class PendingBatch:
-    """The chunks of one batch, handed to an executor (:func:`submit_batch`);
-    :meth:`collect` waits for them. Lets a caller keep the workers busy with the
-    next batch while it judges this one."""
+    """The chunks of one batch on an executor (:func:`submit_batch`): at most
+    ``window`` in flight, the next handed out as one is collected. :meth:`collect`
+    waits for them. Its first window is queued at once, which lets a caller keep
+    the workers busy with the next batch while it judges this one."""
 
-    def __init__(self, model: t.Model, futures: list[cf.Future]):
+    def __init__(self, model: t.Model, submit: Callable[[int, int], cf.Future],
+                 bounds: Iterator[tuple[int, int]], window: int):
         self.model = model
-        self.futures = futures
+        self._submit = submit  # (start, stop) -> the chunk's future
+        self._bounds = bounds
+        self.window = max(1, window)
+        self.futures: list[cf.Future] = []  # in flight, in submission order
+
+    def fill(self) -> None:
+        """Hand out chunks until ``window`` are in flight or none is left; a Ctrl-C
+        request stops it before the next one (:func:`interrupt.checkpoint`)."""
+        while len(self.futures) < self.window:
+            interrupt.checkpoint()
+            bound = next(self._bounds, None)
+            if bound is None:
+                return
+            self.futures.append(self._submit(*bound))
 
     def collect(self, progress=None) -> Batch:
-        """The batch, once every chunk is in; ``progress(completed_runs)`` as they come.
-        Ctrl-C or a KeyboardInterrupt from ``progress``: the pending chunks are
-        cancelled and :class:`Interrupted` carries the completed runs."""
+        """The batch, once every chunk is in; ``progress(completed_runs)`` as they come
+        (in submission order among those that complete together). Ctrl-C or a
+        KeyboardInterrupt from ``progress``: the chunks in flight are cancelled, no
+        more are handed out, and :class:`Interrupted` carries the completed runs."""
         gathered = _Gathered(self.model, progress)
         try:
             with interrupt.deferred_sigint():
-                _collect(self.futures, gathered.add)
+                self.fill()
+                while self.futures:
+                    interrupt.checkpoint()
+                    ready, _ = cf.wait(self.futures, timeout=POLL_S, return_when=cf.FIRST_COMPLETED)
+                    done = [fut for fut in self.futures if fut in ready]
+                    self.futures = [fut for fut in self.futures if fut not in ready]
+                    for fut in done:
+                        gathered.add(fut.result())
+                    self.fill()
         except KeyboardInterrupt:
             self.cancel()
             raise gathered.interrupted() from None
+        except BaseException:  # a chunk failed: do not leave the rest running
+            self.cancel()
+            raise
         return gathered.batch()
 
     def cancel(self) -> None:
-        """Cancel the chunks not yet started (started ones finish, unread)."""
+        """Hand out no more chunks; cancel those in flight not yet started (started
+        ones finish, unread)."""
+        self._bounds = iter(())
         for fut in self.futures:
             fut.cancel()
 
 
 def submit_batch(model: t.Model, runs: int, seed: int, executor: cf.Executor, *, start: int = 0,
-                 jobs: int | None = None, chunk_size: int | None = None) -> PendingBatch:
-    """Hand runs ``start .. start + runs - 1`` to ``executor`` in chunks, without waiting."""
-    bounds = chunk_bounds(runs, start, jobs or os.cpu_count() or 1, chunk_size)
+                 jobs: int | None = None, chunk_size: int | None = None, window: int | None = None) -> PendingBatch:
+    """Hand runs ``start .. start + runs - 1`` to ``executor`` in chunks, without waiting:
+    the first ``window`` chunks now (default :data:`WINDOW_PER_WORKER` per worker, see
+    :func:`workers`), the others as :meth:`PendingBatch.collect` takes results in."""
+    n = workers(executor, jobs)
+    bounds = chunk_bounds(runs, start, n, chunk_size)
     # the workers need neither the document snapshot nor its origins (10 KB a chunk, not 33 KB)
     work = dataclasses.replace(model, document={}, origins={})
-    pending = PendingBatch(model, [])
+    pending = PendingBatch(model, functools.partial(executor.submit, simulate_chunk, work, seed), bounds,
+                           window or WINDOW_PER_WORKER * n)
     try:
-        for a, b in bounds:
-            pending.futures.append(executor.submit(simulate_chunk, work, seed, a, b))
+        pending.fill()
     except BaseException:
         pending.cancel()
         raise
@@ -150,7 +203,7 @@ def simulate(model: t.Model, runs: int, seed: int, *, start: int = 0, executor: 
     batches of adjacent ranges concatenate to the batch of their union).
 
     ``executor``: any ``concurrent.futures.Executor``; None: a process pool of
-    ``jobs`` workers (default ``os.cpu_count()``), or inline when ``jobs == 1``.
+    ``jobs`` workers (default: the available cores), or inline when ``jobs == 1``.
     ``progress(completed_runs)`` is called in this process as chunks finish.
 
     Ctrl-C (see :mod:`aebcheck.sim.interrupt`) or a KeyboardInterrupt raised by
@@ -158,13 +211,12 @@ def simulate(model: t.Model, runs: int, seed: int, *, start: int = 0, executor: 
     the chunks its workers hold and shuts down (a second Ctrl-C terminates the
     workers at once), and :class:`Interrupted` carries the completed runs.
     """
-    jobs = jobs or os.cpu_count() or 1
-    bounds = chunk_bounds(runs, start, jobs, chunk_size)
+    jobs = jobs or (None if executor is not None else available_cores())
     with interrupt.deferred_sigint():
         if executor is None and jobs == 1:
             gathered = _Gathered(model, progress)
             try:
-                for a, b in bounds:
+                for a, b in chunk_bounds(runs, start, 1, chunk_size):
                     interrupt.checkpoint()
                     gathered.add(simulate_chunk(model, seed, a, b))
             except KeyboardInterrupt:
@@ -174,7 +226,11 @@ def simulate(model: t.Model, runs: int, seed: int, *, start: int = 0, executor: 
         own = executor is None
         pool = cf.ProcessPoolExecutor(max_workers=jobs, initializer=ignore_sigint) if own else executor
         try:
-            return submit_batch(model, runs, seed, pool, start=start, jobs=jobs, chunk_size=chunk_size).collect(progress)
+            try:
+                pending = submit_batch(model, runs, seed, pool, start=start, jobs=jobs, chunk_size=chunk_size)
+            except KeyboardInterrupt:  # the first Ctrl-C, while the first chunks were handed out
+                raise Interrupted(empty_batch(model), 0) from None
+            return pending.collect(progress)
         except Interrupted:
             if own:
                 shutdown_pool(pool)
@@ -192,18 +248,6 @@ def simulate(model: t.Model, runs: int, seed: int, *, start: int = 0, executor: 
 POLL_S = 0.05
 
 
-def _collect(futures: list[cf.Future], finish) -> None:
-    """Call ``finish(batch)`` for each future as it completes (in submission order
-    among those that complete together); :func:`interrupt.checkpoint` in between."""
-    order = {fut: k for k, fut in enumerate(futures)}
-    pending = set(futures)
-    while pending:
-        interrupt.checkpoint()
-        ready, pending = cf.wait(pending, timeout=POLL_S, return_when=cf.FIRST_COMPLETED)
-        for fut in sorted(ready, key=order.__getitem__):
-            finish(fut.result())
-
-
 def shutdown_pool(pool: cf.Executor) -> None:
     """Shut ``pool`` down after Ctrl-C: cancel what is queued and let the workers
     finish the chunks they hold (the supported path, which cannot leave the pool's
@@ -217,26 +261,48 @@ def shutdown_pool(pool: cf.Executor) -> None:
         terminate_pool(pool)
 
 
+#: seconds :func:`terminate_pool` waits at each stage (SIGTERM, SIGKILL, the pool's thread)
+JOIN_S = 5.0
+
+
 def terminate_pool(pool: cf.ProcessPoolExecutor) -> None:
-    """Stop a process pool's workers now (they ignore SIGINT), without waiting for chunks.
+    """Stop a process pool's workers now (they ignore SIGINT), without waiting for
+    chunks; on return every worker has exited and been reaped.
 
     A worker killed while writing its result leaves a partial message in the
     result pipe, on which the pool's manager thread (and so interpreter exit)
     would block forever; closing this process's write end gives it EOF instead,
-    which the pool handles as a broken pool."""
+    which the pool handles as a broken pool. That thread then reaps the workers
+    itself: a worker it has reaped but not yet marked looks alive to this thread
+    (both call waitpid; the loser gets ECHILD), so the workers' exit is watched
+    through their sentinels, and the thread is waited for before the join."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
-    results = getattr(pool, "_result_queue", None)  # shutdown() drops the reference
+    results = getattr(pool, "_result_queue", None)  # shutdown() drops these references
+    manager = getattr(pool, "_executor_manager_thread", None)
     pool.shutdown(wait=False, cancel_futures=True)
-    for proc in processes:
-        if proc.is_alive():
-            proc.terminate()
-    for proc in processes:
-        proc.join(timeout=5)
-        if proc.is_alive():  # SIGTERM not acted on in time
-            proc.kill()
-            proc.join(timeout=5)
+    for stop in ("terminate", "kill"):  # SIGTERM, then SIGKILL for one that did not act on it in time
+        running = _running(processes, 0)
+        for proc in running:
+            getattr(proc, stop)()
+        if not _running(running, JOIN_S):
+            break
     writer = getattr(results, "_writer", None)
     if writer is not None:
         writer.close()
+    if manager is not None:
+        manager.join(timeout=JOIN_S)
+    for proc in processes:
+        proc.join(timeout=JOIN_S)  # marks it exited; at once, since it has exited
 
 
+def _running(processes: list, timeout: float) -> list:
+    """The processes that have not exited within ``timeout`` seconds (by their sentinels,
+    which do not reap them)."""
+    deadline = time.monotonic() + timeout
+    left = list(processes)
+    while left:
+        exited = wait_for_sentinels([p.sentinel for p in left], max(0.0, deadline - time.monotonic()))
+        left = [p for p in left if p.sentinel not in exited]
+        if not exited or time.monotonic() >= deadline:
+            break
+    return left

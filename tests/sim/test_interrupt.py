@@ -131,10 +131,11 @@ def test_ctrl_c_inside_the_futures_locks_stops_a_sweep_with_exit_130(tmp_path):
     assert not any(tmp_path.iterdir())
 
 
-def test_a_second_ctrl_c_while_the_first_is_handled_stops_the_workers_at_once(baseline, own_pools, monkeypatch):
+def _forced_stop(baseline, pools, monkeypatch) -> list:
+    """A second Ctrl-C while the first is handled; returns the workers as they were."""
     import aebcheck.sim.montecarlo as mc
 
-    pools, procs = own_pools, []
+    procs: list = []
 
     def first_ctrl_c(completed):
         procs.extend(pools[0]._processes.values())  # the workers, while they run
@@ -147,4 +148,40 @@ def test_a_second_ctrl_c_while_the_first_is_handled_stops_the_workers_at_once(ba
     with pytest.raises(mc.Interrupted) as info:
         mc.simulate(baseline, 100_000, 3, jobs=2, chunk_size=500, progress=first_ctrl_c)
     assert info.value.forced and info.value.completed == 0 and info.value.partial.runs == 0
+    return procs
+
+
+def test_a_second_ctrl_c_while_the_first_is_handled_stops_the_workers_at_once(baseline, own_pools, monkeypatch):
+    procs = _forced_stop(baseline, own_pools, monkeypatch)
+    assert len(procs) == 2 and all(not p.is_alive() for p in procs)
+
+
+def test_the_forced_stop_waits_for_the_pool_that_reaps_the_workers(baseline, own_pools, monkeypatch):
+    """The pool's manager thread reaps the terminated workers too. What a loaded machine
+    once showed, made likely: that thread reaps a worker first (waitpid) and records it
+    late, so this thread's waitpid fails (ECHILD) and the worker still looks alive here,
+    unless the forced stop waits for that thread."""
+    import multiprocessing.popen_fork as popen_fork
+    import os
+    import time
+
+    poll, late = popen_fork.Popen.poll, [1.5]  # seconds the manager thread takes to record its first reap
+
+    def slow_to_record(self, flag=os.WNOHANG):
+        if self.returncode is not None:
+            return self.returncode
+        if threading.current_thread() is threading.main_thread():
+            time.sleep(0.2)  # let the manager thread reap first
+            return poll(self, flag)
+        try:
+            pid, status = os.waitpid(self.pid, flag)
+        except ChildProcessError:
+            return None
+        if pid == self.pid:
+            time.sleep(late.pop() if late else 0)  # reaped; the exit code is recorded only now
+            self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    monkeypatch.setattr(popen_fork.Popen, "poll", slow_to_record)
+    procs = _forced_stop(baseline, own_pools, monkeypatch)
     assert len(procs) == 2 and all(not p.is_alive() for p in procs)

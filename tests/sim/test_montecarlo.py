@@ -165,3 +165,69 @@ def test_start_simulates_a_later_range_that_concatenates_to_the_whole(baseline):
     assert_same(whole, Batch.concat([later, simulate(baseline, 120, 12, jobs=1)]))
     with pytest.raises(ValueError):
         simulate(baseline, 10, 12, start=-1)
+
+
+class Recording(cf.Executor):
+    """An executor that records every chunk handed to it and runs each at once
+    (``inline``) or never (its futures stay pending)."""
+
+    def __init__(self, inline: bool = True, on_submit=None):
+        self.inline, self.on_submit = inline, on_submit
+        self.futures: list[cf.Future] = []
+
+    def submit(self, fn, /, *args, **kwargs):
+        fut: cf.Future = cf.Future()
+        self.futures.append(fut)
+        if self.on_submit is not None:
+            self.on_submit(len(self.futures))
+        if self.inline:
+            fut.set_result(fn(*args, **kwargs))
+        return fut
+
+
+def test_chunks_are_handed_out_lazily_a_bounded_window_at_a_time(baseline):
+    from aebcheck.sim.montecarlo import WINDOW_PER_WORKER, submit_batch
+
+    pending = submit_batch(baseline, 10**6, 5, Recording(inline=False), jobs=2, chunk_size=100)  # 10 000 chunks
+    assert len(pending.futures) == WINDOW_PER_WORKER * 2
+    pending.cancel()
+    assert all(f.cancelled() for f in pending.futures)
+    ex = Recording()
+    pending = submit_batch(baseline, 1000, 5, ex, jobs=2, chunk_size=50)  # 20 chunks, a window of 8
+    assert len(ex.futures) == 8
+    assert_same(pending.collect(), simulate(baseline, 1000, 5, jobs=1))
+    assert len(ex.futures) == 20  # the rest handed out as results came in
+
+
+@pytest.mark.parametrize("window", [1, 3])
+def test_a_small_window_on_a_pool_gives_the_same_batch(baseline, window):
+    from aebcheck.sim.montecarlo import submit_batch
+
+    with cf.ThreadPoolExecutor(2) as pool:
+        got = submit_batch(baseline, 600, 42, pool, chunk_size=45, window=window).collect()
+    assert_same(got, simulate(baseline, 600, 42, jobs=1))
+
+
+def test_ctrl_c_while_handing_out_chunks_stops_before_the_next(baseline):
+    import signal
+
+    def ctrl_c_at_the_third(n):
+        if n == 3:
+            signal.raise_signal(signal.SIGINT)  # deferred: a request the submit loop acts on
+
+    ex = Recording(inline=False, on_submit=ctrl_c_at_the_third)
+    with pytest.raises(Interrupted) as info:
+        simulate(baseline, 10**6, 5, executor=ex, jobs=4, chunk_size=100)
+    assert not info.value.forced and info.value.completed == 0
+    assert len(ex.futures) == 3 and all(f.cancelled() for f in ex.futures)
+
+
+def test_a_failing_chunk_cancels_the_chunks_in_flight(baseline):
+    from aebcheck.sim.montecarlo import submit_batch
+
+    ex = Recording(inline=False)
+    pending = submit_batch(baseline, 10_000, 5, ex, jobs=1, chunk_size=100)
+    ex.futures[0].set_exception(RuntimeError("worker lost"))
+    with pytest.raises(RuntimeError, match="worker lost"):
+        pending.collect()
+    assert len(ex.futures) == 4 and all(f.cancelled() for f in ex.futures[1:])
