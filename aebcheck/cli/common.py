@@ -133,6 +133,19 @@ def write_dossier_or_exit(results: "Results", out: str, formats: "tuple[str, ...
     raise typer.Exit(EXIT_BAD_INPUT)
 
 
+def capped_jobs(jobs: int | None, err: Console, remote: bool = False) -> int | None:
+    """``--jobs``, at most :func:`aebcheck.limits.max_jobs` local workers: more is capped
+    with a warning, since the results are the same for any number. ``remote``: the
+    workers are a Dask scheduler's, ``--jobs`` only sizes the chunks (not capped)."""
+    from aebcheck.limits import JOBS_PER_CORE, available_cores, max_jobs
+
+    if jobs is None or remote or jobs <= max_jobs():
+        return jobs
+    err.print(f"warning: --jobs {jobs} is more than {JOBS_PER_CORE} x the {available_cores()} available cores; "
+              f"using {max_jobs()} workers (the results are the same for any number)", markup=False)
+    return max_jobs()
+
+
 def open_executor(kind: str, jobs: int | None, scheduler: str | None, err: Console) -> "cf.Executor":
     """The executor of ``--executor``/``--scheduler``, or the error on stderr and exit 2."""
     from aebcheck.levers.executors import ExecutorError, make_executor

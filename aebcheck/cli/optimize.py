@@ -18,8 +18,9 @@ import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
-from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
+from aebcheck.cli.common import (capped_jobs, console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell, write_output)
+from aebcheck.limits import MAX_RUNS
 
 
 def evidence_table(opt, title: str):
@@ -63,8 +64,8 @@ def optimize(
     lever: str = typer.Option(..., "--lever", metavar="PATH", help="The lever's model path, e.g. functions.data_acquisition.activation.periodic.frequency."),
     range_: str = typer.Option(..., "--range", metavar="LO..HI", help="The values to search, e.g. 10Hz..20Hz (or LO..HI:STEP)."),
     goal: str = typer.Option("min", "--goal", help="min: the smallest passing value (the lever helps as it grows); max: the largest."),
-    runs: int = typer.Option(2000, "--runs", "-n", min=1, help="Runs of a first evaluation at a value."),
-    max_runs: Optional[int] = typer.Option(None, "--max-runs", min=1, help="Cap of the adaptive runs at an inconclusive value [default: 16 x --runs]."),
+    runs: int = typer.Option(2000, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs of a first evaluation at a value."),
+    max_runs: Optional[int] = typer.Option(None, "--max-runs", min=1, max=MAX_RUNS, help=f"Cap of the adaptive runs at an inconclusive value [default: 16 x --runs, at most {MAX_RUNS}]."),
     tolerance: Optional[str] = typer.Option(None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."),
     seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed of every evaluation [default: the model's]."),
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers [default: all cores]."),
@@ -87,7 +88,7 @@ def optimize(
     if goal not in ("min", "max"):
         err.print(f"error: --goal must be min or max, got {goal!r}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
-    cap = max_runs if max_runs is not None else 16 * runs
+    cap = max_runs if max_runs is not None else min(16 * runs, MAX_RUNS)
     if cap < runs:
         err.print(f"error: --max-runs ({cap}) must be at least --runs ({runs})", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
@@ -108,6 +109,7 @@ def optimize(
         if not quiet:
             err.print(f"{lever}={value.text}: {result.runs} runs -> {verdict_cell(result.verdict)}", highlight=False)
 
+    jobs = capped_jobs(jobs, err, remote=scheduler is not None)
     pool = open_executor(executor, jobs, scheduler, err)
     interrupted = False
     try:

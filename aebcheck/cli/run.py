@@ -18,8 +18,9 @@ import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
-from aebcheck.cli.common import (console, created_or_exit, fmt_rate, load_or_exit, parse_sets, show_progress,
-                                 stderr_console, verdict_cell, write_dossier_or_exit, write_output)
+from aebcheck.cli.common import (capped_jobs, console, created_or_exit, fmt_rate, load_or_exit, parse_sets,
+                                 show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
+from aebcheck.limits import MAX_RUNS
 
 if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --help
     from aebcheck.analysis import Results
@@ -87,7 +88,7 @@ def exit_code(results: "Results", allow_inconclusive: bool) -> int:
 
 def run(
     model: Path = typer.Argument(..., help="The model YAML file."),
-    runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, help="Monte Carlo runs (default: the model's simulation.runs)."),
+    runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Monte Carlo runs (default: the model's simulation.runs)."),
     seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed (default: the model's simulation.seed)."),
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Worker processes (default: all cores); the results are the same for any number."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
@@ -125,7 +126,7 @@ def run(
         out = str(Path("reports") / loaded.name)
     n = runs if runs is not None else loaded.simulation.runs
     s = seed if seed is not None else loaded.simulation.seed
-    results = execute(loaded, runs=n, seed=s, jobs=jobs, progress=show_progress(quiet), err=err,
+    results = execute(loaded, runs=n, seed=s, jobs=capped_jobs(jobs, err), progress=show_progress(quiet), err=err,
                       overrides=overrides, created=created)
     con = console(stderr=json_out == "-")  # stdout stays pure JSON with --json -
     if results is None:

@@ -18,9 +18,10 @@ import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK
-from aebcheck.cli.common import (console, created_or_exit, fmt_rate, open_executor, parse_sets,
+from aebcheck.cli.common import (capped_jobs, console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell)
 from aebcheck.files import write_atomic
+from aebcheck.limits import MAX_RUNS
 
 if TYPE_CHECKING:
     from aebcheck.levers.sweep import ConfigurationResult
@@ -56,7 +57,7 @@ def sweep(
                                    help="A lever and its values: PATH=V1,V2,... or ranges LO..HI:STEP, e.g. "
                                         "functions.data_acquisition.activation.periodic.frequency=10Hz..20Hz:2.5Hz "
                                         "(repeatable: the grid of every combination)."),
-    runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, help="Runs per configuration [default: the model's simulation.runs]."),
+    runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs per configuration [default: the model's simulation.runs]."),
     seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed of every configuration [default: the model's]."),
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers (local processes, or LocalCluster workers) [default: all cores]."),
     executor: str = typer.Option("local", "--executor", help="local (worker processes) or dask (needs aebcheck[dask])."),
@@ -95,6 +96,7 @@ def sweep(
             err.print(f"[{result.configuration.index + 1}/{total}] {result.configuration.label}: "
                       f"{verdict_cell(result.verdict)}", highlight=False)
 
+    jobs = capped_jobs(jobs, err, remote=scheduler is not None)
     pool = open_executor(executor, jobs, scheduler, err)
     interrupted = False
     try:

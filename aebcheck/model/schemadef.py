@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from aebcheck.limits import MAX_RUNS
 from aebcheck.model.behaviors import BEHAVIORS, SCENARIO_EVENTS
 from aebcheck.model.types import LEVELS, QUANTITIES, QUANTITY_DIMENSIONS
 from aebcheck.model.units import SI_UNIT
@@ -255,7 +256,7 @@ def _document() -> dict:
                 "t_response": qty("duration of the linear ramp", "time", False, "0.6 s"),
             }, ("a_const", "t_response"))}, ("braking",)),
             "simulation": obj("Monte Carlo settings", {
-                "runs": {"type": "integer", "description": "number of runs", "minimum": 1, "maximum": 10**8},
+                "runs": {"type": "integer", "description": "number of runs", "minimum": 1, "maximum": MAX_RUNS},
                 "seed": {"type": "integer", "description": "random seed", "minimum": 0, "maximum": 2**63 - 1},
                 "horizon": qty("simulated time per run", "time", True, "30 s"),
             }),
