@@ -112,5 +112,6 @@ def detection_probability_array(d, r_g: float, r_max: float, lam: float = 1.0):
     import numpy as np
 
     d = np.asarray(d, dtype=float)
-    p = np.exp(-lam * (d - r_g) / (r_max - r_g))
+    with np.errstate(over="ignore"):  # far inside r_g the exponent overflows; np.where drops it
+        p = np.exp(-lam * (d - r_g) / (r_max - r_g))
     return np.where(d <= r_g, 1.0, np.where(d > r_max, 0.0, p))

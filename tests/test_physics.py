@@ -82,3 +82,14 @@ def test_min_braking_speed_is_half_the_ramp_speed_loss():
     # a t_r / 2 = 4 m/s^2 x 0.6 s / 2 = 1.2 m/s: the speed lost during the response phase
     assert ph.min_braking_speed(A, TR) == pytest.approx(1.2)
     assert ph.remaining_speed(ph.min_braking_speed(A, TR), A, TR) == pytest.approx(0.0)
+
+
+def test_the_vectorised_sensor_model_far_inside_r_g_is_1_without_an_overflow_warning():
+    import warnings
+
+    import numpy as np
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # exp(+large) overflows there; the value is dropped by np.where
+        p = ph.detection_probability_array(np.array([-1e6, 100.0, 150.0, 200.0]), 136.44, 160.44)
+    assert p.tolist()[:2] == [1.0, 1.0] and 0 < p[2] < 1 and p[3] == 0.0

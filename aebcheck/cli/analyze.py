@@ -70,7 +70,7 @@ def analyze(
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. functions.data_acquisition.activation.periodic.frequency=20Hz (repeatable)."),
 ) -> None:
     """Analytic bounds, design quantities and exact violation probabilities."""
-    from aebcheck.analysis.analytic import analyze as run_analysis
+    from aebcheck.analysis.analytic import analyze as run_analysis, not_computed
     from aebcheck.cli.common import console, load_or_exit, parse_sets, stderr_console, write_output
 
     err = stderr_console()
@@ -85,8 +85,11 @@ def analyze(
         out.print("Exact probabilities assume: " + "; ".join(conds), markup=False, highlight=False)
     elif report.exact_note:
         out.print(f"No exact probabilities: {report.exact_note}", markup=False, highlight=False)
+    data = report.to_dict()
+    for line in not_computed(data):  # over the work bound: the bounds above still hold
+        out.print(line, markup=False, highlight=False)
     if json_out is not None:
-        write_output(json_out, json.dumps(report.to_dict(), indent=2) + "\n", err)
+        write_output(json_out, json.dumps(data, indent=2) + "\n", err)
     raise typer.Exit(EXIT_OK)
 
 

@@ -62,14 +62,18 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
 def _analytic(model: "Model", err: Console) -> dict | None:
     """The analytic evaluation as JSON data; None (with a warning) if it fails, since it
     only cross-checks the simulation and must not keep the verdicts from being written."""
+    from aebcheck.analysis.analytic import not_computed
     from aebcheck.analysis.assemble import analytic_data
 
     try:
-        return analytic_data(model)
+        data = analytic_data(model)
     except Exception as exc:  # noqa: BLE001 - a defect there must not cost the run
         err.print(f"warning: analytic evaluation failed ({type(exc).__name__}: {exc}); "
                   "results and dossier omit it", markup=False)
         return None
+    for line in not_computed(data):  # over the analysis's work bound; the rest of it stands
+        err.print(f"note: analytic evaluation: {line}", markup=False)
+    return data
 
 
 def _partial(model: "Model", exc, opts: dict) -> "Results | None":

@@ -9,6 +9,6 @@ it, and the paper's design quantities. Modules: ``paths`` (steps -> functions),
 ``quadrature`` and ``exact`` (probabilities), ``report`` (assembly).
 """
 
-from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis, analyze
+from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis, analyze, not_computed
 
-__all__ = ["analyze", "AnalyticReport", "ConstraintAnalysis"]
+__all__ = ["analyze", "not_computed", "AnalyticReport", "ConstraintAnalysis"]

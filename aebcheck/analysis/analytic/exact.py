@@ -27,8 +27,8 @@ import numpy as np
 
 from aebcheck import physics
 from aebcheck.analysis.analytic.paths import bounds_of, data_paths, find_link
-from aebcheck.analysis.analytic.quadrature import (Sampler, no_detection, no_detection_kinks, piecewise_gauss,
-                                                   uniform_sum_cdf)
+from aebcheck.analysis.analytic.quadrature import (Sampler, kink_count, no_detection, no_detection_kinks, pieces,
+                                                   piecewise_gauss, sample_count, uniform_sum_cdf)
 from aebcheck.model.types import Choice, FixedValue, Model, Periodic
 
 NS = 1e-9
@@ -36,8 +36,26 @@ NS = 1e-9
 COARSE, FINE = 16, 32
 
 
+#: most points (detection probabilities, the candidate kinks of F, the terms of the brake
+#: waits' distribution) that one exact probability may evaluate, counted before it starts
+#: (docs/analytic.md, "Bounded work"): about 3 s, in blocks of 16 MB. The shipped models
+#: need at most 4e6, a 200 Hz sensor in the baseline 6e7.
+MAX_POINTS = 10**8
+#: what a probability over the bound says instead of a value
+TOO_LARGE = "not computed: too large"
+
+
 class NotExact(ValueError):
     """The model lies outside the assumptions of the exact integration (message: which)."""
+
+
+class TooLarge(Exception):
+    """An exact probability whose integration would evaluate more than :data:`MAX_POINTS`
+    points; it is not computed (the bounds still are)."""
+
+    def __init__(self, points: float):
+        super().__init__(f"{TOO_LARGE} ({points:.3g} points > {MAX_POINTS:.3g})")
+        self.points = points
 
 
 @dataclass(frozen=True)
@@ -185,6 +203,13 @@ CONDITIONS = (
 )
 
 
+def _bounded(points: float) -> None:
+    """:class:`TooLarge` unless ``points`` (a cost known before the work starts) is within
+    :data:`MAX_POINTS`."""
+    if not points <= MAX_POINTS:  # NaN too
+        raise TooLarge(points)
+
+
 def _estimate(compute, method: str, extra: tuple[str, ...] = ()) -> ExactProbability:
     fine, coarse = compute(FINE), compute(COARSE)
     return ExactProbability(float(fine), float(max(abs(fine - coarse), 1e-15)), method, CONDITIONS + extra)
@@ -192,28 +217,72 @@ def _estimate(compute, method: str, extra: tuple[str, ...] = ()) -> ExactProbabi
 
 def acquisition_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
     """``P(acquisition step - t0 > deadline)``: no successful sample at ``x <= deadline - offset``."""
+    c = deadline - ref.acq_offset
+    _bounded(sum(3 * n * sample_count(ref.sampler_at(v), c) for v, _ in ref.speeds for n in (FINE, COARSE)))
+
     def compute(n: int) -> float:
-        return sum(w * float(no_detection(ref.sampler_at(v), np.array([deadline - ref.acq_offset]), n)[0])
-                   for v, w in ref.speeds)
+        return sum(w * float(no_detection(ref.sampler_at(v), np.array([c]), n)[0]) for v, w in ref.speeds)
     return _estimate(compute, "F(deadline), Gauss-Legendre over the sampler phase")
 
 
-def _lateness_integral(ref: ReferenceChain, v: float, n: int, g, g_breaks) -> float:
-    """``(1/T) int_0^T sum_k P(K = k | u) g(k, u) du`` for one speed."""
-    s, T = ref.sampler_at(v), ref.predictor_period
-    xw = ref.crossing(ref.warn_threshold, v)
-    kmax = max(1, math.ceil((s.x_g + s.period + ref.avail_delay - xw) / T) + 1)
-    breaks = list(g_breaks(xw, kmax, v))
-    for k in range(1, kmax + 1):
-        shift = xw + (k - 1) * T - ref.avail_delay
-        breaks += [c - shift for c in no_detection_kinks(s, shift, shift + T)]
+@dataclass(frozen=True)
+class _Grid:
+    """The lateness integral at one speed ``v`` (weight ``w``): the sampler, the warning
+    crossing ``xw``, the lateness periods ``kmax`` and the breaks of the integrand in ``u``."""
+
+    v: float
+    w: float
+    sampler: Sampler
+    xw: float
+    kmax: int
+    breaks: tuple[float, ...]
+
+    def points(self, ref: ReferenceChain, n: int, g_terms: float) -> float:
+        """What :func:`_lateness_integral` evaluates: ``kmax`` values of ``F`` per node
+        (each ``3 n sample_count`` detection probabilities), ``g_terms`` per node and lateness."""
+        nodes = len(pieces(0.0, ref.predictor_period, list(self.breaks))[0]) * n
+        c_max = self.xw + self.kmax * ref.predictor_period - ref.avail_delay
+        return self.kmax * nodes * 3 * n * sample_count(self.sampler, c_max) + (self.kmax + 1) * nodes * g_terms
+
+
+def _grids(ref: ReferenceChain, g_breaks, g_terms: float) -> list[_Grid]:
+    """Every speed's :class:`_Grid`, once the work is known to be within :data:`MAX_POINTS`:
+    first what the breaks cost (and the least the integration can), from the model
+    alone; then, from the breaks, the exact count of the integration's points."""
+    T, first = ref.predictor_period, []
+    for v, w in ref.speeds:
+        s, xw = ref.sampler_at(v), ref.crossing(ref.warn_threshold, v)
+        x = (s.x_g + s.period + ref.avail_delay - xw) / T  # periods until a detection is certain
+        first.append((v, w, s, xw, max(1, math.ceil(x) + 1) if math.isfinite(x) else math.inf))
+    # the kinks of F in every period (no_detection_kinks), and at least one piece of n nodes per lateness
+    _bounded(sum(kmax * (kink_count(s, T) + 3 * FINE * FINE) for _, _, s, _, kmax in first))
+    grids = []
+    for v, w, s, xw, kmax in first:
+        breaks = list(g_breaks(xw, int(kmax), v))
+        for k in range(1, int(kmax) + 1):
+            shift = xw + (k - 1) * T - ref.avail_delay
+            breaks += [c - shift for c in no_detection_kinks(s, shift, shift + T)]
+        grids.append(_Grid(v, w, s, xw, int(kmax), tuple(breaks)))
+    _bounded(sum(grid.points(ref, n, g_terms) for grid in grids for n in (FINE, COARSE)))
+    return grids
+
+
+def _lateness_integral(ref: ReferenceChain, grid: _Grid, n: int, g) -> float:
+    """``(1/T) int_0^T sum_k P(K = k | u) g(k, u) du`` at the grid's speed."""
+    s, T, xw, kmax, v = grid.sampler, ref.predictor_period, grid.xw, grid.kmax, grid.v
 
     def integrand(u: np.ndarray) -> np.ndarray:
         c = np.concatenate([xw + u + (k - 1) * T - ref.avail_delay for k in range(1, kmax + 1)])
         surv = np.vstack([np.ones_like(u), no_detection(s, c, n).reshape(kmax, u.size), np.zeros_like(u)])
         return sum((surv[k] - surv[k + 1]) * g(k, u, xw, v) for k in range(kmax + 1))
 
-    return piecewise_gauss(integrand, 0.0, T, breaks, n) / T
+    return piecewise_gauss(integrand, 0.0, T, list(grid.breaks), n) / T
+
+
+def _lateness_sum(ref: ReferenceChain, g, g_breaks, g_terms: float):
+    """``compute(n)``: the lateness integral summed over the speeds (weighted)."""
+    grids = _grids(ref, g_breaks, g_terms)
+    return lambda n: sum(grid.w * _lateness_integral(ref, grid, n, g) for grid in grids)
 
 
 def warning_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
@@ -226,7 +295,7 @@ def warning_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
     def g_breaks(xw, kmax, v):
         return [deadline - ref.warn_delay - xw - k * T for k in range(kmax + 1)]
 
-    return _estimate(lambda n: sum(w * _lateness_integral(ref, v, n, g, g_breaks) for v, w in ref.speeds),
+    return _estimate(_lateness_sum(ref, g, g_breaks, 1),
                      "sum over the warning's lateness K, Gauss-Legendre over the predictor phase")
 
 
@@ -254,11 +323,10 @@ def lead_short(ref: ReferenceChain, minimum: float) -> ExactProbability:
         delta = ref.crossing(ref.brake_threshold, v) - xw
         return [delta - j * T for j in range(-1, int(delta / T) + 2)]
 
-    def compute(n: int) -> float:
-        return sum(w * _lateness_integral(ref, v, n, g, g_breaks) for v, w in ref.speeds)
-
-    return _estimate(compute, "sum over the warning's lateness K, brake waits in closed form, "
-                              "Gauss-Legendre over the predictor phase",
+    terms = 2 ** sum(1 for w in ref.brake_waits if w > 0)  # of uniform_sum_cdf, per value
+    return _estimate(_lateness_sum(ref, g, g_breaks, terms),
+                     "sum over the warning's lateness K, brake waits in closed form, "
+                     "Gauss-Legendre over the predictor phase",
                      ("the brake decision's activation always has a detection (checked)",))
 
 

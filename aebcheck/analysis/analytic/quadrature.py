@@ -41,6 +41,26 @@ class Sampler:
         return (self.r_max - self.r_g) / self.v
 
 
+def sample_count(s: Sampler, c_max: float) -> float:
+    """Samples per phase that :func:`no_detection` multiplies for ``c <= c_max``.
+
+    Those at or before ``c_max``, but none beyond the first two periods after
+    ``x_g``: one of those samples surely succeeds (``p = 1``), which makes ``F``
+    exactly 0 whatever the later ones. A float, ``inf`` for absurd inputs, so that
+    the work can be bounded before anything is allocated."""
+    reach = min(max(c_max, 0.0), s.x_g + 2 * s.period)
+    return math.ceil(reach / s.period) + 2 if math.isfinite(reach / s.period) else math.inf
+
+
+def kink_count(s: Sampler, width: float) -> float:
+    """How many candidates :func:`no_detection_kinks` tries in an interval of ``width``."""
+    return 2 * (width / s.period + 3)
+
+
+#: float64 elements of one block of :func:`no_detection`'s 4-d arrays (16 MB each)
+BLOCK_ELEMENTS = 2**21
+
+
 def _gauss(n: int) -> tuple[np.ndarray, np.ndarray]:
     x, w = np.polynomial.legendre.leggauss(n)
     return (x + 1.0) / 2.0, w / 2.0  # on [0, 1]
@@ -59,22 +79,26 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
     out = np.empty_like(c)
     T = s.period
     nodes, weights = _gauss(n)
-    kmax = int(math.ceil(max(float(c.max()), 0.0) / T)) + 2
+    kmax = int(sample_count(s, float(c.max())))
     ks = np.arange(kmax) * T
-    for lo in range(0, c.size, 512):  # chunks bound the memory of the 4-d arrays
-        cc = c[lo:lo + 512]
+    # blocks of values of c (and, for many samples, of samples) bound the memory of the 4-d arrays
+    rows = max(1, min(512, BLOCK_ELEMENTS // (3 * n * kmax)))
+    step = max(1, BLOCK_ELEMENTS // (3 * n * rows))
+    for lo in range(0, c.size, rows):
+        cc = c[lo:lo + rows]
         rc = np.where(cc >= 0, np.mod(cc, T), 0.0)
         rg = math.fmod(s.x_g, T)
         b = np.sort(np.stack([rc, np.full_like(cc, rg)], axis=1), axis=1)
         edges = np.concatenate([np.zeros((cc.size, 1)), b, np.full((cc.size, 1), T)], axis=1)
         width = np.diff(edges, axis=1)  # (m, 3)
         sigma = edges[:, :3, None] + width[:, :, None] * nodes[None, None, :]  # (m, 3, n)
-        x = sigma[..., None] + ks  # (m, 3, n, k)
-        p = physics.detection_probability_array(s.r_max - s.v * x, s.r_g, s.r_max, s.lam)
-        factor = np.where(x <= cc[:, None, None, None], 1.0 - p, 1.0)
-        integrand = factor.prod(axis=-1)
+        integrand = np.ones(sigma.shape)
+        for k0 in range(0, kmax, step):
+            x = sigma[..., None] + ks[k0:k0 + step]  # (m, 3, n, k)
+            p = physics.detection_probability_array(s.r_max - s.v * x, s.r_g, s.r_max, s.lam)
+            integrand *= np.where(x <= cc[:, None, None, None], 1.0 - p, 1.0).prod(axis=-1)
         val = (integrand * weights).sum(axis=-1) * width
-        out[lo:lo + 512] = np.where(cc < 0, 1.0, val.sum(axis=-1) / T)
+        out[lo:lo + rows] = np.where(cc < 0, 1.0, val.sum(axis=-1) / T)
     return out
 
 
@@ -82,13 +106,11 @@ def no_detection_kinks(s: Sampler, lo: float, hi: float) -> list[float]:
     """Values of ``c`` in ``(lo, hi)`` where ``F`` has a kink: multiples of the
     period, and ``x_g`` plus multiples of it."""
     T = s.period
-    pts = []
+    pts: list[float] = []
     for base in (0.0, s.x_g):
         k0 = math.floor((lo - base) / T)
-        for k in range(k0, k0 + int((hi - lo) / T) + 3):
-            c = base + k * T
-            if lo < c < hi and c >= 0.0:
-                pts.append(c)
+        c = base + np.arange(k0, k0 + int((hi - lo) / T) + 3) * T  # the candidates of kink_count
+        pts += c[(lo < c) & (c < hi) & (c >= 0.0)].tolist()
     return pts
 
 
@@ -110,15 +132,20 @@ def uniform_sum_cdf(z: np.ndarray, widths: tuple[float, ...]) -> np.ndarray:
     return np.clip(total / (math.factorial(m) * math.prod(ws)), 0.0, 1.0)
 
 
-def piecewise_gauss(f, lo: float, hi: float, breaks: list[float], n: int) -> float:
-    """``int_lo^hi f`` (``f`` vectorised), ``n``-point Gauss-Legendre per piece between
-    the sorted, de-duplicated ``breaks`` inside ``(lo, hi)``."""
+def pieces(lo: float, hi: float, breaks: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    """``(starts, widths)`` of the pieces of ``[lo, hi]`` between the sorted, de-duplicated
+    ``breaks`` inside ``(lo, hi)``; pieces narrower than the float resolution are dropped."""
     pts = sorted({lo, hi, *(b for b in breaks if lo < b < hi)})
-    nodes, weights = _gauss(n)
     a = np.array(pts[:-1])
     w = np.diff(pts)
     keep = w > 1e-15 * max(1.0, abs(hi))
-    a, w = a[keep], w[keep]
+    return a[keep], w[keep]
+
+
+def piecewise_gauss(f, lo: float, hi: float, breaks: list[float], n: int) -> float:
+    """``int_lo^hi f`` (``f`` vectorised), ``n``-point Gauss-Legendre per piece (:func:`pieces`)."""
+    nodes, weights = _gauss(n)
+    a, w = pieces(lo, hi, breaks)
     u = (a[:, None] + w[:, None] * nodes[None, :]).ravel()
     vals = np.asarray(f(u), dtype=float).reshape(a.size, n)
     return float(((vals * weights).sum(axis=1) * w).sum())

@@ -99,24 +99,30 @@ def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, w
     fo, to = pair.from_obs, pair.to_obs
     special = None
     if ref is not None and to is not None and fo is not None:
-        try:
+        try:  # (basis, bounds, the exact probability, note); the probability is bounded work
             if pair.kind == "scenario" and to.function == ref.sampler and to.event == "detection" and hi is not None:
-                special = ("sensor model", exact.acquisition_bounds(ref), exact.acquisition_late(ref, hi * 1e-9),
+                special = ("sensor model", exact.acquisition_bounds(ref), lambda: exact.acquisition_late(ref, hi * 1e-9),
                            "t0 is a scenario event: the acquisition waits for a successful sample; "
                            "bounded because a sample at or inside r_g always succeeds")
             elif pair.kind == "scenario" and to.function == ref.warner and to.event == "warning" and hi is not None:
-                special = ("sensor model", exact.warning_bounds(ref), exact.warning_late(ref, hi * 1e-9),
+                special = ("sensor model", exact.warning_bounds(ref), lambda: exact.warning_late(ref, hi * 1e-9),
                            "t0 is a scenario event: the warning comes at the TTR crossing, later when no "
                            "detection is available yet; bounded because detection is certain at r_g")
             elif (fo.function == ref.warner and to.function == ref.brake and to.event == "brake_onset"
                   and lo is not None and hi is None):
                 special = ("given a timely detection", exact.lead_conditional_bounds(ref),
-                           exact.lead_short(ref, lo * 1e-9),
+                           lambda: exact.lead_short(ref, lo * 1e-9),
                            pair.reason + "; the bound holds when the warning is not late (a detection available "
                            "at the first prediction after the warning crossing); a late warning shortens the "
                            "lead by whole prediction periods: see the exact probability")
+            if special is not None:
+                basis, bounds, probability, note = special
+                try:
+                    special = (basis, bounds, probability(), note)
+                except exact.TooLarge as exc:  # the bounds stand; the note says why there is no probability
+                    special = (basis, bounds, None, f"{note}; exact probability {exc}")
         except exact.NotExact as exc:
-            why_not = str(exc)
+            special, why_not = None, str(exc)
     if special is None:
         extra = f"; exact probability not available: {why_not}" if why_not and pair.kind != "physics" else ""
         return ConstraintAnalysis(**base, **none, note=pair.reason + extra)
@@ -130,6 +136,18 @@ def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, w
                               probability=prob, meets_acceptance=meets, note=note)
 
 
+def not_computed(data: dict) -> list[str]:
+    """``"<requirement>: exact probability not computed: too large (N points > limit)"`` for
+    every constraint of the analytic data (:meth:`AnalyticReport.to_dict`) whose exact
+    probability was over the work bound (:data:`exact.MAX_POINTS`)."""
+    out = []
+    for c in data.get("constraints", []):
+        at = c.get("note", "").find(exact.TOO_LARGE)
+        if at >= 0:
+            out.append(f"{c['requirement']}: exact probability {c['note'][at:]}")
+    return out
+
+
 def analyze(model: Model) -> AnalyticReport:
     """Analyse every latency and detection constraint of ``model`` (in file order)."""
     try:
@@ -141,4 +159,4 @@ def analyze(model: Model) -> AnalyticReport:
     return AnalyticReport(FORMAT, model.name, rows, derive(model), why_not)
 
 
-__all__ = ["analyze", "AnalyticReport", "ConstraintAnalysis"]
+__all__ = ["analyze", "not_computed", "AnalyticReport", "ConstraintAnalysis"]
