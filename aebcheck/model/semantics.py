@@ -1,7 +1,8 @@
 """Semantic checks the schema cannot express, each with its own message and the
 position of the offending node: references resolve, no cycles, one start step
 per chain, refinements cover the black-box chain, the ontology's levels and
-traceability, constraint steps, value ranges, and the budget sums.
+traceability, constraint steps, value ranges (physically absurd magnitudes:
+:mod:`aebcheck.model.ranges`), and the budget sums.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from aebcheck.model import types as t
 from aebcheck.model.behaviors import BEHAVIORS, GENERIC_EVENTS, SCENARIO_EVENT_SOURCES
 from aebcheck.model.budgets import BudgetPath, Segment, budget_paths
 from aebcheck.model.problems import Problem, did_you_mean, pointer
+from aebcheck.model.ranges import out_of_range
 from aebcheck.model.semantics_arch import check_architecture
 from aebcheck.model.yamlsafe import Tree
 
@@ -64,6 +66,8 @@ def check(model: t.Model, tree: Tree) -> list[Problem]:
     acyclic = _chains(model, r)
     _requirements(model, r)
     check_architecture(model, r)
+    for ptr, message in out_of_range(tree.data):  # physically absurd magnitudes (ranges.RANGES)
+        r.error(ptr, message)
     if acyclic and not r.problems:
         for path in budget_paths(model):
             ptr = pointer("requirements", path.requirement, "constraint", "max")
