@@ -124,3 +124,18 @@ def test_worker_killed_mid_sweep_loses_and_double_counts_nothing(dask_ex, local_
     assert [r.runs for r in sweep.results] == [RUNS] * 3
     assert all(o.decision.runs == RUNS for r in sweep.results for o in r.outcomes)
     assert dumps(sweep_document(sweep)) == local_doc
+
+
+def test_the_window_follows_the_cluster_and_keeps_the_batch_identical(dask_ex):
+    from aebcheck.model import load_model
+    from aebcheck.sim import simulate
+    from aebcheck.sim.montecarlo import WINDOW_PER_WORKER, submit_batch, workers
+
+    dask_ex.client.wait_for_workers(2, timeout=60)  # a worker killed above may still be restarting
+    assert dask_ex.max_workers == 2 == workers(dask_ex, None)  # two single-threaded workers
+    model = load_model(BASELINE)
+    pending = submit_batch(model, 800, 5, dask_ex, chunk_size=50)  # 16 chunks
+    assert len(pending.futures) == WINDOW_PER_WORKER * 2  # the rest handed out as chunks come back
+    got = pending.collect()
+    ref = simulate(model, 800, 5, jobs=1)
+    assert got.run_index.tolist() == ref.run_index.tolist() and got.times.tobytes() == ref.times.tobytes()
