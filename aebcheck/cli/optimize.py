@@ -20,7 +20,7 @@ from rich.console import Console
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
 from aebcheck.cli.common import (capped_jobs, console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell, write_output)
-from aebcheck.limits import MAX_RUNS
+from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
 
 
 def evidence_table(opt, title: str):
@@ -68,7 +68,7 @@ def optimize(
     max_runs: Optional[int] = typer.Option(None, "--max-runs", min=1, max=MAX_RUNS, help=f"Cap of the adaptive runs at an inconclusive value [default: 16 x --runs, at most {MAX_RUNS}]."),
     tolerance: Optional[str] = typer.Option(None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."),
     seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed of every evaluation [default: the model's]."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers [default: all cores]."),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers [default: the available cores; at most {JOBS_PER_CORE} x them]."),
     executor: str = typer.Option("local", "--executor", help="local or dask."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value at every evaluation (repeatable)."),

@@ -20,7 +20,7 @@ from rich.console import Console
 from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
 from aebcheck.cli.common import (capped_jobs, console, created_or_exit, fmt_rate, load_or_exit, parse_sets,
                                  show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
-from aebcheck.limits import MAX_RUNS
+from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
 
 if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --help
     from aebcheck.analysis import Results
@@ -94,7 +94,7 @@ def run(
     model: Path = typer.Argument(..., help="The model YAML file."),
     runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Monte Carlo runs (default: the model's simulation.runs)."),
     seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed (default: the model's simulation.seed)."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Worker processes (default: all cores); the results are the same for any number."),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help=f"Worker processes (default: the available cores; at most {JOBS_PER_CORE} x them); the results are the same for any number."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
     json_out: Optional[str] = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
     out: Optional[str] = typer.Option(None, "--out", metavar="DIR", help="Write the dossier into DIR: dossier.html, dossier.md (+ figures/), results.json, junit.xml (default without --json: reports/<model name>)."),

@@ -21,7 +21,7 @@ from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK
 from aebcheck.cli.common import (capped_jobs, console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell)
 from aebcheck.files import write_atomic
-from aebcheck.limits import MAX_RUNS
+from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
 
 if TYPE_CHECKING:
     from aebcheck.levers.sweep import ConfigurationResult
@@ -59,7 +59,7 @@ def sweep(
                                         "(repeatable: the grid of every combination)."),
     runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs per configuration [default: the model's simulation.runs]."),
     seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed of every configuration [default: the model's]."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers (local processes, or LocalCluster workers) [default: all cores]."),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers (local processes, or LocalCluster workers) [default: the available cores; at most {JOBS_PER_CORE} x them]."),
     executor: str = typer.Option("local", "--executor", help="local (worker processes) or dask (needs aebcheck[dask])."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address; without it a LocalCluster on 127.0.0.1 is started."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value in every configuration (repeatable)."),
