@@ -9,7 +9,7 @@ from typing import Any, Iterable, Mapping
 
 from aebcheck import __version__
 from aebcheck.analysis.counterexample import counterexample
-from aebcheck.analysis.evaluate import Evaluation, evaluate_model, formal, limits, quantity_of
+from aebcheck.analysis.evaluate import Evaluation, evaluate_model
 from aebcheck.analysis.results import (
     FORMAT,
     ConstraintInfo,
@@ -25,19 +25,18 @@ from aebcheck.analysis.rootcause import root_causes
 from aebcheck.analysis.stats import clopper_pearson
 from aebcheck.analysis.summary import histogram, summarize
 from aebcheck.analysis.verdicts import Decision, decide, decides, roll_up
-from aebcheck.model.types import (
-    Constraint,
-    DecelerationConstraint,
-    DetectionConstraint,
-    LatencyConstraint,
-    Model,
-    Requirement,
-)
+from aebcheck.model.chars import printable
+from aebcheck.model.constraints import Constraint, kind_of
+from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import Batch
 
 
 class CreatedError(ValueError):
-    """SOURCE_DATE_EPOCH is set but not a non-negative integer."""
+    """SOURCE_DATE_EPOCH is set but not an integer from 0 to :data:`MAX_EPOCH`."""
+
+
+#: 9999-12-31T23:59:59Z, the last instant that ``created``'s four-digit year can hold
+MAX_EPOCH = 253_402_300_799
 
 
 def created_timestamp(environ: Mapping[str, str] | None = None) -> str:
@@ -48,22 +47,19 @@ def created_timestamp(environ: Mapping[str, str] | None = None) -> str:
     if raw is None or raw == "":
         when = _dt.datetime.now(_dt.timezone.utc).replace(microsecond=0)
     else:
-        if not raw.strip().isdigit():
-            raise CreatedError(f"SOURCE_DATE_EPOCH must be a non-negative integer, got {raw!r}")
-        when = _dt.datetime.fromtimestamp(int(raw), _dt.timezone.utc)
+        digits = raw.strip()
+        # ASCII digits only: str.isdigit() also accepts '²', which int() refuses
+        if not (digits.isascii() and digits.isdigit() and len(digits) <= 12 and int(digits) <= MAX_EPOCH):
+            raise CreatedError(f"SOURCE_DATE_EPOCH must be an integer number of seconds from 0 to {MAX_EPOCH} "
+                               f"(9999-12-31T23:59:59Z), got '{printable(raw[:40])}'")
+        when = _dt.datetime.fromtimestamp(int(digits), _dt.timezone.utc)
     return when.strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 def constraint_info(c: Constraint) -> ConstraintInfo:
-    """The constraint with its limits in the display unit of its quantity."""
-    unit, (lo, hi) = quantity_of(c).unit, limits(c)
-    if isinstance(c, LatencyConstraint):
-        return ConstraintInfo("latency", formal(c), unit, c.from_step, c.to_step, min=lo, max=hi)
-    if isinstance(c, DetectionConstraint):
-        return ConstraintInfo("detection", formal(c), unit, c.from_step, c.to_step, within=hi)
-    if isinstance(c, DecelerationConstraint):
-        return ConstraintInfo("deceleration", formal(c), unit, c.from_step, c.to_step, min=lo)
-    return ConstraintInfo("quantity", formal(c), unit, step=c.step, quantity=c.quantity, min=lo, max=hi)
+    """The constraint as its kind shows it, limits in the display unit of its quantity."""
+    kind = kind_of(c)
+    return ConstraintInfo(kind.name, kind.formal(c), kind.quantity(c).unit, **kind.shown(c))
 
 
 def requirement_result(req: Requirement, ev: Evaluation, d: Decision) -> RequirementResult:

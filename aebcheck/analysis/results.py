@@ -15,16 +15,12 @@ from typing import Any, Mapping
 
 from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import Quantity
+from aebcheck.analysis.resultscheck import FORMAT, ResultsError, check  # noqa: F401 (FORMAT: re-exported)
+from aebcheck.analysis.resultsfile import loads_bounded
 from aebcheck.analysis.rootcause import RootCause
 from aebcheck.analysis.summary import Histogram, Summary
 from aebcheck.analysis.verdicts import compliant
-
-FORMAT = 1
-
-
-class ResultsError(ValueError):
-    """A results document that is not format 1 of results.json."""
-
+from aebcheck.model import constraints
 
 @dataclass(frozen=True)
 class ToolInfo:
@@ -188,20 +184,20 @@ class Results:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "Results":
-        if not isinstance(data, Mapping) or data.get("format") != FORMAT:
-            found = data.get("format") if isinstance(data, Mapping) else type(data).__name__
-            raise ResultsError(f"not a results.json of format {FORMAT} (format: {found!r})")
+        """The results of JSON data; raises :class:`ResultsError` (with the JSON
+        pointer of every bad value) unless the data passes
+        :func:`aebcheck.analysis.resultscheck.check`."""
+        check(data)
         try:
             return _results(data)
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError) as exc:  # a gap in the check: still no traceback
             raise ResultsError(f"malformed results.json: {exc!r}") from None
 
     @classmethod
     def from_json(cls, text: str) -> "Results":
-        """:meth:`from_dict` of the JSON ``text``, read within the limits of
-        :mod:`aebcheck.analysis.resultsfile`."""
-        from aebcheck.analysis.resultsfile import loads_bounded  # it imports this module
-
+        """The results of a results.json text, read within the limits of
+        :func:`~aebcheck.analysis.resultsfile.loads_bounded` (size, nesting, values;
+        strict JSON), then :meth:`from_dict`."""
         return cls.from_dict(loads_bounded(text))
 
 
@@ -240,6 +236,7 @@ def _build(cls: type, data: Mapping[str, Any], **nested: Any) -> Any:
 
 
 def _requirement(d: Mapping[str, Any]) -> RequirementResult:
+    constraints.kind(d["constraint"]["kind"])  # the dossier shows it through its kind: unknown is malformed
     return _build(RequirementResult, d, constraint=_build(ConstraintInfo, d["constraint"]),
                   quantity=_build(Quantity, d["quantity"]), summary=_build(Summary, d["summary"]),
                   histogram=_build(Histogram, d["histogram"]), interval=tuple(d["interval"]))

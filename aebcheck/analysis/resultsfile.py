@@ -1,20 +1,20 @@
 """Reading a results.json within the bounds a model has (docs/results-format.md, "Limits").
 
 :func:`read_results_json` gives the parsed JSON data of a file, :func:`loads_bounded`
-of a text; both refuse, with a :class:`~aebcheck.analysis.results.ResultsError`
+of a text; both refuse, with a :class:`~aebcheck.analysis.resultscheck.ResultsError`
 and no RecursionError, a file larger than :data:`MAX_BYTES` (by its size,
 unread), nesting deeper than :data:`MAX_DEPTH` or more than :data:`MAX_NODES`
-values. They check the shape only: whether the data is a results.json is for
-the schema and :meth:`Results.from_dict <aebcheck.analysis.results.Results.from_dict>`.
+values, and text that is not strict JSON (:func:`~aebcheck.analysis.resultscheck.parse`).
+They check the shape only, before anything walks the data: whether it is a
+results.json is for :func:`~aebcheck.analysis.resultscheck.check`.
 """
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
-from aebcheck.analysis.results import ResultsError
+from aebcheck.analysis.resultscheck import ResultsError, parse
 from aebcheck.files import FileRefused, read_bounded
 from aebcheck.model import yamlsafe
 
@@ -34,12 +34,7 @@ def loads_bounded(text: str) -> Any:
     size = len(text.encode("utf-8", "surrogatepass"))
     if size > MAX_BYTES:
         raise ResultsError(f"too large ({size} bytes; a results.json is at most {MAX_BYTES} bytes)")
-    try:
-        data = json.loads(text)
-    except RecursionError:  # the decoder's own depth limit, far beyond ours
-        raise ResultsError(f"nested deeper than {MAX_DEPTH} levels") from None
-    except ValueError as exc:  # JSONDecodeError, or an integer of too many digits
-        raise ResultsError(f"not JSON: {exc}") from None
+    data = parse(text)  # strict JSON; nesting beyond the decoder's recursion limit is refused there
     _check_shape(data)
     return data
 
@@ -57,15 +52,16 @@ def _check_shape(data: Any) -> None:
             raise ResultsError(f"more than {MAX_NODES} values: too large for a results.json")
         todo.extend((child, depth + 1) for child in children)
 
+
 def read_results_json(path: Path | str) -> Any:
     """The JSON data of the results file ``path`` (UTF-8), within the limits;
-    :class:`ResultsError` names the file and what is wrong."""
+    :class:`ResultsError` says what is wrong (the caller names the file)."""
     try:
         raw = read_bounded(path, MAX_BYTES, "a results.json")
-        return loads_bounded(raw.decode("utf-8"))
     except FileRefused as exc:
-        raise ResultsError(f"{path}: {exc}") from None
+        raise ResultsError(str(exc)) from None
+    try:
+        text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ResultsError(f"{path}: not UTF-8 text: byte 0x{raw[exc.start]:02x} at offset {exc.start}") from None
-    except ResultsError as exc:
-        raise ResultsError(f"{path}: {exc}") from None
+        raise ResultsError(f"not UTF-8 text: byte 0x{raw[exc.start]:02x} at offset {exc.start}") from None
+    return loads_bounded(text)

@@ -13,8 +13,8 @@ from typing import TYPE_CHECKING, Callable, NoReturn, TypeVar
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT
-from aebcheck.files import write_atomic
+from aebcheck.cli import EXIT_BAD_INPUT, EXIT_INTERRUPTED, interrupted_exit
+from aebcheck.files import write_file
 
 if TYPE_CHECKING:
     import concurrent.futures as cf
@@ -81,13 +81,14 @@ def _problems_exit(exc: "ModelError", err: Console) -> NoReturn:
 
 
 def load_or_exit(path: Path, overrides: dict[str, str], err: Console) -> "Model":
-    """The loaded model, or the problems on stderr and exit 2."""
+    """The loaded model, or the problems on stderr and exit 2 (exit 130 on Ctrl-C)."""
     from aebcheck.model import ModelError, load_model
 
-    try:
-        return load_model(path, overrides=overrides)
-    except ModelError as exc:
-        _problems_exit(exc, err)
+    with interrupted_exit("while loading the model"):
+        try:
+            return load_model(path, overrides=overrides)
+        except ModelError as exc:
+            _problems_exit(exc, err)
 
 
 def prepare_or_exit(prepare: Callable[[], T], err: Console) -> T:
@@ -105,27 +106,48 @@ def prepare_or_exit(prepare: Callable[[], T], err: Console) -> T:
 
 
 def write_output(target: str, text: str, err: Console) -> None:
-    """``text`` to stdout (``target`` ``-``) or atomically into the file ``target``;
-    a file that cannot be written exits 2."""
+    """``text`` to stdout (``target`` ``-``) or into the file ``target``
+    (:func:`aebcheck.files.write_file`: atomically, or streamed into a FIFO or
+    device); a file that cannot be written exits 2."""
     if target == "-":
         sys.stdout.write(text)
         sys.stdout.flush()
         return
     try:
-        write_atomic(Path(target), text)
+        write_file(Path(target), text)
     except OSError as exc:
         err.print(f"error: cannot write {target}: {exc.strerror or exc}", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT) from None
 
 
+def dossier_dir_or_exit(out: str, err: Console, owned: Callable[[str], bool] | None = None) -> None:
+    """Exit 2 unless ``out`` can take a dossier (checked before any work): a
+    directory of its own (not ``""``, ``.``, ``..``), new or holding only what
+    ``owned`` accepts (default: the files of the main dossier)."""
+    from aebcheck.outdir import OutDirError, check_target
+    from aebcheck.report.write import owned as dossier_files
+
+    try:
+        check_target(out, owned or dossier_files)
+    except OutDirError as exc:
+        err.print(f"error: --out: {exc}", markup=False)
+        raise typer.Exit(EXIT_BAD_INPUT) from None
+
+
 def write_dossier_or_exit(results: "Results", out: str, formats: "tuple[str, ...] | None", err: Console) -> list:
-    """The dossier into ``out`` (every file rendered first, each written atomically);
-    its Reproduce section names ``out`` as typed. Returns the paths written; an
-    unusable directory exits 2."""
+    """The dossier as the directory ``out`` (every file rendered first, the whole
+    directory swapped in at once); its Reproduce section names ``out`` as typed.
+    Returns the paths written; an unusable or busy directory exits 2."""
+    from aebcheck.outdir import InterruptedAfterSwap
     from aebcheck.report import FORMATS, ReportError, write_dossier
 
     try:
         return write_dossier(results, out, formats or FORMATS, shown_out=out)
+    except KeyboardInterrupt as exc:
+        done = (f"the new dossier in {out} is complete (Ctrl-C came as it was swapped in)"
+                if isinstance(exc, InterruptedAfterSwap) else f"no file written, {out} is as it was")
+        err.print(f"interrupted while writing the dossier: {done}", markup=False)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     except ReportError as exc:
         err.print(f"error: {exc}", markup=False)
     except OSError as exc:

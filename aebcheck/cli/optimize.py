@@ -17,10 +17,11 @@ from typing import Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
+from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
 from aebcheck.cli.common import (capped_jobs, console, created_or_exit, fmt_rate, open_executor, parse_sets,
                                  prepare_or_exit, stderr_console, verdict_cell, write_output)
 from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
+from aebcheck.model.types import MAX_SEED
 
 
 def evidence_table(opt, title: str):
@@ -67,7 +68,7 @@ def optimize(
     runs: int = typer.Option(2000, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs of a first evaluation at a value."),
     max_runs: Optional[int] = typer.Option(None, "--max-runs", min=1, max=MAX_RUNS, help=f"Cap of the adaptive runs at an inconclusive value [default: 16 x --runs, at most {MAX_RUNS}]."),
     tolerance: Optional[str] = typer.Option(None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."),
-    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed of every evaluation [default: the model's]."),
+    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every evaluation [default: the model's]."),
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers [default: the available cores; at most {JOBS_PER_CORE} x them]."),
     executor: str = typer.Option("local", "--executor", help="local or dask."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address."),
@@ -102,7 +103,9 @@ def optimize(
     from aebcheck.model import load_model
 
     # load both ends first: a bad path or value fails before any simulation
-    prepare_or_exit(lambda: [load_model(model, overrides={**base_sets, lever: v.text}) for v in (values[0], values[-1])], err)
+    with interrupted_exit("while loading the model"):
+        prepare_or_exit(lambda: [load_model(model, overrides={**base_sets, lever: v.text})
+                                 for v in (values[0], values[-1])], err)
     view = console(stderr=json_out == "-")
 
     def progress(value, result) -> None:

@@ -17,10 +17,11 @@ from typing import TYPE_CHECKING, Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK
-from aebcheck.cli.common import (capped_jobs, console, created_or_exit, fmt_rate, load_or_exit, parse_sets,
-                                 show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
+from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
+from aebcheck.cli.common import (capped_jobs, console, created_or_exit, dossier_dir_or_exit, fmt_rate, load_or_exit,
+                                 parse_sets, show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
 from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
+from aebcheck.model.types import MAX_SEED
 
 if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --help
     from aebcheck.analysis import Results
@@ -35,7 +36,6 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
     runs' random streams depend on the seed and the run index alone, so the
     Results are identical for every ``jobs``. On Ctrl-C the returned Results hold
     the completed runs with ``partial`` True (None if none completed)."""
-    from aebcheck.analysis import analyse
     from aebcheck.sim import Interrupted, simulate
 
     err = err or stderr_console()
@@ -45,7 +45,7 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
             batch = simulate(model, runs, seed, jobs=jobs)
         except Interrupted as exc:
             return _partial(model, exc, opts)
-        return analyse(model, batch, analytic=_analytic(model, err), **opts)
+        return _judge(model, batch, err, opts)
 
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -56,7 +56,18 @@ def execute(model: "Model", *, runs: int, seed: int, jobs: int | None = None,
             batch = simulate(model, runs, seed, jobs=jobs, progress=lambda done: bar.update(task, completed=done))
         except Interrupted as exc:
             return _partial(model, exc, opts)
-    return analyse(model, batch, analytic=_analytic(model, err), **opts)
+    return _judge(model, batch, err, opts)
+
+
+def _judge(model: "Model", batch, err: Console, opts: dict) -> "Results":
+    """The simulated runs analysed, with the analytic evaluation beside them; a Ctrl-C
+    in either step exits 130 saying which (nothing is written yet)."""
+    from aebcheck.analysis import analyse
+
+    with interrupted_exit("during the analytic evaluation"):
+        analytic = _analytic(model, err)
+    with interrupted_exit("while judging the runs"):
+        return analyse(model, batch, analytic=analytic, **opts)
 
 
 def _analytic(model: "Model", err: Console) -> dict | None:
@@ -82,7 +93,8 @@ def _partial(model: "Model", exc, opts: dict) -> "Results | None":
     batch = getattr(exc, "partial", None)
     if batch is None or batch.runs == 0:
         return None
-    return analyse(model, batch, partial=True, **opts)
+    with interrupted_exit("while judging the completed runs"):
+        return analyse(model, batch, partial=True, **opts)
 
 
 def exit_code(results: "Results", allow_inconclusive: bool) -> int:
@@ -93,7 +105,7 @@ def exit_code(results: "Results", allow_inconclusive: bool) -> int:
 def run(
     model: Path = typer.Argument(..., help="The model YAML file."),
     runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Monte Carlo runs (default: the model's simulation.runs)."),
-    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, help="Seed (default: the model's simulation.seed)."),
+    seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed (default: the model's simulation.seed)."),
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help=f"Worker processes (default: the available cores; at most {JOBS_PER_CORE} x them); the results are the same for any number."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
     json_out: Optional[str] = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
@@ -121,13 +133,13 @@ def run(
     if chosen is not None and out is None:
         err.print("error: --format needs --out DIR", markup=False)
         raise typer.Exit(EXIT_BAD_INPUT)
-    if out is not None and Path(out).exists() and not Path(out).is_dir():
-        err.print(f"error: {out} exists and is not a directory", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT)
+    if out is not None:
+        dossier_dir_or_exit(out, err)
     overrides = parse_sets(sets)
     loaded = load_or_exit(model, overrides, err)
     if out is None and json_out is None:  # the CI job: `aebcheck run model.yaml` writes the dossier
-        out = str(Path("reports") / loaded.name)
+        out = str(Path("reports") / loaded.name)  # the name's pattern keeps it inside reports/
+        dossier_dir_or_exit(out, err)
     n = runs if runs is not None else loaded.simulation.runs
     s = seed if seed is not None else loaded.simulation.seed
     results = execute(loaded, runs=n, seed=s, jobs=capped_jobs(jobs, err), progress=show_progress(quiet), err=err,

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from aebcheck.behaviors.declaration import Param
+from aebcheck.model import constraints, registry
 from aebcheck.model import types as t
-from aebcheck.model.behaviors import BEHAVIORS
 from aebcheck.model.units import UnitError, period_ns, si, time_ns
 
 
@@ -78,8 +79,17 @@ def _value_dist(value: Any, pointer: str, dimension: str) -> t.ValueDistribution
     return t.Choice(values, weights)
 
 
+def _param_value(param: Param, value: Any, pointer: str) -> object:
+    """One value in the parameter's normalised unit (the schema checked its form)."""
+    if param.dimension == "probability":
+        return float(value)
+    if param.dimension == "time":
+        return _q(time_ns, value, pointer)
+    return _q(si, value, pointer, param.dimension)
+
+
 def _params(behavior: str, raw: dict, pointer: str) -> dict[str, object]:
-    spec = BEHAVIORS[behavior]
+    spec = registry.current()[behavior]
     out: dict[str, object] = {}
     for param in spec.params:
         p = f"{pointer}/{param.name}"
@@ -87,30 +97,38 @@ def _params(behavior: str, raw: dict, pointer: str) -> dict[str, object]:
             if param.default is None:
                 raise BuildError(pointer, f"behavior {behavior!r} needs parameter {param.name!r} ({param.description})")
             out[param.name] = param.default
-        elif param.dimension == "probability":
-            out[param.name] = float(raw[param.name])
-        elif param.dimension == "time":
-            out[param.name] = _q(time_ns, raw[param.name], p)
+        elif param.many:
+            out[param.name] = tuple(_param_value(param, v, f"{p}/{i}") for i, v in enumerate(raw[param.name]))
         else:
-            out[param.name] = _q(si, raw[param.name], p, param.dimension)
+            out[param.name] = _param_value(param, raw[param.name], p)
     unknown = sorted(set(raw) - {p.name for p in spec.params})
     if unknown:
         raise BuildError(f"{pointer}/{unknown[0]}", f"behavior {behavior!r} has no parameter {unknown[0]!r}")
     return out
 
 
+class _Fields:
+    """A constraint's fields for its kind's ``build`` (:class:`constraints.base.Reader`):
+    quantities normalised, errors raised with the field's pointer."""
+
+    def __init__(self, raw: dict, pointer: str):
+        self.raw, self.pointer = raw, pointer
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.raw
+
+    def word(self, name: str) -> str:
+        return self.raw[name]
+
+    def time_ns(self, name: str) -> int:
+        return _q(time_ns, self.raw[name], f"{self.pointer}/{name}")
+
+    def si(self, name: str, dimension: str) -> float:
+        return _q(si, self.raw[name], f"{self.pointer}/{name}", dimension)
+
+
 def _constraint(raw: dict, pointer: str) -> t.Constraint:
-    kind = raw["kind"]
-    if kind == "latency":
-        bounds = {f"{k}_ns": _q(time_ns, raw[k], f"{pointer}/{k}") for k in ("min", "max") if k in raw}
-        return t.LatencyConstraint(raw["from"], raw["to"], **bounds)
-    if kind == "deceleration":
-        return t.DecelerationConstraint(raw["from"], raw["to"], _q(si, raw["min"], pointer + "/min", "acceleration"))
-    if kind == "detection":
-        return t.DetectionConstraint(raw["from"], raw["to"], _q(time_ns, raw["within"], pointer + "/within"))
-    dimension = t.QUANTITY_DIMENSIONS[raw["quantity"]]
-    bounds = {k: _q(si, raw[k], f"{pointer}/{k}", dimension) for k in ("min", "max") if k in raw}
-    return t.QuantityConstraint(raw["step"], raw["quantity"], **bounds)
+    return constraints.kind(raw["kind"]).build(_Fields(raw, pointer))
 
 
 def _chain(cid: str, raw: dict) -> t.EventChain:

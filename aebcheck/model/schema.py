@@ -8,29 +8,27 @@ their position, together with every other schema error.
 
 from __future__ import annotations
 
-import json
-from functools import lru_cache
-from importlib import resources
+from typing import Mapping
 
 from jsonschema import Draft7Validator, ValidationError, validators
 
+from aebcheck.model import registry, schemadef
 from aebcheck.model.problems import Problem, did_you_mean, dotted, pointer
-from aebcheck.model.units import UnitError, parse_quantity, period_ns
+from aebcheck.model.units import UnitError, parse_quantity
 from aebcheck.model.yamlsafe import Tree
 
 
 def schema_text() -> str:
-    """The packaged ``model.schema.json`` (identical to ``schemas/model.schema.json``)."""
-    return resources.files("aebcheck").joinpath("data/model.schema.json").read_text(encoding="utf-8")
+    """The schema of the registry in use: the packaged ``model.schema.json`` (and
+    ``schemas/model.schema.json``) when no plugin is installed, with the plugins'
+    behaviors when some are."""
+    return schemadef.dumps()
 
 
 def _x_dimension(validator, dimension, instance, schema):
     if not isinstance(instance, str) or instance in schema.get("x-literals", ()):
         return
     try:
-        if dimension == "period":
-            period_ns(instance)
-            return
         q = parse_quantity(instance, dimension)
     except UnitError as exc:
         hint = did_you_mean(instance, schema.get("x-literals", ()))
@@ -40,23 +38,29 @@ def _x_dimension(validator, dimension, instance, schema):
         yield ValidationError(f"{instance!r} must be greater than zero")
 
 
-@lru_cache(maxsize=1)
+_built: list[tuple[registry.Registry, Draft7Validator]] = []  # the last registry's validator
+
+
 def _validator() -> Draft7Validator:
-    cls = validators.extend(Draft7Validator, {"x-dimension": _x_dimension})
-    return cls(json.loads(schema_text()))
+    """The validator of the registry in use (built once per registry)."""
+    behaviors = registry.current()
+    if not _built or _built[0][0] is not behaviors:
+        cls = validators.extend(Draft7Validator, {"x-dimension": _x_dimension})
+        _built[:] = [(behaviors, cls(schemadef.model_schema(behaviors)))]
+    return _built[0][1]
 
 
 _KIND = {"string": "a string", "object": "a mapping", "array": "a list", "number": "a number",
          "integer": "a whole number", "boolean": "true or false", "null": "empty"}
 
 
-def _kind_of(value: object) -> str:
-    if value is None:
-        return "empty"
-    if isinstance(value, bool):
-        return "true/false"
-    return {str: "a string", dict: "a mapping", list: "a list", int: "a number", float: "a number"}.get(
-        type(value), type(value).__name__)
+#: a value's type in a message, in YAML's words (results.json's reader uses JSON's)
+KINDS = {type(None): "empty", bool: "true/false", str: "a string", dict: "a mapping", list: "a list",
+         int: "a number", float: "a number"}
+
+
+def kind_of(value: object, kinds: Mapping[type, str] = KINDS) -> str:
+    return kinds.get(type(value), type(value).__name__)
 
 
 def _message(err: ValidationError, where: str) -> str:
@@ -70,13 +74,13 @@ def _message(err: ValidationError, where: str) -> str:
                 and not isinstance(inst, bool):
             dim = schema["x-dimension"]
             try:
-                parse_quantity(inst, ("time", "frequency") if dim == "period" else dim)
+                parse_quantity(inst, dim)
             except UnitError as exc:
                 return f"{where}: {exc}"
         if hint:
             return f"{where} {hint}"
         expected = " or ".join(_KIND.get(t, t) for t in ([value] if isinstance(value, str) else value))
-        return f"{where} must be {expected}, not {_kind_of(inst)}"
+        return f"{where} must be {expected}, not {kind_of(inst)}"
     if v == "enum":
         hint = did_you_mean(inst, value)
         return f"{where}: {inst!r} is not allowed{hint}" + ("" if hint else f" (one of {', '.join(map(repr, value))})")
@@ -84,7 +88,7 @@ def _message(err: ValidationError, where: str) -> str:
         return f"{where} must be {value!r}" + (" (the format version)" if where == "aebcheck" else "")
     if v == "pattern":
         if hint:
-            return f"{where} {hint}{did_you_mean(inst, ['triggered'])}"
+            return f"{where} {hint}" + (did_you_mean(inst, ["triggered"]) if "triggered" in hint else "")
         return f"{where}: {inst!r} does not match the pattern {value}"
     bounds = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
               "exclusiveMaximum": "less than"}
@@ -130,6 +134,9 @@ def validate(tree: Tree) -> list[Problem]:
                 allowed = [k for k in err.validator_value if k != err.instance]
                 msg = f"unknown key {err.instance!r} in {scope}{did_you_mean(err.instance, allowed)}"
                 msg += f" (allowed here: {', '.join(allowed)})"
+            elif err.validator == "maxLength":
+                msg = f"id {err.instance[:24]!r}... in {scope} has {len(err.instance)} characters, more than " \
+                      f"the {err.validator_value} allowed (the dossier names files after ids)"
             else:
                 msg = f"invalid id {err.instance!r} in {scope}: an id starts with a letter or digit " \
                       "and has only letters, digits, '_', '-', '.' and spaces"
@@ -148,3 +155,46 @@ def validate(tree: Tree) -> list[Problem]:
         if (ptr, key) not in suggested and not (key == "*" and ptr in hinted):  # "unknown key 'frequncy'; did you mean 'frequency'" says it all
             add(p)
     return sorted(found.values(), key=lambda p: (p.path, p.line, p.col, p.message))
+
+
+def _applicable(schema: object, instance: object) -> list[dict]:
+    """``schema`` and the subschemas that apply to ``instance`` with it: every ``allOf``
+    entry, and an ``if``'s ``then`` or ``else`` as ``instance`` decides (the behavior
+    selects its parameters, a constraint's kind its bounds)."""
+    if not isinstance(schema, dict):
+        return []
+    out = [schema]
+    for sub in schema.get("allOf", ()):
+        out += _applicable(sub, instance)
+    if "if" in schema:
+        chosen = "then" if _validator().evolve(schema=schema["if"]).is_valid(instance) else "else"
+        out += _applicable(schema.get(chosen), instance)
+    return out
+
+
+def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
+    """The keys that the model schema allows in the mapping at ``path`` (mapping keys
+    and list indices) of the composed document ``doc``: a behavior's documented
+    parameters, a constraint kind's bounds, ..., whether ``doc`` sets them or not.
+    None when any key is allowed there (a mapping keyed by id) or the schema does
+    not say."""
+    schemas = [_validator().schema["definitions"]["complete"]]
+    node = doc
+    for key in path:
+        below = []
+        for s in (a for s in schemas for a in _applicable(s, node)):
+            if isinstance(key, int):
+                below.append(s.get("items"))
+            elif key in s.get("properties", {}):
+                below.append(s["properties"][key])
+            elif isinstance(s.get("additionalProperties"), dict):
+                below.append(s["additionalProperties"])
+        schemas = [s for s in below if isinstance(s, dict)]
+        node = node[key]  # type: ignore[index]
+    closed = []  # each applicable schema that closes the mapping: its keys
+    for s in (a for s in schemas for a in _applicable(s, node)):
+        if s.get("additionalProperties") is False:
+            closed.append(frozenset(s.get("properties", {})))
+        if "enum" in s.get("propertyNames", {}):
+            closed.append(frozenset(s["propertyNames"]["enum"]))
+    return frozenset.intersection(*closed) if closed else None

@@ -1,11 +1,14 @@
 """The model's JSON Schema (draft-07), generated from code so that it cannot drift
-from the behavior library.
+from the behaviors' declarations.
 
-``schemas/model.schema.json`` and its packaged copy ``aebcheck/data/model.schema.json``
-are this module's output (``python -m aebcheck.model.schemadef`` rewrites both; a
-test asserts they are current). Two extension keywords, ignored by editors, let
+The loader validates against the schema of the registry in use (built-ins plus
+installed plugins, :mod:`aebcheck.model.registry`). ``schemas/model.schema.json``
+and its packaged copy ``aebcheck/data/model.schema.json`` are this module's output
+for the built-ins (``python -m aebcheck.model.schemadef`` rewrites both; a test
+asserts they are current). Two extension keywords, ignored by editors, let
 the loader check quantities with the unit parser: ``x-dimension`` (a units
-dimension, or ``period`` for a time or frequency) and ``x-positive``.
+dimension: ``period`` is a time and ``frequency`` a frequency, so that a
+``--range`` of times cannot pass for a frequency lever) and ``x-positive``.
 ``x-literals`` lists words allowed instead of a quantity (``random``);
 ``x-message`` replaces a generic message for a union.
 """
@@ -15,13 +18,26 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from aebcheck.behaviors.declaration import Declaration, Param, Range
 from aebcheck.limits import MAX_RUNS
-from aebcheck.model.behaviors import BEHAVIORS, SCENARIO_EVENTS
-from aebcheck.model.types import LEVELS, QUANTITIES, QUANTITY_DIMENSIONS
-from aebcheck.model.units import SI_UNIT
+from aebcheck.model import constraints, registry
+from aebcheck.model.behaviors import SCENARIO_EVENTS
+from aebcheck.model.constraints.base import Field, Value
+from aebcheck.model.names import ID_MAX
+from aebcheck.model.types import LEVELS, MAX_SEED
 
 SCHEMA_ID = "urn:aebcheck:schema:model:1"
-ID_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_. -]*$"
+
+
+def whole(regex: str) -> str:
+    """A ``pattern`` that the whole string must match, alike in ECMA-262 (editors) and
+    in Python's ``re`` (jsonschema's ``re.search``): Python's ``$`` also matches before
+    a final newline (``"X-1\\n"`` would pass), which ``(?!\\n)`` rules out; ``\\Z``
+    is not ECMA-262."""
+    return f"^{regex}$(?!\\n)"
+
+
+ID_PATTERN = whole(r"[A-Za-z0-9][A-Za-z0-9_. -]*")
 
 
 def obj(desc: str, props: dict, required: tuple[str, ...] = (), **extra) -> dict:
@@ -34,7 +50,7 @@ def obj(desc: str, props: dict, required: tuple[str, ...] = (), **extra) -> dict
 
 def idmap(desc: str, item: dict) -> dict:
     """A mapping keyed by id (the key is the element's id)."""
-    return {"type": "object", "description": desc, "propertyNames": {"pattern": ID_PATTERN},
+    return {"type": "object", "description": desc, "propertyNames": {"pattern": ID_PATTERN, "maxLength": ID_MAX},
             "additionalProperties": item}
 
 
@@ -88,53 +104,89 @@ def value_dist(desc: str, dim: str, example: str) -> dict:
     }
 
 
-def _params(spec) -> dict:
-    props, required = {}, []
-    for p in spec.params:
-        if p.dimension == "probability":
-            props[p.name] = {"type": "number", "description": p.description, "exclusiveMinimum": 0, "maximum": 1}
-        else:
-            example = {"time": "90 ms", "length": "136.44 m"}.get(p.dimension, "1")
-            props[p.name] = qty(p.description, p.dimension, example=example)
-        if p.default is None:
-            required.append(p.name)
-    return obj(f"parameters of behavior {spec.name}", props, tuple(required))
+def _number(x: float) -> float | int:
+    return int(x) if float(x).is_integer() else x
+
+
+def _plain(p: Param) -> dict:
+    """A plain number (a probability): its range in the schema itself."""
+    rng = p.range or Range(0.0, 1.0)
+    out: dict = {"type": "number", "description": p.description}
+    if rng.min is not None:
+        out["exclusiveMinimum" if rng.min_open else "minimum"] = _number(rng.min)
+    if rng.max is not None:
+        out["exclusiveMaximum" if rng.max_open else "maximum"] = _number(rng.max)
+    return out
+
+
+def _param(p: Param) -> dict:
+    """A quantity's range is checked with its unit, by the semantic checks."""
+    if p.dimension == "probability":
+        one = _plain(p)
+    else:
+        example = {"time": "90 ms", "length": "136.44 m"}.get(p.dimension, "1")
+        one = qty(p.description, p.dimension, example=example)
+    if not p.many:
+        return one
+    return {"type": "array", "description": f"{p.description} (a list)", "items": one, "minItems": 1}
+
+
+def _params(spec: Declaration) -> dict:
+    props = {p.name: _param(p) for p in spec.params}
+    required = tuple(p.name for p in spec.params if p.default is None)
+    return obj(f"parameters of behavior {spec.name}", props, required)
+
+
+def _value(v: Value) -> dict:
+    return text(v.description) if v.dimension is None else qty(v.description, v.dimension, example=v.example)
+
+
+def _either(items: list[str], serial: bool = False) -> str:
+    """``"a, b or c"`` (``"a, b, or c"`` when ``serial``)."""
+    if len(items) < 3:
+        return " or ".join(items)
+    return ", ".join(items[:-1]) + ("," if serial else "") + " or " + items[-1]
+
+
+def _listed(users: list[tuple[str, Field]]) -> dict:
+    """A field at the top of the constraint schema, for editors: its phrase, with the
+    kinds' details when several share it, or prefixed by the kind that owns it."""
+    first = users[0][1]
+    if any(f.phrase != first.phrase for _, f in users):
+        raise ValueError(f"constraint kinds describe field {first.name!r} differently: {[k for k, _ in users]}")
+    details = [f.detail for _, f in users if f.detail]
+    desc = first.phrase + (f" ({_either(details, serial=True)})" if details else "")
+    out = text(desc if len(users) > 1 else f"{users[0][0]}: {desc}")
+    return out | ({"enum": list(first.choices)} if first.choices else {})
 
 
 def _constraint() -> dict:
-    t = lambda d: qty(d, "time", example="800 ms")  # noqa: E731
-    kinds = {
-        "latency": ({"from": text("step"), "to": text("step"), "min": t("lower bound of t(to) - t(from)"),
-                     "max": t("upper bound of t(to) - t(from)")}, ("from", "to")),
-        "deceleration": ({"from": text("step"), "to": text("step"),
-                          "min": qty("least mean deceleration", "acceleration", example="4 m/s^2")},
-                         ("from", "to", "min")),
-        "detection": ({"from": text("step"), "to": text("step"),
-                       "within": t("to must occur no later than this after from")}, ("from", "to", "within")),
-        "quantity": ({"step": text("step"), "quantity": text("quantity")}, ("step", "quantity")),
-    }
-    branches = []
-    for kind, (props, required) in kinds.items():
-        then = {"required": list(required), "propertyNames": {"enum": ["kind", *props] + (
-            ["min", "max"] if kind == "quantity" else [])}, "properties": props}
-        branches.append({"if": {"properties": {"kind": {"const": kind}}}, "then": then})
-    for quantity, dim in QUANTITY_DIMENSIONS.items():
-        ex = f"0 {SI_UNIT[dim]}"
-        branches.append({"if": {"properties": {"kind": {"const": "quantity"}, "quantity": {"const": quantity}}},
-                         "then": {"properties": {"min": qty("lower bound", dim, example=ex),
-                                                 "max": qty("upper bound", dim, example=ex)}}})
+    """One ``if kind == ...`` branch per registered kind (its fields, what it
+    requires and allows), the branches of fields that a selector refines, and every
+    kind's fields listed at the top (steps, then selectors, then bounds)."""
+    kinds = constraints.kinds()
+    branches: list[dict] = []
+    refined: list[dict] = []
+    for k in kinds:
+        then = {"required": [f.name for f in k.fields if f.required],
+                "propertyNames": {"enum": ["kind", *(f.name for f in k.fields)]},
+                "properties": {f.name: _value(f.value) for f in k.fields if f.value is not None}}
+        cases = [{"if": {"properties": {"kind": {"const": k.name}, r.selector: {"const": r.equals}}},
+                  "then": {"properties": {name: _value(v) for name, v in r.values}}} for r in k.refinements]
+        # a kind with refined fields comes after the others, followed by its refinements
+        (refined if cases else branches).extend([{"if": {"properties": {"kind": {"const": k.name}}}, "then": then},
+                                                 *cases])
+    users: dict[str, list[tuple[str, Field]]] = {}
+    for role in ("step", "selector", "bound"):
+        for k in kinds:
+            for f in k.fields:
+                if f.role == role:
+                    users.setdefault(f.name, []).append((k.name, f))
+    names = [k.name for k in kinds]
     return obj("the timing (or physical) constraint on event-chain steps", {
-        "kind": {"type": "string", "description": "latency, deceleration, quantity or detection",
-                 "enum": ["latency", "deceleration", "quantity", "detection"]},
-        "from": text("the step where the measured interval starts"),
-        "to": text("the step where the measured interval ends"),
-        "step": text("quantity: the step at which the quantity is recorded"),
-        "quantity": {"type": "string", "description": "quantity: what is recorded (gap in m, speed in m/s)",
-                     "enum": list(QUANTITIES)},
-        "min": text("lower bound (a time, an acceleration, or the quantity's unit)"),
-        "max": text("upper bound (a time or the quantity's unit)"),
-        "within": text("detection: the time within which 'to' must follow 'from'"),
-    }, ("kind",), allOf=branches)
+        "kind": {"type": "string", "description": _either(names), "enum": names},
+        **{name: _listed(u) for name, u in users.items()},
+    }, ("kind",), allOf=branches + refined)
 
 
 def _observes() -> dict:
@@ -148,12 +200,12 @@ def _observes() -> dict:
               "else": {"required": ["function", "event"]}})
 
 
-def _function() -> dict:
+def _function(behaviors: registry.Registry) -> dict:
     branches = [{"if": {"properties": {"behavior": {"const": name}}, "required": ["behavior"]},
-                 "then": {"properties": {"params": _params(spec)}}} for name, spec in BEHAVIORS.items()]
+                 "then": {"properties": {"params": _params(spec)}}} for name, spec in behaviors.items()]
     periodic = obj("activated at phase + k * period", {
-        "period": qty("activation period", "period", True, "100 ms"),
-        "frequency": qty("activation frequency", "period", True, "10 Hz"),
+        "period": qty("activation period", "time", True, "100 ms"),
+        "frequency": qty("activation frequency", "frequency", True, "10 Hz"),
         "phase": time_dist("offset of the first activation, or 'random' (uniform in [0, period))") | {
             "x-literals": ["random"]},
     }, (), oneOf=[{"required": ["period"]}, {"required": ["frequency"]}],
@@ -163,10 +215,10 @@ def _function() -> dict:
         "description": text("free text"),
         "component": text("id of the component it runs on"),
         "behavior": {"type": "string", "description": "built-in behavior, see docs/model-format.md",
-                     "enum": list(BEHAVIORS)},
+                     "enum": list(behaviors)},
         "params": {"type": "object", "description": "the behavior's parameters (quantities with units)"},
         "activation": {"type": ["string", "object"], "description": "'triggered' (by an input) or {periodic: ...}",
-                       "pattern": "^triggered$", "properties": {"periodic": periodic},
+                       "pattern": whole("triggered"), "properties": {"periodic": periodic},
                        "required": ["periodic"], "additionalProperties": False,
                        "x-message": "must be 'triggered' or {periodic: {frequency: 10 Hz, phase: random}}"},
         "execution": time_dist("execution time of one job (default 0 ms)"),
@@ -212,7 +264,7 @@ def _chain() -> dict:
 TOP_REQUIRED = ("aebcheck", "name", "requirements", "chains", "components", "functions", "scenario", "vehicle")
 
 
-def _document() -> dict:
+def _document(behaviors: registry.Registry) -> dict:
     """The schema of a complete (composed) model document."""
     paragraph = obj("a digitized paragraph", {
         "title": text("heading"), "text": text("the paragraph's text (or a faithful paraphrase)"),
@@ -225,7 +277,10 @@ def _document() -> dict:
         "properties": {
             "aebcheck": {"description": "format version", "const": 1},
             "extends": text("a model file this one extends (relative path); mappings merge, the rest is replaced"),
-            "name": {"type": "string", "description": "identifier of the model", "pattern": r"^[A-Za-z0-9_.-]+$"},
+            "name": {"type": "string", "description": "identifier of the model (the default dossier directory "
+                     "reports/<name>)", "pattern": whole(r"[A-Za-z0-9][A-Za-z0-9_.-]*"), "maxLength": ID_MAX,
+                     "x-message": f"must start with a letter or digit and have only letters, digits, '_', '-' "
+                                  f"and '.', at most {ID_MAX} characters (it names the dossier's directory)"},
             "title": text("display name"),
             "description": text("free text"),
             "regulations": idmap("regulations by id", obj("a regulation", {
@@ -243,7 +298,7 @@ def _document() -> dict:
                 "from": text("source component"), "to": text("target component"),
                 "latency": time_dist("transfer latency (default 0 ms)"),
             }, ("from", "to"))),
-            "functions": idmap("functions by id", _function()),
+            "functions": idmap("functions by id", _function(behaviors)),
             "scenario": obj("the traffic scenario", {
                 "description": text("free text"),
                 "ego": obj("the ego vehicle", {"speed": value_dist("initial speed", "speed", "30 m/s")},
@@ -257,7 +312,7 @@ def _document() -> dict:
             }, ("a_const", "t_response"))}, ("braking",)),
             "simulation": obj("Monte Carlo settings", {
                 "runs": {"type": "integer", "description": "number of runs", "minimum": 1, "maximum": MAX_RUNS},
-                "seed": {"type": "integer", "description": "random seed", "minimum": 0, "maximum": 2**63 - 1},
+                "seed": {"type": "integer", "description": "random seed", "minimum": 0, "maximum": MAX_SEED},
                 "horizon": qty("simulated time per run", "time", True, "30 s"),
             }),
         },
@@ -275,10 +330,11 @@ def _partial(node: object) -> object:
     return {k: (v if k == "if" else _partial(v)) for k, v in node.items() if k not in ("required", "oneOf")}
 
 
-def model_schema() -> dict:
+def model_schema(behaviors: registry.Registry | None = None) -> dict:
     """The draft-07 schema of a model file: complete, or partial when it ``extends``
-    another (the loader validates the composed document against the complete one)."""
-    full = _document()
+    another (the loader validates the composed document against the complete one),
+    for ``behaviors`` (default: the registry in use)."""
+    full = _document(registry.current() if behaviors is None else behaviors)
     return {
         "$schema": "http://json-schema.org/draft-07/schema#",
         "$id": SCHEMA_ID,
@@ -291,14 +347,19 @@ def model_schema() -> dict:
     }
 
 
-def dumps() -> str:
-    return json.dumps(model_schema(), indent=2, ensure_ascii=False) + "\n"
+def dumps(behaviors: registry.Registry | None = None) -> str:
+    return json.dumps(model_schema(behaviors), indent=2, ensure_ascii=False) + "\n"
+
+
+def builtin_dumps() -> str:
+    """The schema of the built-in behaviors alone: the shipped files' content."""
+    return dumps(registry.Registry((d, registry.BUILT_IN) for d in registry.BUILTINS))
 
 
 def main() -> None:
     root = Path(__file__).resolve().parents[2]
     for target in (root / "schemas" / "model.schema.json", root / "aebcheck" / "data" / "model.schema.json"):
-        target.write_text(dumps(), encoding="utf-8")
+        target.write_text(builtin_dumps(), encoding="utf-8")
         print(f"wrote {target}")
 
 

@@ -10,6 +10,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal, Mapping, Union
 
+from aebcheck.model.constraints import (  # noqa: F401 (re-exported)
+    QUANTITIES,
+    QUANTITY_DIMENSIONS,
+    Constraint,
+    DecelerationConstraint,
+    DetectionConstraint,
+    LatencyConstraint,
+    QuantityConstraint,
+)
+
 # --- ontology -----------------------------------------------------------------
 
 #: Requirement levels, from the paper's ontology (section III-B): legal language,
@@ -54,63 +64,10 @@ class Acceptance:
 
 
 # --- constraints (times in ns, other values SI) --------------------------------
-
-
-@dataclass(frozen=True)
-class LatencyConstraint:
-    """``min_ns <= t(to_step) - t(from_step) <= max_ns`` (either bound optional)."""
-
-    from_step: str
-    to_step: str
-    min_ns: int | None = None
-    max_ns: int | None = None
-    kind: Literal["latency"] = "latency"
-
-
-@dataclass(frozen=True)
-class DecelerationConstraint:
-    """Mean deceleration ``(v(from) - v(to)) / (t(to) - t(from)) >= min`` [m/s^2]."""
-
-    from_step: str
-    to_step: str
-    min: float
-    kind: Literal["deceleration"] = "deceleration"
-
-
-@dataclass(frozen=True)
-class QuantityConstraint:
-    """A quantity recorded at a step within ``[min, max]``.
-
-    ``quantity`` is one of :data:`QUANTITIES` (``gap`` to the object in m,
-    ego ``speed`` in m/s).
-    """
-
-    step: str
-    quantity: str
-    min: float | None = None
-    max: float | None = None
-    kind: Literal["quantity"] = "quantity"
-
-
-@dataclass(frozen=True)
-class DetectionConstraint:
-    """``to_step`` must occur no later than ``within_ns`` after ``from_step``.
-
-    Its violation rate is the probability of *no* detection within the time,
-    the paper's DET ERROR RATE. Differs from a latency constraint in intent
-    (a probabilistic quality target) and in formal notation.
-    """
-
-    from_step: str
-    to_step: str
-    within_ns: int
-    kind: Literal["detection"] = "detection"
-
-
-Constraint = Union[LatencyConstraint, DecelerationConstraint, QuantityConstraint, DetectionConstraint]
-#: quantity constraint -> the unit dimension of its limits (``units.UNITS``)
-QUANTITY_DIMENSIONS: dict[str, str] = {"gap": "length", "speed": "speed"}
-QUANTITIES: tuple[str, ...] = tuple(QUANTITY_DIMENSIONS)
+# One module per kind in aebcheck.model.constraints (imported above, re-exported
+# here for the requirement that carries one): LatencyConstraint,
+# DecelerationConstraint, QuantityConstraint, DetectionConstraint; Constraint is
+# their closed union.
 
 
 @dataclass(frozen=True)
@@ -241,10 +198,10 @@ class Link:
 
 @dataclass(frozen=True)
 class Function:
-    """A function allocated to a component, implemented by a library behavior.
+    """A function allocated to a component, implemented by a registered behavior.
 
-    ``params`` are normalised to SI (times as int ns) by the behavior's
-    parameter spec in :mod:`aebcheck.model.behaviors`.
+    ``params`` are normalised to SI (times as int ns; a list parameter as a tuple)
+    by the behavior's declaration (:mod:`aebcheck.behaviors`).
     """
 
     id: str
@@ -312,11 +269,23 @@ class Vehicle:
     braking: Braking
 
 
+#: the largest seed (``simulation.seed``, ``--seed``) and run index (``replay --run``):
+#: signed 64-bit integers, as numpy's run columns and every JSON reader hold them
+MAX_SEED = MAX_RUN_INDEX = 2**63 - 1
+
+
 @dataclass(frozen=True)
 class Simulation:
     runs: int = 10_000
     seed: int = 0
     horizon_ns: int = 60 * 10**9
+
+
+#: The engine processes at most this many events (heap entries) per run; one more
+#: is an error naming the function that floods the queue, and validation rejects a
+#: model whose periodic activations within the horizon alone exceed it
+#: (``docs/semantics.md``, section 1, "Bounded work").
+MAX_EVENTS_PER_RUN: int = 10_000_000
 
 
 # --- the model -------------------------------------------------------------------------

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import dataclasses
-import functools
 import signal
 import time
 from multiprocessing.connection import wait as wait_for_sentinels
@@ -166,8 +165,11 @@ def submit_batch(model: t.Model, runs: int, seed: int, executor: cf.Executor, *,
     bounds = chunk_bounds(runs, start, n, chunk_size)
     # the workers need neither the document snapshot nor its origins (10 KB a chunk, not 33 KB)
     work = dataclasses.replace(model, document={}, origins={})
-    pending = PendingBatch(model, functools.partial(executor.submit, simulate_chunk, work, seed), bounds,
-                           window or WINDOW_PER_WORKER * n)
+
+    def submit(a: int, b: int) -> cf.Future:
+        return executor.submit(simulate_chunk, work, seed, a, b)
+
+    pending = PendingBatch(model, submit, bounds, window or WINDOW_PER_WORKER * n)
     try:
         pending.fill()
     except BaseException:

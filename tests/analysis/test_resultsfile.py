@@ -27,7 +27,8 @@ def test_the_committed_results_read_within_the_limits():
 @pytest.mark.parametrize("depth", [rf.MAX_DEPTH + 1, 100_000])
 def test_deep_nesting_is_refused_without_recursion_error(depth):
     assert rf.loads_bounded(nested(rf.MAX_DEPTH)) is not None  # at the limit: read
-    with pytest.raises(ResultsError, match=f"nested deeper than {rf.MAX_DEPTH} levels"):
+    # beyond the decoder's recursion limit the strict parser refuses it (resultscheck.parse)
+    with pytest.raises(ResultsError, match=f"nested (deeper than {rf.MAX_DEPTH} levels|too deeply)"):
         Results.from_json(nested(depth))
 
 
@@ -47,10 +48,11 @@ def test_a_file_over_the_size_limit_is_refused_unread(tmp_path, monkeypatch):
         rf.loads_bounded(big.read_text())
 
 
-def test_not_json_and_huge_integers_are_results_errors(tmp_path):
-    for text in ("{", "[" + "9" * 5000 + "]"):
-        with pytest.raises(ResultsError, match="not JSON"):
-            rf.loads_bounded(text)
+def test_not_json_huge_integers_and_unreadable_files_are_results_errors(tmp_path):
+    with pytest.raises(ResultsError, match="not JSON"):
+        rf.loads_bounded("{")
+    with pytest.raises(ResultsError, match="5000 digits is too large"):  # parsed as a marker, then refused
+        Results.from_json('{"format": 1, "runs": ' + "9" * 5000 + "}")
     for raw, message in ((b"\xff\xfe", "not UTF-8"), (None, "no such file")):
         path = tmp_path / "x.json"
         if raw is not None:
@@ -62,7 +64,8 @@ def test_not_json_and_huge_integers_are_results_errors(tmp_path):
 
 
 @pytest.mark.parametrize("text, message", [
-    (nested(100_000), "nested deeper than"),
+    (nested(rf.MAX_DEPTH + 1), f"nested deeper than {rf.MAX_DEPTH} levels"),
+    (nested(100_000), "nested too deeply"),
     ("[" + ",".join(["1"] * (rf.MAX_NODES + 5)) + "]", "values: too large"),
 ])
 def test_report_refuses_an_oversized_results_json_with_exit_2(tmp_path, text, message):
@@ -70,5 +73,5 @@ def test_report_refuses_an_oversized_results_json_with_exit_2(tmp_path, text, me
     src.write_text(text)
     res = CliRunner().invoke(app, ["report", str(src), "--out", str(tmp_path / "o")])
     assert res.exit_code == 2 and "Traceback" not in res.output
-    assert f"error: {src}: " in res.output and message in res.output
+    assert f"error: {src}: " in res.output and message in res.output, res.output
     assert not (tmp_path / "o").exists()

@@ -8,9 +8,10 @@ import dataclasses
 import numpy as np
 import pytest
 
+from aebcheck.behaviors import Behavior, Declaration, Event, Forward, Input, Timing
+from aebcheck.model import registry
 from aebcheck.model import types as t
 from aebcheck.sim import SimulationError, simulate, simulate_run
-from aebcheck.sim import behaviors as lib
 from aebcheck.sim.run import plan_for, run_row
 from aebcheck.sim.trace import NEVER
 
@@ -18,10 +19,8 @@ MS = 1_000_000
 LOG: list[tuple[str, int, tuple]] = []
 
 
-class Echo(lib.Behavior):
+class Echo(Behavior):
     """Test behavior: logs each job (name, t, inputs) and publishes its activation instant."""
-
-    arity = 1
 
     def __init__(self, params, world, rng):
         super().__init__(params, world, rng)
@@ -34,15 +33,26 @@ class Echo(lib.Behavior):
 
 
 class Source(Echo):
-    arity = 0
+    pass
+
+
+class Pair(Echo):
+    pass
+
+
+_ECHO = (Event("echo", "every job", Timing.DATA),)
+SOURCE = Declaration("test.source", "a source", (), (), "instant", _ECHO, Forward(), Source)
+ECHO = Declaration("test.echo", "an echo", (), (Input("instant"),), "instant", _ECHO, Forward(), Echo)
+#: reads two inputs; only the first triggers it
+PAIR = Declaration("test.pair", "an echo of two inputs", (), (Input("instant"), Input("instant", triggers=False)),
+                   "instant", _ECHO, Forward(), Pair)
 
 
 @pytest.fixture
-def echo_library(monkeypatch):
-    monkeypatch.setitem(lib.LIBRARY, "test.source", Source)
-    monkeypatch.setitem(lib.LIBRARY, "test.echo", Echo)
-    LOG.clear()
-    yield LOG
+def echo_library():
+    with registry.registered(SOURCE, ECHO, PAIR):
+        LOG.clear()
+        yield LOG
 
 
 def fn(fid, behavior, activation, execution=0, inputs=(), component="ecu"):
@@ -107,6 +117,27 @@ def test_triggered_function_runs_once_per_arrival(baseline, echo_library):
     assert len(jobs_of(echo_library, "trg")) == 1
     assert {k: r.time_ns for k, r in tr.steps.items()} == {
         "s_trg_activation": 5 * MS, "s_trg_output": 6 * MS, "s_trg_echo": 5 * MS}
+
+
+def test_an_input_that_does_not_trigger_only_updates_the_register(baseline, echo_library):
+    # "pair" is triggered by "a" (every 10 ms from 3 ms); "b" (every 4 ms) only updates its second register
+    functions = [fn("a", "test.source", periodic(10, 3)), fn("b", "test.source", periodic(4, 1)),
+                 fn("pair", "test.pair", t.Triggered(), 0, ["a", "b"])]
+    for shortcuts in (True, False):
+        echo_library.clear()
+        plan = plan_for(model_of(baseline, functions, horizon_ms=30))
+        run_row(plan, 0, 0, shortcuts)
+        assert jobs_of(echo_library, "pair") == [(3 * MS, (3 * MS, 1 * MS)), (13 * MS, (13 * MS, 13 * MS)),
+                                                 (23 * MS, (23 * MS, 21 * MS))]
+
+
+def test_an_input_that_does_not_trigger_over_a_latent_link_is_refused(baseline, echo_library):
+    # the engine activates every triggered reader at the end of a link: refused rather than misread
+    link = t.Link("l", "radar", "ecu", t.Fixed(1 * MS))
+    m = model_of(baseline, [fn("a", "test.source", periodic(10)), fn("b", "test.source", periodic(4), component="radar"),
+                            fn("pair", "test.pair", t.Triggered(), 0, ["a", "b"])], links=[link])
+    with pytest.raises(SimulationError, match="does not trigger it"):
+        simulate_run(m, 0, 0)
 
 
 def test_link_latency_between_components_only(baseline, echo_library):
@@ -208,3 +239,62 @@ def test_same_instant_chain_of_triggered_jobs_runs_in_data_flow_order(baseline, 
     echo_library.clear()
     run_row(plan_for(m), 0, 0, False)  # the plain path: the same jobs in the same order
     assert [(name, tm) for name, tm, _ in echo_library][:4] == [("src", 0), ("a", 0), ("b", 0), ("rd", 0)]
+
+
+def test_a_value_arriving_without_latency_is_not_overwritten_by_an_older_one(baseline, echo_library, monkeypatch):
+    # a random latency that is 0 this once: the value published at 1 ms arrives at once and
+    # overtakes the one published at 0 (5 ms on the link); at 5 ms the older one is dropped
+    import aebcheck.sim.run as run_module
+    link = t.Link("l", "radar", "ecu", t.UniformTime(0, 20 * MS))
+    scripted = iter([5 * MS, 0] + [50 * MS] * 10)
+    monkeypatch.setattr(run_module, "_latency_sampler", lambda plan, seed, run: lambda k: next(scripted))
+    m = model_of(baseline, [fn("src", "test.source", periodic(1), 0, component="radar"),
+                            fn("rd", "test.echo", periodic(1), 0, ["src"])], links=[link], horizon_ms=7)
+    simulate_run(m, 0, 0)
+    assert jobs_of(echo_library, "rd") == [(0, (None,)), (1 * MS, (1 * MS,)), (2 * MS, (1 * MS,)), (3 * MS, (1 * MS,)),
+                                           (4 * MS, (1 * MS,)), (5 * MS, (1 * MS,)), (6 * MS, (1 * MS,)),
+                                           (7 * MS, (1 * MS,))]
+
+
+def test_a_triggered_activation_skipped_by_the_shortcut_still_counts_as_its_activation(baseline):
+    # collision_assessment's first arrival has no effect (no TTR below the threshold yet),
+    # so the shortcut path does not run it; its generic activation event is that arrival
+    step = t.Step("assessment_activated", "ec_white_box", "", (), t.Observation("activation", "collision_assessment"))
+    chains = tuple(dataclasses.replace(c, steps=c.steps + (step,)) if c.id == "ec_white_box" else c
+                   for c in baseline.chains)
+    m = dataclasses.replace(baseline, chains=chains)
+    plan = plan_for(m)
+    col = plan.step_ids.index("assessment_activated")
+    for i in range(20):
+        fast, plain = run_row(plan, 2, i, True), run_row(plan, 2, i, False)
+        assert fast[1] == plain[1] and fast[1][col] == plain[1][plan.step_ids.index("predicted")]
+
+
+def activated(model, fid, activation):
+    """``model`` with function ``fid`` activated as given."""
+    return dataclasses.replace(model, functions=tuple(
+        dataclasses.replace(f, activation=activation) if f.id == fid else f for f in model.functions))
+
+
+def test_a_run_that_floods_the_queue_stops_with_an_error_naming_the_function(baseline, monkeypatch):
+    import aebcheck.sim.engine as engine
+    monkeypatch.setattr(engine, "MAX_EVENTS_PER_RUN", 20_000)
+    monkeypatch.setattr(engine, "FLOOD_WINDOW", 1_000)
+    # a 100 ns sensor: about 10^6 samples within the 100 ms of this horizon, the limit 2 * 10^4
+    m = activated(baseline, "data_acquisition", t.Periodic(100, t.UniformTime(0, 99)))
+    m = dataclasses.replace(m, simulation=t.Simulation(1, 0, 140 * MS))
+    with pytest.raises(SimulationError, match=r"^run 3: function 'data_acquisition' floods the event queue: the run "
+                                              r"exceeds the limit of 20,000 events per run .* every 100 ns"):
+        simulate_run(m, 3, 0)
+    # the plain path runs every activation: the 10 us brake control floods it first
+    m = activated(baseline, "brake_control", t.Periodic(10_000, t.Fixed(0)))
+    with pytest.raises(SimulationError, match="function 'brake_control' floods"):
+        run_row(plan_for(m), 0, 0, shortcuts=False)
+    assert run_row(plan_for(m), 0, 0, shortcuts=True)[1]  # the shortcut path: brake control sleeps until asked
+    # a run needing exactly the limit is fine, one more event is not
+    needed = simulate_run(baseline, 0, 0).events
+    monkeypatch.setattr(engine, "MAX_EVENTS_PER_RUN", needed)
+    assert simulate_run(baseline, 0, 0).events == needed
+    monkeypatch.setattr(engine, "MAX_EVENTS_PER_RUN", needed - 1)
+    with pytest.raises(SimulationError, match="floods"):
+        simulate_run(baseline, 0, 0)

@@ -17,7 +17,7 @@ from itertools import combinations
 
 import numpy as np
 
-from aebcheck import physics
+from aebcheck.behaviors.declaration import DetectionProfile
 
 
 @dataclass(frozen=True)
@@ -25,20 +25,34 @@ class Sampler:
     """A periodic sensor approaching a stationary object at constant speed ``v``.
 
     A sample at relative time ``x`` (phase ``sigma`` uniform on ``[0, period)``,
-    samples at ``sigma + k period``) sees the distance ``r_max - v x`` and succeeds
-    with ``physics.detection_probability``, independently of every other sample.
+    samples at ``sigma + k period``) sees the distance ``r_max - v x`` (``r_max``
+    the profile's maximum range) and succeeds with the profile's probability,
+    independently of every other sample. The profile must have a certain range
+    ``r_g`` (detection certain at or inside it).
     """
 
     period: float  # s
     v: float  # m/s
-    r_g: float  # m
-    r_max: float  # m
-    lam: float
+    profile: DetectionProfile
+
+    def __post_init__(self) -> None:
+        if self.profile.certain_range is None:
+            raise ValueError("the exact integration needs a range of certain detection")
 
     @property
     def x_g(self) -> float:
         """Relative time at which the object reaches r_g (detection certain)."""
-        return (self.r_max - self.r_g) / self.v
+        return (self.profile.max_range - self.certain) / self.v
+
+    @property
+    def certain(self) -> float:
+        d = self.profile.certain_range
+        assert d is not None  # checked on construction
+        return d
+
+    def kink_times(self) -> tuple[float, ...]:
+        """Relative times at which a sample sees a kink of the probability."""
+        return tuple((self.profile.max_range - d) / self.v for d in self.profile.kinks)
 
 
 def sample_count(s: Sampler, c_max: float) -> float:
@@ -54,7 +68,14 @@ def sample_count(s: Sampler, c_max: float) -> float:
 
 def kink_count(s: Sampler, width: float) -> float:
     """How many candidates :func:`no_detection_kinks` tries in an interval of ``width``."""
-    return 2 * (width / s.period + 3)
+    return (1 + len(s.kink_times())) * (width / s.period + 3)
+
+
+def value_points(s: Sampler, c_max: float, n: int) -> float:
+    """Detection probabilities one value of :func:`no_detection` (``c <= c_max``, ``n``
+    points per piece) evaluates: the pieces of the phase, split at ``c`` and at every
+    kink time, times ``n`` nodes, times the samples per phase."""
+    return (len(s.kink_times()) + 2) * n * sample_count(s, c_max)
 
 
 #: float64 elements of one block of :func:`no_detection`'s 4-d arrays (16 MB each)
@@ -71,9 +92,10 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
 
     For fixed ``c`` the integrand is smooth except where a sample crosses ``c``
     (``sigma = c mod T``, where the number of factors changes) and where one
-    crosses ``x_g`` (a kink), so ``[0, T)`` is split there into three pieces, each
-    integrated with ``n``-point Gauss-Legendre. ``F = 1`` for ``c < 0`` and
-    ``F = 0`` for ``c >= x_g + T``.
+    crosses a kink of the probability (``x_g`` for the truncated exponential), so
+    ``[0, T)`` is split there into pieces (three for one kink), each integrated
+    with ``n``-point Gauss-Legendre. ``F = 1`` for ``c < 0`` and ``F = 0`` for
+    ``c >= x_g + T``.
     """
     c = np.atleast_1d(np.asarray(c, dtype=float))
     out = np.empty_like(c)
@@ -81,21 +103,22 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
     nodes, weights = _gauss(n)
     kmax = int(sample_count(s, float(c.max())))
     ks = np.arange(kmax) * T
+    kinks = s.kink_times()
     # blocks of values of c (and, for many samples, of samples) bound the memory of the 4-d arrays
-    rows = max(1, min(512, BLOCK_ELEMENTS // (3 * n * kmax)))
-    step = max(1, BLOCK_ELEMENTS // (3 * n * rows))
+    per_sample = (len(kinks) + 2) * n
+    rows = max(1, min(512, BLOCK_ELEMENTS // (per_sample * kmax)))
+    step = max(1, BLOCK_ELEMENTS // (per_sample * rows))
     for lo in range(0, c.size, rows):
         cc = c[lo:lo + rows]
         rc = np.where(cc >= 0, np.mod(cc, T), 0.0)
-        rg = math.fmod(s.x_g, T)
-        b = np.sort(np.stack([rc, np.full_like(cc, rg)], axis=1), axis=1)
+        b = np.sort(np.stack([rc, *(np.full_like(cc, math.fmod(xk, T)) for xk in kinks)], axis=1), axis=1)
         edges = np.concatenate([np.zeros((cc.size, 1)), b, np.full((cc.size, 1), T)], axis=1)
-        width = np.diff(edges, axis=1)  # (m, 3)
-        sigma = edges[:, :3, None] + width[:, :, None] * nodes[None, None, :]  # (m, 3, n)
+        width = np.diff(edges, axis=1)  # (m, pieces)
+        sigma = edges[:, :-1, None] + width[:, :, None] * nodes[None, None, :]  # (m, pieces, n)
         integrand = np.ones(sigma.shape)
         for k0 in range(0, kmax, step):
-            x = sigma[..., None] + ks[k0:k0 + step]  # (m, 3, n, k)
-            p = physics.detection_probability_array(s.r_max - s.v * x, s.r_g, s.r_max, s.lam)
+            x = sigma[..., None] + ks[k0:k0 + step]  # (m, pieces, n, k)
+            p = s.profile.probability(s.profile.max_range - s.v * x)
             integrand *= np.where(x <= cc[:, None, None, None], 1.0 - p, 1.0).prod(axis=-1)
         val = (integrand * weights).sum(axis=-1) * width
         out[lo:lo + rows] = np.where(cc < 0, 1.0, val.sum(axis=-1) / T)
@@ -104,10 +127,10 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
 
 def no_detection_kinks(s: Sampler, lo: float, hi: float) -> list[float]:
     """Values of ``c`` in ``(lo, hi)`` where ``F`` has a kink: multiples of the
-    period, and ``x_g`` plus multiples of it."""
+    period, and each kink time (``x_g``) plus multiples of it."""
     T = s.period
     pts: list[float] = []
-    for base in (0.0, s.x_g):
+    for base in (0.0, *s.kink_times()):
         k0 = math.floor((lo - base) / T)
         c = base + np.arange(k0, k0 + int((hi - lo) / T) + 3) * T  # the candidates of kink_count
         pts += c[(lo < c) & (c < hi) & (c >= 0.0)].tolist()

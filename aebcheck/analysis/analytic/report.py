@@ -6,7 +6,8 @@ Each constraint says on what its bound rests (``basis``):
 - ``timing``: a pure reaction latency along a data path (exact over the phases);
 - ``timing, given detection``: the same, conditional on the sensor's detection
   having happened (the from step is that probabilistic detection);
-- ``sensor model``: starts at t0; bounded because detection is certain at r_g;
+- ``sensor model``: starts at t0; bounded because detection is certain at the
+  range source's certain range (``r_g`` of the truncated exponential);
 - ``given a timely detection``: a decision gap (warning to brake onset) whose
   bound holds when the warning is not delayed by a missing detection;
 - ``none``: no analytic bound (``note`` says why).
@@ -20,7 +21,8 @@ from aebcheck.analysis.analytic import exact
 from aebcheck.analysis.analytic.bounds import chain_bounds, classify
 from aebcheck.analysis.analytic.derived import Quantity, derive
 from aebcheck.analysis.analytic.paths import resolve
-from aebcheck.model.types import DetectionConstraint, LatencyConstraint, Model, Requirement
+from aebcheck.model.constraints import Span, timing_span
+from aebcheck.model.types import Model, Requirement
 
 FORMAT = 1
 
@@ -70,9 +72,10 @@ def _ns(seconds: float) -> int:
     return int(round(seconds * 1e9))
 
 
-def _limits(req: Requirement) -> tuple[int | None, int | None]:
-    c = req.constraint
-    return (None, c.within_ns) if isinstance(c, DetectionConstraint) else (c.min_ns, c.max_ns)
+def _span(req: Requirement) -> Span:
+    span = timing_span(req.constraint)
+    assert span is not None  # analyze() takes only these
+    return span
 
 
 def _prob_class(best: int, worst: int, lo, hi, p: exact.ExactProbability | None) -> str:
@@ -81,8 +84,8 @@ def _prob_class(best: int, worst: int, lo, hi, p: exact.ExactProbability | None)
 
 
 def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, why_not: str) -> ConstraintAnalysis:
-    c = req.constraint
-    lo, hi = _limits(req)
+    c = _span(req)
+    lo, hi = c.min_ns, c.max_ns
     pair = resolve(model, c.from_step, c.to_step)
     base = dict(requirement=req.id, level=req.level, from_step=c.from_step, to_step=c.to_step, min_ns=lo, max_ns=hi,
                 pair=pair.kind, max_violation_rate=req.acceptance.max_violation_rate)
@@ -97,18 +100,21 @@ def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, w
                                   enumeration=asdict(b.enumeration) if b.enumeration else None,
                                   classification=cls, probability=None, meets_acceptance=None, note=pair.reason)
     fo, to = pair.from_obs, pair.to_obs
-    special = None
+    special, prob = None, None
     if ref is not None and to is not None and fo is not None:
+        certain = ref.profile.labels[0]  # the certain range's name, e.g. r_g
         try:  # (basis, bounds, the exact probability, note); the probability is bounded work
-            if pair.kind == "scenario" and to.function == ref.sampler and to.event == "detection" and hi is not None:
+            if (pair.kind == "scenario" and to.function == ref.sampler and to.event == ref.detection_event
+                    and hi is not None):
                 special = ("sensor model", exact.acquisition_bounds(ref), lambda: exact.acquisition_late(ref, hi * 1e-9),
                            "t0 is a scenario event: the acquisition waits for a successful sample; "
-                           "bounded because a sample at or inside r_g always succeeds")
-            elif pair.kind == "scenario" and to.function == ref.warner and to.event == "warning" and hi is not None:
+                           f"bounded because a sample at or inside {certain} always succeeds")
+            elif (pair.kind == "scenario" and to.function == ref.warner and to.event == ref.warning_event
+                  and hi is not None):
                 special = ("sensor model", exact.warning_bounds(ref), lambda: exact.warning_late(ref, hi * 1e-9),
                            "t0 is a scenario event: the warning comes at the TTR crossing, later when no "
-                           "detection is available yet; bounded because detection is certain at r_g")
-            elif (fo.function == ref.warner and to.function == ref.brake and to.event == "brake_onset"
+                           f"detection is available yet; bounded because detection is certain at {certain}")
+            elif (fo.function == ref.warner and to.function == ref.brake and to.event == ref.onset_event
                   and lo is not None and hi is None):
                 special = ("given a timely detection", exact.lead_conditional_bounds(ref),
                            lambda: exact.lead_short(ref, lo * 1e-9),
@@ -118,15 +124,15 @@ def _analyse(model: Model, req: Requirement, ref: exact.ReferenceChain | None, w
             if special is not None:
                 basis, bounds, probability, note = special
                 try:
-                    special = (basis, bounds, probability(), note)
+                    prob = probability()
                 except exact.TooLarge as exc:  # the bounds stand; the note says why there is no probability
-                    special = (basis, bounds, None, f"{note}; exact probability {exc}")
+                    special = (basis, bounds, probability, f"{note}; exact probability {exc}")
         except exact.NotExact as exc:
             special, why_not = None, str(exc)
     if special is None:
         extra = f"; exact probability not available: {why_not}" if why_not and pair.kind != "physics" else ""
         return ConstraintAnalysis(**base, **none, note=pair.reason + extra)
-    basis, (best, worst), prob, note = special
+    basis, (best, worst), _, note = special
     best_ns, worst_ns = _ns(best), _ns(worst)
     # worst is a supremum (approached, not reached): compare it strictly
     cls = _prob_class(best_ns, worst_ns - (1 if hi is not None else 0), lo, hi, prob)
@@ -155,7 +161,7 @@ def analyze(model: Model) -> AnalyticReport:
     except exact.NotExact as exc:
         ref, why_not = None, str(exc)
     rows = tuple(_analyse(model, r, ref, why_not) for r in model.constrained
-                 if isinstance(r.constraint, (LatencyConstraint, DetectionConstraint)))
+                 if timing_span(r.constraint) is not None)
     return AnalyticReport(FORMAT, model.name, rows, derive(model), why_not)
 
 

@@ -3,18 +3,21 @@ starts and says "not computed: too large (N points > limit)" beyond exact.MAX_PO
 the bounds, the other probabilities, `analyze` and `run` carry on."""
 
 import json
+import math
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
 from aebcheck.analysis.analytic import analyze, exact, not_computed, quadrature
+from aebcheck.behaviors import truncated_exponential
 from aebcheck.cli import app
 from aebcheck.model import load_model
 
 BASELINE = "models/aeb_highway_baseline.yaml"
 FREQ = "functions.data_acquisition.activation.periodic.frequency"
-S = quadrature.Sampler(period=0.1, v=30.0, r_g=136.44, r_max=160.44, lam=1.0)
+S = quadrature.Sampler(period=0.1, v=30.0, profile=truncated_exponential.profile(
+    {"r_g": 136.44, "r_max": 160.44, "p_at_max": math.exp(-1.0)}))
 
 
 def test_a_1_khz_sensor_gets_its_bounds_but_not_its_lateness_integrals():
@@ -35,7 +38,7 @@ def test_the_count_is_exact_and_made_before_any_work(baseline, monkeypatch):
 
     def spy(s, c, n=32):
         c = np.atleast_1d(c)
-        evaluated[0] += c.size * 3 * n * int(quadrature.sample_count(s, float(c.max())))
+        evaluated[0] += c.size * int(quadrature.value_points(s, float(c.max()), n))
         return no_detection(s, c, n)
 
     monkeypatch.setattr(exact, "no_detection", spy)
