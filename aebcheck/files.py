@@ -24,6 +24,8 @@ import stat
 import tempfile
 from pathlib import Path
 
+from aebcheck.errors import FileError
+
 
 def _stat(path: Path) -> os.stat_result | None:
     """``os.stat`` (through links), None for a path that does not exist."""
@@ -110,8 +112,9 @@ def _stream(path: Path, data: bytes | str, seen: os.stat_result) -> None:
         fh.flush()
 
 
-class FileRefused(ValueError):
-    """An input file that :func:`read_bounded` does not read (message: why)."""
+class FileRefused(FileError):
+    """An input file that :func:`read_bounded` does not read (message: why; an
+    operating-system error is its ``__cause__``)."""
 
 
 def read_bounded(path: Path | str, max_bytes: int, what: str) -> bytes:
@@ -123,10 +126,10 @@ def read_bounded(path: Path | str, max_bytes: int, what: str) -> bytes:
     expected content in the messages (``"a model"``). Raises :class:`FileRefused`."""
     try:
         st = os.stat(path)
-    except FileNotFoundError:
-        raise FileRefused("no such file") from None
+    except FileNotFoundError as exc:  # chained: a caller may show the system's own words
+        raise FileRefused("no such file") from exc
     except OSError as exc:
-        raise FileRefused(f"cannot read: {exc.strerror or exc}") from None
+        raise FileRefused(f"cannot read: {exc.strerror or exc}") from exc
     if stat.S_ISDIR(st.st_mode):
         raise FileRefused(f"is a directory, not {what} file")
     if not stat.S_ISREG(st.st_mode):
@@ -137,7 +140,7 @@ def read_bounded(path: Path | str, max_bytes: int, what: str) -> bytes:
         with open(path, "rb") as fh:
             raw = fh.read(max_bytes + 1)
     except OSError as exc:
-        raise FileRefused(f"cannot read: {exc.strerror or exc}") from None
+        raise FileRefused(f"cannot read: {exc.strerror or exc}") from exc
     if len(raw) > max_bytes:  # grew since stat
         raise FileRefused(f"file too large (more than {max_bytes} bytes)")
     return raw

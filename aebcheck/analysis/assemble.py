@@ -5,9 +5,10 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-from typing import Any, Iterable, Mapping
+from typing import Iterable, Mapping
 
 from aebcheck import __version__
+from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import counterexample
 from aebcheck.analysis.evaluate import Evaluation, evaluate_model
 from aebcheck.analysis.results import (
@@ -25,13 +26,14 @@ from aebcheck.analysis.rootcause import root_causes
 from aebcheck.analysis.stats import clopper_pearson
 from aebcheck.analysis.summary import histogram, summarize
 from aebcheck.analysis.verdicts import Decision, decide, decides, roll_up
+from aebcheck.errors import AebcheckError
 from aebcheck.model.chars import printable
 from aebcheck.model.constraints import Constraint, kind_of
 from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import Batch
 
 
-class CreatedError(ValueError):
+class CreatedError(AebcheckError, ValueError):
     """SOURCE_DATE_EPOCH is set but not an integer from 0 to :data:`MAX_EPOCH`."""
 
 
@@ -75,15 +77,17 @@ def requirement_result(req: Requirement, ev: Evaluation, d: Decision) -> Require
 CROSSCHECK_CONFIDENCE = 0.999
 
 
-def analytic_data(model: Model) -> dict[str, Any]:
+def analytic_data(model: Model) -> AnalyticReport:
     """The analytic evaluation of ``model`` (:func:`aebcheck.analysis.analytic.analyze`)
-    as JSON data, so that it survives results.json unchanged. No simulation: cheap."""
+    as it survives results.json (its JSON data read back), so that the Results it
+    goes into equal their own round trip. No simulation: cheap."""
     from aebcheck.analysis.analytic import analyze
 
-    return json.loads(json.dumps(analyze(model).to_dict(), ensure_ascii=False, allow_nan=False))
+    data = json.loads(json.dumps(analyze(model).to_dict(), ensure_ascii=False, allow_nan=False))
+    return AnalyticReport.from_dict(data)
 
 
-def crosscheck(analytic: Mapping[str, Any], entries: Iterable[RequirementResult],
+def crosscheck(analytic: AnalyticReport, entries: Iterable[RequirementResult],
                confidence: float = CROSSCHECK_CONFIDENCE) -> tuple[CrossCheck, ...]:
     """Every exact probability of ``analytic`` beside the simulated rate of the
     same requirement or budget (in the analytic report's order). The exact value
@@ -91,12 +95,12 @@ def crosscheck(analytic: Mapping[str, Any], entries: Iterable[RequirementResult]
     Clopper-Pearson interval of the simulated violations at ``confidence``."""
     by_id = {e.id: e for e in entries}
     out = []
-    for c in analytic.get("constraints", []):
-        p, e = c.get("probability"), by_id.get(c["requirement"])
+    for c in analytic.constraints:
+        p, e = c.probability, by_id.get(c.requirement)
         if p is None or e is None or e.runs == 0:
             continue
         lo, hi = clopper_pearson(e.violations, e.runs, confidence)
-        exact, err = float(p["value"]), float(p["error_bound"])
+        exact, err = float(p.value), float(p.error_bound)
         agrees = exact + err >= lo and exact - err <= hi
         out.append(CrossCheck(e.id, exact, err, e.violations, e.runs, e.violation_rate, (lo, hi), confidence, agrees))
     return tuple(out)
@@ -104,7 +108,7 @@ def crosscheck(analytic: Mapping[str, Any], entries: Iterable[RequirementResult]
 
 def analyse(model: Model, batch: Batch, *, seed: int, runs_requested: int | None = None,
             partial: bool = False, created: str | None = None, overrides: Mapping[str, str] | None = None,
-            analytic: Mapping[str, Any] | None = None) -> Results:
+            analytic: AnalyticReport | None = None) -> Results:
     """Evaluate every constrained requirement of ``model`` on ``batch`` and roll
     the verdicts up to the paragraphs; root causes for every ECREQ that does not
     pass. ``created`` defaults to :func:`created_timestamp`; ``overrides`` are the

@@ -1,10 +1,11 @@
 """Reading a results.json within the bounds a model has (docs/results-format.md, "Limits").
 
 :func:`read_results_json` gives the parsed JSON data of a file, :func:`loads_bounded`
-of a text; both refuse, with a :class:`~aebcheck.analysis.resultscheck.ResultsError`
-and no RecursionError, a file larger than :data:`MAX_BYTES` (by its size,
-unread), nesting deeper than :data:`MAX_DEPTH` or more than :data:`MAX_NODES`
-values, and text that is not strict JSON (:func:`~aebcheck.analysis.resultscheck.parse`).
+of a text. A file larger than :data:`MAX_BYTES` is refused by its size, unread
+(:class:`~aebcheck.files.FileRefused`); nesting deeper than :data:`MAX_DEPTH`, more
+than :data:`MAX_NODES` values and text that is not strict JSON
+(:func:`~aebcheck.analysis.resultscheck.parse`) are a
+:class:`~aebcheck.analysis.resultscheck.ResultsError`, never a RecursionError.
 They check the shape only, before anything walks the data: whether it is a
 results.json is for :func:`~aebcheck.analysis.resultscheck.check`.
 """
@@ -15,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from aebcheck.analysis.resultscheck import ResultsError, parse
-from aebcheck.files import FileRefused, read_bounded
+from aebcheck.files import read_bounded
 from aebcheck.model import yamlsafe
 
 #: bytes, as for a model; the shipped models' results.json hold about 100 KB
@@ -54,12 +55,11 @@ def _check_shape(data: Any) -> None:
 
 
 def read_results_json(path: Path | str) -> Any:
-    """The JSON data of the results file ``path`` (UTF-8), within the limits;
-    :class:`ResultsError` says what is wrong (the caller names the file)."""
-    try:
-        raw = read_bounded(path, MAX_BYTES, "a results.json")
-    except FileRefused as exc:
-        raise ResultsError(str(exc)) from None
+    """The JSON data of the results file ``path`` (UTF-8), within the limits. A file
+    that is not read (missing, not a regular file, over :data:`MAX_BYTES`) raises
+    :class:`~aebcheck.files.FileRefused`, its content :class:`ResultsError`; the
+    caller names the file."""
+    raw = read_bounded(path, MAX_BYTES, "a results.json")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

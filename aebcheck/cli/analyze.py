@@ -71,10 +71,10 @@ def analyze(
 ) -> None:
     """Analytic bounds, design quantities and exact violation probabilities."""
     from aebcheck.analysis.analytic import analyze as run_analysis, not_computed
-    from aebcheck.cli.common import console, load_or_exit, parse_sets, stderr_console, write_output
+    from aebcheck.cli.common import console, load, parse_sets, stderr_console, write_output
 
     err = stderr_console()
-    model = load_or_exit(model_path, parse_sets(sets), err)
+    model = load(model_path, parse_sets(sets))
     with interrupted_exit("during the analytic evaluation"):
         report = run_analysis(model)
     out = err if json_out == "-" else console()
@@ -86,11 +86,10 @@ def analyze(
         out.print("Exact probabilities assume: " + "; ".join(conds), markup=False, highlight=False)
     elif report.exact_note:
         out.print(f"No exact probabilities: {report.exact_note}", markup=False, highlight=False)
-    data = report.to_dict()
-    for line in not_computed(data):  # over the work bound: the bounds above still hold
+    for line in not_computed(report):  # over the work bound: the bounds above still hold
         out.print(line, markup=False, highlight=False)
     if json_out is not None:
-        write_output(json_out, json.dumps(data, indent=2) + "\n", err)
+        write_output(json_out, json.dumps(report.to_dict(), indent=2) + "\n")
     raise typer.Exit(EXIT_OK)
 
 

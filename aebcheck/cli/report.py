@@ -12,34 +12,36 @@ from pathlib import Path
 
 import typer
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_OK
+from aebcheck.cli import EXIT_OK
+from aebcheck.errors import FileError
+from aebcheck.report.writers import DEFAULT, advertised
 
-FORMAT_HELP = "Comma-separated outputs: html, md, json, junit (default: all)."
+FORMAT_HELP = f"Comma-separated outputs: {', '.join(advertised())} (default: {','.join(DEFAULT)})."
 
 
 def report(
     results: Path = typer.Argument(..., metavar="RESULTS.json", help="A results.json written by 'aebcheck run'."),
     out: Path = typer.Option(..., "--out", metavar="DIR", help="Directory of the dossier (replaced whole: new, empty or a previous dossier)."),
-    formats: str = typer.Option("html,md,json,junit", "--format", metavar="LIST", help=FORMAT_HELP),
+    formats: str = typer.Option(",".join(DEFAULT), "--format", metavar="LIST", help=FORMAT_HELP),
 ) -> None:
     """Render the homologation dossier from results.json (no simulation)."""
     from aebcheck.analysis.results import Results, ResultsError
     from aebcheck.analysis.resultsfile import read_results_json
-    from aebcheck.cli.common import dossier_dir_or_exit, stderr_console, write_dossier_or_exit
-    from aebcheck.report import ReportError, parse_formats
+    from aebcheck.cli.common import check_out_dir, write_dossier_into
+    from aebcheck.files import FileRefused
+    from aebcheck.report import parse_formats
+    from aebcheck.report.source import Source
 
-    dossier_dir_or_exit(str(out), stderr_console())
+    check_out_dir(str(out))
     try:
         chosen = parse_formats(formats)
-        data = Results.from_dict(read_results_json(results))  # bounded: size, nesting, values
-    except ReportError as exc:
-        typer.echo(f"error: {exc}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+        # bounded (size, nesting, values), then checked; the model snapshot built once: not a model, exit 2
+        data = Source.of(Results.from_dict(read_results_json(results)))
     except ResultsError as exc:  # one line per problem: "error: FILE: /json/pointer: message"
-        for line in str(exc).splitlines():
-            typer.echo(f"error: {results}: {line}", err=True)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
-    written = write_dossier_or_exit(data, str(out), chosen, stderr_console())
+        raise exc.within(str(results)) from None
+    except FileRefused as exc:  # missing, not a regular file, too large: the system's words where it has them
+        raise FileError(f"cannot read {results}: {exc.__cause__ or exc}") from None
+    written = write_dossier_into(data, str(out), chosen)
     for path in written:
         typer.echo(str(path))
     raise typer.Exit(EXIT_OK)

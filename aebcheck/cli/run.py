@@ -3,9 +3,9 @@ verdicts, write the dossier (``--out DIR``, default ``reports/<model name>/``) w
 its results.json, or only the results with ``--json``; the exit code says whether
 the model complies.
 
-The command is a pipeline of reusable steps: :func:`load_or_exit` (model),
+The command is a pipeline of reusable steps: :func:`load` (model),
 :func:`execute` (simulation and analysis -> ``Results``), :func:`print_results`
-(terminal), :func:`write_output` and :func:`write_dossier_or_exit` (files),
+(terminal), :func:`write_output` and :func:`write_dossier_into` (files),
 :func:`exit_code`. Further outputs (a dossier) only need the ``Results`` that :func:`execute` returns.
 """
 
@@ -17,14 +17,17 @@ from typing import TYPE_CHECKING, Optional
 import typer
 from rich.console import Console
 
-from aebcheck.cli import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, interrupted_exit
-from aebcheck.cli.common import (capped_jobs, console, created_or_exit, dossier_dir_or_exit, fmt_rate, load_or_exit,
-                                 parse_sets, show_progress, stderr_console, verdict_cell, write_dossier_or_exit, write_output)
+from aebcheck.cli import EXIT_FAIL, EXIT_OK, interrupted_exit
+from aebcheck.cli.common import (capped_jobs, check_out_dir, console, fmt_rate, load, parse_sets, show_progress,
+                                 stderr_console, verdict_cell, write_dossier_into, write_output)
+from aebcheck.errors import Interruption, UsageError
 from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
 from aebcheck.model.types import MAX_SEED
+from aebcheck.report.writers import DEFAULT, SHIPPED, advertised
 
 if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --help
     from aebcheck.analysis import Results
+    from aebcheck.analysis.analytic import AnalyticReport
     from aebcheck.model.types import Model
 
 
@@ -70,21 +73,21 @@ def _judge(model: "Model", batch, err: Console, opts: dict) -> "Results":
         return analyse(model, batch, analytic=analytic, **opts)
 
 
-def _analytic(model: "Model", err: Console) -> dict | None:
-    """The analytic evaluation as JSON data; None (with a warning) if it fails, since it
+def _analytic(model: "Model", err: Console) -> "AnalyticReport | None":
+    """The analytic evaluation; None (with a warning) if it fails, since it
     only cross-checks the simulation and must not keep the verdicts from being written."""
     from aebcheck.analysis.analytic import not_computed
     from aebcheck.analysis.assemble import analytic_data
 
     try:
-        data = analytic_data(model)
+        report = analytic_data(model)
     except Exception as exc:  # noqa: BLE001 - a defect there must not cost the run
         err.print(f"warning: analytic evaluation failed ({type(exc).__name__}: {exc}); "
                   "results and dossier omit it", markup=False)
         return None
-    for line in not_computed(data):  # over the analysis's work bound; the rest of it stands
+    for line in not_computed(report):  # over the analysis's work bound; the rest of it stands
         err.print(f"note: analytic evaluation: {line}", markup=False)
-    return data
+    return report
 
 
 def _partial(model: "Model", exc, opts: dict) -> "Results | None":
@@ -95,6 +98,12 @@ def _partial(model: "Model", exc, opts: dict) -> "Results | None":
         return None
     with interrupted_exit("while judging the completed runs"):
         return analyse(model, batch, partial=True, **opts)
+
+
+#: the --out and --format help, from the registry of output formats
+OUT_HELP = (f"Write the dossier into DIR: {', '.join(f for w in SHIPPED for f in w.files)} "
+            "(default without --json: reports/<model name>).")
+FORMAT_HELP = f"With --out: comma-separated outputs among {', '.join(advertised())} (default: {','.join(DEFAULT)})."
 
 
 def exit_code(results: "Results", allow_inconclusive: bool) -> int:
@@ -109,8 +118,8 @@ def run(
     jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help=f"Worker processes (default: the available cores; at most {JOBS_PER_CORE} x them); the results are the same for any number."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
     json_out: Optional[str] = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
-    out: Optional[str] = typer.Option(None, "--out", metavar="DIR", help="Write the dossier into DIR: dossier.html, dossier.md (+ figures/), results.json, junit.xml (default without --json: reports/<model name>)."),
-    formats: Optional[str] = typer.Option(None, "--format", metavar="LIST", help="With --out: comma-separated outputs among html, md, json, junit (default: all)."),
+    out: Optional[str] = typer.Option(None, "--out", metavar="DIR", help=OUT_HELP),
+    formats: Optional[str] = typer.Option(None, "--format", metavar="LIST", help=FORMAT_HELP),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no verdict table (errors only)."),
     allow_inconclusive: bool = typer.Option(False, "--allow-inconclusive", help="Count inconclusive verdicts as passing for the exit code."),
 ) -> None:
@@ -121,45 +130,39 @@ def run(
     2 bad model or usage, 130 interrupted (statistics of the completed runs are
     printed, marked PARTIAL; no file is written).
     """
-    from aebcheck.report import ReportError, parse_formats
+    from aebcheck.analysis import created_timestamp
+    from aebcheck.report import parse_formats
 
     err = stderr_console()
-    created = created_or_exit(err)
-    try:
-        chosen = parse_formats(formats) if formats is not None else None
-    except ReportError as exc:
-        err.print(f"error: {exc}", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT) from None
+    created = created_timestamp()  # a malformed SOURCE_DATE_EPOCH fails before any simulation
+    chosen = parse_formats(formats) if formats is not None else None
     if chosen is not None and out is None:
-        err.print("error: --format needs --out DIR", markup=False)
-        raise typer.Exit(EXIT_BAD_INPUT)
+        raise UsageError("--format needs --out DIR")
     if out is not None:
-        dossier_dir_or_exit(out, err)
+        check_out_dir(out)
     overrides = parse_sets(sets)
-    loaded = load_or_exit(model, overrides, err)
+    loaded = load(model, overrides)
     if out is None and json_out is None:  # the CI job: `aebcheck run model.yaml` writes the dossier
         out = str(Path("reports") / loaded.name)  # the name's pattern keeps it inside reports/
-        dossier_dir_or_exit(out, err)
+        check_out_dir(out)
     n = runs if runs is not None else loaded.simulation.runs
     s = seed if seed is not None else loaded.simulation.seed
     results = execute(loaded, runs=n, seed=s, jobs=capped_jobs(jobs, err), progress=show_progress(quiet), err=err,
                       overrides=overrides, created=created)
     con = console(stderr=json_out == "-")  # stdout stays pure JSON with --json -
     if results is None:
-        err.print("interrupted before any run completed (or by a second Ctrl-C, which keeps none); "
-                  "no file written", markup=False)
-        raise typer.Exit(EXIT_INTERRUPTED)
+        raise Interruption("interrupted before any run completed (or by a second Ctrl-C, which keeps none); "
+                           "no file written")
     if results.partial:
         print_results(results, con if not quiet else err)
-        err.print(f"interrupted: PARTIAL results of {results.runs} of {results.runs_requested} runs; "
-                  "no file written", markup=False)
-        raise typer.Exit(EXIT_INTERRUPTED)
+        raise Interruption(f"interrupted: PARTIAL results of {results.runs} of {results.runs_requested} runs; "
+                           "no file written")
     if not quiet:
         print_results(results, con)
     if out is not None:
-        write_dossier_or_exit(results, out, chosen, err)
+        write_dossier_into(results, out, chosen)
     if json_out is not None:
-        write_output(json_out, results.to_json(), err)
+        write_output(json_out, results.to_json())
     raise typer.Exit(exit_code(results, allow_inconclusive))
 
 

@@ -21,6 +21,7 @@ import logging
 import threading
 from typing import Any, Callable
 
+from aebcheck.errors import AebcheckError
 from aebcheck.limits import available_cores
 
 #: the Dask extra's import error, turned into this message for the user
@@ -28,7 +29,7 @@ DASK_MISSING = ("--executor dask needs the optional extra: pip install 'aebcheck
                 "(or pip install 'dask[distributed]')")
 
 
-class ExecutorError(RuntimeError):
+class ExecutorError(AebcheckError, RuntimeError):
     """An executor that cannot be started (missing extra, unreachable scheduler)."""
 
 

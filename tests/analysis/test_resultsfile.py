@@ -10,6 +10,7 @@ from typer.testing import CliRunner
 from aebcheck.analysis import Results, ResultsError
 from aebcheck.analysis import resultsfile as rf
 from aebcheck.cli import app
+from aebcheck.files import FileRefused
 
 ROOT = Path(__file__).resolve().parents[2]
 COMMITTED = ROOT / "reports" / "aeb_highway_20hz" / "results.json"
@@ -42,7 +43,7 @@ def test_a_file_over_the_size_limit_is_refused_unread(tmp_path, monkeypatch):
     monkeypatch.setattr(rf, "MAX_BYTES", 1000)
     big = tmp_path / "results.json"
     big.write_text("[" + " " * 999 + "]")
-    with pytest.raises(ResultsError, match=r"file too large \(1001 bytes; a results.json is at most 1000 bytes\)"):
+    with pytest.raises(FileRefused, match=r"file too large \(1001 bytes; a results.json is at most 1000 bytes\)"):
         rf.read_results_json(big)
     with pytest.raises(ResultsError, match="too large"):
         rf.loads_bounded(big.read_text())
@@ -53,13 +54,11 @@ def test_not_json_huge_integers_and_unreadable_files_are_results_errors(tmp_path
         rf.loads_bounded("{")
     with pytest.raises(ResultsError, match="5000 digits is too large"):  # parsed as a marker, then refused
         Results.from_json('{"format": 1, "runs": ' + "9" * 5000 + "}")
-    for raw, message in ((b"\xff\xfe", "not UTF-8"), (None, "no such file")):
-        path = tmp_path / "x.json"
-        if raw is not None:
-            path.write_bytes(raw)
-        else:
-            path = tmp_path / "missing.json"
-        with pytest.raises(ResultsError, match=message):
+    (tmp_path / "x.json").write_bytes(b"\xff\xfe")
+    with pytest.raises(ResultsError, match="not UTF-8"):
+        rf.read_results_json(tmp_path / "x.json")
+    for path in (tmp_path / "missing.json", tmp_path):
+        with pytest.raises(FileRefused, match="no such file|is a directory"):
             rf.read_results_json(path)
 
 

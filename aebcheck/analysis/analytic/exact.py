@@ -52,7 +52,10 @@ TOO_LARGE = "not computed: too large"
 
 
 class NotExact(ValueError):
-    """The model lies outside the assumptions of the exact integration (message: which)."""
+    """The model lies outside the assumptions of the exact integration (message: which).
+
+    Not an :class:`~aebcheck.errors.AebcheckError`: it says "no exact value here", not
+    that anything is wrong; the analytic report turns it into its note."""
 
 
 class TooLarge(Exception):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from aebcheck.analysis.analytic import analyze, exact, not_computed, quadrature
+from aebcheck.analysis.analytic import AnalyticReport, analyze, exact, not_computed, quadrature
 from aebcheck.behaviors import truncated_exponential
 from aebcheck.cli import app
 from aebcheck.model import load_model
@@ -73,7 +73,7 @@ def test_analyze_and_run_say_what_was_not_computed_and_carry_on(monkeypatch, tmp
     res = CliRunner().invoke(app, ["analyze", BASELINE, "--json", str(tmp_path / "a.json")], env={"COLUMNS": "250"})
     assert res.exit_code == 0, res.output
     assert "ECREQ-2: exact probability not computed: too large (1.29e+06 points > 1e+06)" in res.output
-    data = json.loads((tmp_path / "a.json").read_text())
+    data = AnalyticReport.from_dict(json.loads((tmp_path / "a.json").read_text()))
     assert not_computed(data) == ["ECREQ-2: exact probability not computed: too large (1.29e+06 points > 1e+06)",
                                   "WRN-BUDGET: exact probability not computed: too large (1.94e+06 points > 1e+06)"]
     res = CliRunner().invoke(app, ["run", BASELINE, "--runs", "300", "--jobs", "1", "-q", "--json",
@@ -81,5 +81,5 @@ def test_analyze_and_run_say_what_was_not_computed_and_carry_on(monkeypatch, tmp
     assert res.exit_code == 1, res.output  # the baseline fails ECREQ-2, as always
     assert "note: analytic evaluation: ECREQ-2: exact probability not computed: too large" in res.stderr
     results = json.loads((tmp_path / "r.json").read_text())
-    assert not_computed(results["analytic"]) == not_computed(data)
+    assert not_computed(AnalyticReport.from_dict(results["analytic"])) == not_computed(data)
     assert [x["requirement"] for x in results["crosscheck"]] == ["ACQ-BUDGET", "DET-ERROR-RATE"]
