@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from aebcheck.analysis.analytic import AnalyticReport, analyze, exact, not_computed, quadrature
+from aebcheck.analysis.analytic import AnalyticReport, evaluate_analytically, exact, not_computed, quadrature
 from aebcheck.behaviors import truncated_exponential
 from aebcheck.cli import app
 from aebcheck.model import load_model
@@ -22,7 +22,7 @@ S = quadrature.Sampler(period=0.1, v=30.0, profile=truncated_exponential.profile
 
 def test_a_1_khz_sensor_gets_its_bounds_but_not_its_lateness_integrals():
     assert exact.MAX_POINTS <= 10**8  # the bound this test relies on
-    report = analyze(load_model(BASELINE, overrides={FREQ: "1 kHz"}))
+    report = evaluate_analytically(load_model(BASELINE, overrides={FREQ: "1 kHz"}))
     skipped = {c.requirement: c for c in report.constraints if exact.TOO_LARGE in c.note}
     assert set(skipped) == {"ECREQ-2", "WRN-BUDGET"}  # the lateness sums: ~1.5e9 points each
     for c in skipped.values():
