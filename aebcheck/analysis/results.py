@@ -16,7 +16,8 @@ from typing import Any, Mapping
 from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import MeasuredQuantity
-from aebcheck.analysis.resultscheck import FORMAT, ResultsError, check, parse  # noqa: F401 (FORMAT: re-exported)
+from aebcheck.analysis.resultscheck import FORMAT, ResultsError, check  # noqa: F401 (FORMAT: re-exported)
+from aebcheck.analysis.resultsfile import loads_bounded
 from aebcheck.analysis.rootcause import RootCause
 from aebcheck.analysis.summary import Histogram, Summary
 from aebcheck.analysis.verdicts import compliant
@@ -203,9 +204,10 @@ class Results:
 
     @classmethod
     def from_json(cls, text: str) -> "Results":
-        """The results of a results.json text: :func:`~aebcheck.analysis.resultscheck.parse`
-        (strict JSON), then :meth:`from_dict`."""
-        return cls.from_dict(parse(text))
+        """The results of a results.json text, read within the limits of
+        :func:`~aebcheck.analysis.resultsfile.loads_bounded` (size, nesting, values;
+        strict JSON), then :meth:`from_dict`."""
+        return cls.from_dict(loads_bounded(text))
 
 
 # --- serialisation -------------------------------------------------------------------

@@ -70,7 +70,7 @@ def analyze(
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. functions.data_acquisition.activation.periodic.frequency=20Hz (repeatable)."),
 ) -> None:
     """Analytic bounds, design quantities and exact violation probabilities."""
-    from aebcheck.analysis.analytic import evaluate_analytically
+    from aebcheck.analysis.analytic import evaluate_analytically, not_computed
     from aebcheck.cli.common import console, load, parse_sets, stderr_console, write_output
 
     err = stderr_console()
@@ -86,6 +86,8 @@ def analyze(
         out.print("Exact probabilities assume: " + "; ".join(conds), markup=False, highlight=False)
     elif report.exact_note:
         out.print(f"No exact probabilities: {report.exact_note}", markup=False, highlight=False)
+    for line in not_computed(report):  # over the work bound: the bounds above still hold
+        out.print(line, markup=False, highlight=False)
     if json_out is not None:
         write_output(json_out, json.dumps(report.to_dict(), indent=2) + "\n")
     raise typer.Exit(EXIT_OK)

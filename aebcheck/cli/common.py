@@ -114,6 +114,19 @@ def write_dossier_into(results: "Results", out: str, formats: "tuple[str, ...] |
         raise FileError(f"cannot write the dossier into {out}: {exc.strerror or exc}") from None
 
 
+def capped_jobs(jobs: int | None, err: Console, remote: bool = False) -> int | None:
+    """``--jobs``, at most :func:`aebcheck.limits.max_jobs` local workers: more is capped
+    with a warning, since the results are the same for any number. ``remote``: the
+    workers are a Dask scheduler's, ``--jobs`` only sizes the chunks (not capped)."""
+    from aebcheck.limits import JOBS_PER_CORE, available_cores, max_jobs
+
+    if jobs is None or remote or jobs <= max_jobs():
+        return jobs
+    err.print(f"warning: --jobs {jobs} is more than {JOBS_PER_CORE} x the {available_cores()} available cores; "
+              f"using {max_jobs()} workers (the results are the same for any number)", markup=False)
+    return max_jobs()
+
+
 STYLE = {"pass": "green", "fail": "bold red", "inconclusive": "yellow",
           "complies": "green", "does-not-comply": "bold red", "not-demonstrated": "yellow"}
 

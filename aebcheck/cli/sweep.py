@@ -17,9 +17,10 @@ from typing import TYPE_CHECKING, Optional
 import typer
 
 from aebcheck.cli import EXIT_OK, interrupted_exit
-from aebcheck.cli.common import check_out_dir, console, fmt_rate, parse_sets, stderr_console, verdict_cell
+from aebcheck.cli.common import capped_jobs, check_out_dir, console, fmt_rate, parse_sets, stderr_console, verdict_cell
 from aebcheck.errors import FileError, Interruption
 from aebcheck.files import write_file
+from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
 from aebcheck.model.types import MAX_SEED
 
 if TYPE_CHECKING:
@@ -56,9 +57,9 @@ def sweep(
                                    help="A lever and its values: PATH=V1,V2,... or ranges LO..HI:STEP, e.g. "
                                         "functions.data_acquisition.activation.periodic.frequency=10Hz..20Hz:2.5Hz "
                                         "(repeatable: the grid of every combination)."),
-    runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, help="Runs per configuration [default: the model's simulation.runs]."),
+    runs: Optional[int] = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs per configuration [default: the model's simulation.runs]."),
     seed: Optional[int] = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every configuration [default: the model's]."),
-    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Workers (local processes, or LocalCluster workers) [default: all cores]."),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers (local processes, or LocalCluster workers) [default: the available cores; at most {JOBS_PER_CORE} x them]."),
     executor: str = typer.Option("local", "--executor", help="local (worker processes) or dask (needs aebcheck[dask])."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address; without it a LocalCluster on 127.0.0.1 is started."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value in every configuration (repeatable)."),
@@ -96,6 +97,7 @@ def sweep(
             err.print(f"[{result.configuration.index + 1}/{total}] {result.configuration.label}: "
                       f"{verdict_cell(result.verdict)}", highlight=False)
 
+    jobs = capped_jobs(jobs, err, remote=scheduler is not None)
     pool = make_executor(executor, jobs=jobs, scheduler=scheduler)
     interrupted = False
     try:
