@@ -11,6 +11,9 @@ the file asked for is touched.
 A symbolic link is followed: the file it points to is written, the link stays.
 A directory, a block device or a socket is never written or replaced (OSError).
 A whole directory of files (the dossier) is written by :mod:`aebcheck.outdir`.
+
+:func:`read_bounded` reads an input file (a model, a results.json) within a size
+bound, and only a regular file.
 """
 
 from __future__ import annotations
@@ -20,6 +23,8 @@ import os
 import stat
 import tempfile
 from pathlib import Path
+
+from aebcheck.errors import FileError
 
 
 def _stat(path: Path) -> os.stat_result | None:
@@ -103,3 +108,37 @@ def _stream(path: Path, data: bytes | str, seen: os.stat_result) -> None:
             fh.truncate(0)  # a link to an unnamed regular file: write it from the start
         fh.write(raw)
         fh.flush()
+
+
+class FileRefused(FileError):
+    """An input file that :func:`read_bounded` does not read (message: why; an
+    operating-system error is its ``__cause__``)."""
+
+
+def read_bounded(path: Path | str, max_bytes: int, what: str) -> bytes:
+    """The bytes of the regular file ``path``, at most ``max_bytes`` of them.
+
+    A larger file is refused by its size before anything is read (and one that
+    grows meanwhile after ``max_bytes + 1`` bytes); a directory, FIFO or device is
+    refused unread, since reading one could block forever. ``what`` names the
+    expected content in the messages (``"a model"``). Raises :class:`FileRefused`."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError as exc:  # chained: a caller may show the system's own words
+        raise FileRefused("no such file") from exc
+    except OSError as exc:
+        raise FileRefused(f"cannot read: {exc.strerror or exc}") from exc
+    if stat.S_ISDIR(st.st_mode):
+        raise FileRefused(f"is a directory, not {what} file")
+    if not stat.S_ISREG(st.st_mode):
+        raise FileRefused("not a regular file")
+    if st.st_size > max_bytes:
+        raise FileRefused(f"file too large ({st.st_size} bytes; {what} is at most {max_bytes} bytes)")
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read(max_bytes + 1)
+    except OSError as exc:
+        raise FileRefused(f"cannot read: {exc.strerror or exc}") from exc
+    if len(raw) > max_bytes:  # grew since stat
+        raise FileRefused(f"file too large (more than {max_bytes} bytes)")
+    return raw

@@ -19,7 +19,8 @@ from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import MeasuredQuantity
 from aebcheck.analysis.resultscheck import FORMAT as FORMAT  # re-exported: the format to_json writes
 from aebcheck.analysis.resultscheck import ResultsError as ResultsError  # re-exported: what from_json raises
-from aebcheck.analysis.resultscheck import check, parse
+from aebcheck.analysis.resultscheck import check
+from aebcheck.analysis.resultsfile import loads_bounded
 from aebcheck.analysis.rootcause import RootCause
 from aebcheck.analysis.stats import Verdict
 from aebcheck.analysis.summary import Histogram, Summary
@@ -214,9 +215,10 @@ class Results:
 
     @classmethod
     def from_json(cls, text: str) -> Results:
-        """The results of a results.json text: :func:`~aebcheck.analysis.resultscheck.parse`
-        (strict JSON), then :meth:`from_dict`."""
-        return cls.from_dict(parse(text))
+        """The results of a results.json text, read within the limits of
+        :func:`~aebcheck.analysis.resultsfile.loads_bounded` (size, nesting, values;
+        strict JSON), then :meth:`from_dict`."""
+        return cls.from_dict(loads_bounded(text))
 
 
 # --- serialisation -------------------------------------------------------------------

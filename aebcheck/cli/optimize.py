@@ -17,8 +17,9 @@ import typer
 from rich.console import Console
 
 from aebcheck.cli import EXIT_FAIL, EXIT_OK, interrupted_exit
-from aebcheck.cli.common import console, fmt_rate, parse_sets, stderr_console, verdict_cell, write_output
+from aebcheck.cli.common import capped_jobs, console, fmt_rate, parse_sets, stderr_console, verdict_cell, write_output
 from aebcheck.errors import Interruption, UsageError
+from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
 from aebcheck.model.types import MAX_SEED
 
 
@@ -63,11 +64,11 @@ def optimize(
     lever: str = typer.Option(..., "--lever", metavar="PATH", help="The lever's model path, e.g. functions.data_acquisition.activation.periodic.frequency."),
     range_: str = typer.Option(..., "--range", metavar="LO..HI", help="The values to search, e.g. 10Hz..20Hz (or LO..HI:STEP)."),
     goal: str = typer.Option("min", "--goal", help="min: the smallest passing value (the lever helps as it grows); max: the largest."),
-    runs: int = typer.Option(2000, "--runs", "-n", min=1, help="Runs of a first evaluation at a value."),
-    max_runs: int | None = typer.Option(None, "--max-runs", min=1, help="Cap of the adaptive runs at an inconclusive value [default: 16 x --runs]."),
+    runs: int = typer.Option(2000, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs of a first evaluation at a value."),
+    max_runs: int | None = typer.Option(None, "--max-runs", min=1, max=MAX_RUNS, help=f"Cap of the adaptive runs at an inconclusive value [default: 16 x --runs, at most {MAX_RUNS}]."),
     tolerance: str | None = typer.Option(None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."),
     seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every evaluation [default: the model's]."),
-    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help="Workers [default: all cores]."),
+    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers [default: the available cores; at most {JOBS_PER_CORE} x them]."),
     executor: str = typer.Option("local", "--executor", help="local or dask."),
     scheduler: str | None = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value at every evaluation (repeatable)."),
@@ -90,7 +91,7 @@ def optimize(
     created_timestamp()  # a malformed SOURCE_DATE_EPOCH fails before any simulation
     if goal not in ("min", "max"):
         raise UsageError(f"--goal must be min or max, got {goal!r}")
-    cap = max_runs if max_runs is not None else 16 * runs
+    cap = max_runs if max_runs is not None else min(16 * runs, MAX_RUNS)
     if cap < runs:
         raise UsageError(f"--max-runs ({cap}) must be at least --runs ({runs})")
     parse_lever(f"{lever}=0")  # the path's syntax
@@ -106,6 +107,7 @@ def optimize(
         if not quiet:
             err.print(f"{lever}={value.text}: {result.runs} runs -> {verdict_cell(result.verdict)}", highlight=False)
 
+    jobs = capped_jobs(jobs, err, remote=scheduler is not None)
     pool = make_executor(executor, jobs=jobs, scheduler=scheduler)
     interrupted = False
     try:

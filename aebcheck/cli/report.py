@@ -26,19 +26,21 @@ def report(
 ) -> None:
     """Render the homologation dossier from results.json (no simulation)."""
     from aebcheck.analysis.results import Results, ResultsError
+    from aebcheck.analysis.resultsfile import read_results_json
     from aebcheck.cli.common import check_out_dir, write_dossier_into
+    from aebcheck.files import FileRefused
     from aebcheck.report import parse_formats
     from aebcheck.report.source import Source
 
     check_out_dir(str(out))
     try:
         chosen = parse_formats(formats)
-        text = results.read_text(encoding="utf-8")
-        data = Source.of(Results.from_json(text))  # the model snapshot built once: not a model, exit 2
+        # bounded (size, nesting, values), then checked; the model snapshot built once: not a model, exit 2
+        data = Source.of(Results.from_dict(read_results_json(results)))
     except ResultsError as exc:  # one line per problem: "error: FILE: /json/pointer: message"
         raise exc.within(str(results)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FileError(f"cannot read {results}: {exc}") from None
+    except FileRefused as exc:  # missing, not a regular file, too large: the system's words where it has them
+        raise FileError(f"cannot read {results}: {exc.__cause__ or exc}") from None
     written = write_dossier_into(data, str(out), chosen)
     for path in written:
         typer.echo(str(path))

@@ -19,6 +19,7 @@ from rich.console import Console
 
 from aebcheck.cli import EXIT_FAIL, EXIT_OK, interrupted_exit
 from aebcheck.cli.common import (
+    capped_jobs,
     check_out_dir,
     console,
     fmt_rate,
@@ -31,6 +32,7 @@ from aebcheck.cli.common import (
     write_output,
 )
 from aebcheck.errors import Interruption, UsageError
+from aebcheck.limits import JOBS_PER_CORE, MAX_RUNS
 from aebcheck.model.types import MAX_SEED
 from aebcheck.report.writers import DEFAULT, SHIPPED, advertised
 
@@ -85,14 +87,18 @@ def _judge(model: Model, batch, err: Console, opts: dict) -> Results:
 def _analytic(model: Model, err: Console) -> AnalyticReport | None:
     """The analytic evaluation; None (with a warning) if it fails, since it
     only cross-checks the simulation and must not keep the verdicts from being written."""
+    from aebcheck.analysis.analytic import not_computed
     from aebcheck.analysis.assemble import analytic_data
 
     try:
-        return analytic_data(model)
+        report = analytic_data(model)
     except Exception as exc:  # noqa: BLE001 - a defect there must not cost the run
         err.print(f"warning: analytic evaluation failed ({type(exc).__name__}: {exc}); "
                   "results and dossier omit it", markup=False)
         return None
+    for line in not_computed(report):  # over the analysis's work bound; the rest of it stands
+        err.print(f"note: analytic evaluation: {line}", markup=False)
+    return report
 
 
 def _partial(model: Model, exc, opts: dict) -> Results | None:
@@ -118,9 +124,9 @@ def exit_code(results: Results, allow_inconclusive: bool) -> int:
 
 def run(
     model: Path = typer.Argument(..., help="The model YAML file."),
-    runs: int | None = typer.Option(None, "--runs", "-n", min=1, help="Monte Carlo runs (default: the model's simulation.runs)."),
+    runs: int | None = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Monte Carlo runs (default: the model's simulation.runs)."),
     seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed (default: the model's simulation.seed)."),
-    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help="Worker processes (default: all cores); the results are the same for any number."),
+    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Worker processes (default: the available cores; at most {JOBS_PER_CORE} x them); the results are the same for any number."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
     json_out: str | None = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
     out: str | None = typer.Option(None, "--out", metavar="DIR", help=OUT_HELP),
@@ -152,7 +158,7 @@ def run(
         check_out_dir(out)
     n = runs if runs is not None else loaded.simulation.runs
     s = seed if seed is not None else loaded.simulation.seed
-    results = execute(loaded, runs=n, seed=s, jobs=jobs, progress=show_progress(quiet), err=err,
+    results = execute(loaded, runs=n, seed=s, jobs=capped_jobs(jobs, err), progress=show_progress(quiet), err=err,
                       overrides=overrides, created=created)
     con = console(stderr=json_out == "-")  # stdout stays pure JSON with --json -
     if results is None:

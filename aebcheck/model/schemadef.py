@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from aebcheck.behaviors.declaration import Declaration, Param, Range
+from aebcheck.limits import MAX_RUNS
 from aebcheck.model import constraints, registry
 from aebcheck.model.behaviors import SCENARIO_EVENTS
 from aebcheck.model.constraints.base import Field, Value
@@ -316,7 +317,7 @@ def _document(behaviors: registry.Registry) -> Schema:
                 "t_response": qty("duration of the linear ramp", "time", False, "0.6 s"),
             }, ("a_const", "t_response"))}, ("braking",)),
             "simulation": obj("Monte Carlo settings", {
-                "runs": {"type": "integer", "description": "number of runs", "minimum": 1, "maximum": 10**8},
+                "runs": {"type": "integer", "description": "number of runs", "minimum": 1, "maximum": MAX_RUNS},
                 "seed": {"type": "integer", "description": "random seed", "minimum": 0, "maximum": MAX_SEED},
                 "horizon": qty("simulated time per run", "time", True, "30 s"),
             }),

@@ -1,8 +1,9 @@
 """Semantic checks the schema cannot express, each with its own message and the
 position of the offending node: references resolve, no cycles, one start step
 per chain, refinements cover the black-box chain, the ontology's levels and
-traceability, constraint steps, value ranges, ids distinct in the dossier's
-names (:mod:`aebcheck.model.names`), and the budget sums.
+traceability, constraint steps, value ranges (physically absurd magnitudes:
+:mod:`aebcheck.model.ranges`), ids distinct in the dossier's names
+(:mod:`aebcheck.model.names`), and the budget sums.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from aebcheck.model.findings import Report
 from aebcheck.model.graph import find_cycle, reachable
 from aebcheck.model.names import slug_collisions
 from aebcheck.model.problems import Problem, did_you_mean, pointer
+from aebcheck.model.ranges import out_of_range
 from aebcheck.model.semantics_arch import check_architecture
 from aebcheck.model.yamlsafe import Tree
 
@@ -34,6 +36,8 @@ def check(model: t.Model, tree: Tree) -> list[Problem]:
     acyclic = _chains(model, r)
     _requirements(model, r)
     check_architecture(model, r)
+    for ptr, message in out_of_range(tree.data):  # physically absurd magnitudes (ranges.RANGES)
+        r.error(ptr, message)
     for ptr, message in slug_collisions(tree.data):
         r.error(ptr, message, key=True)
     if acyclic and not r.problems:

@@ -9,6 +9,6 @@ it, and the paper's design quantities. Modules: ``paths`` (steps -> functions),
 ``quadrature`` and ``exact`` (probabilities), ``report`` (assembly).
 """
 
-from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis, evaluate_analytically
+from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis, evaluate_analytically, not_computed
 
-__all__ = ["AnalyticReport", "ConstraintAnalysis", "evaluate_analytically"]
+__all__ = ["AnalyticReport", "ConstraintAnalysis", "evaluate_analytically", "not_computed"]

@@ -16,7 +16,7 @@ Each constraint says on what its bound rests (``basis``):
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, fields
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -134,42 +134,61 @@ def _constraint_analysis(model: Model, req: Requirement, ref: exact.ReferenceCha
                    enumeration=asdict(b.enumeration) if b.enumeration else None,
                    classification=cls, probability=None, meets_acceptance=None, note=pair.reason)
     fo, to = pair.from_obs, pair.to_obs
-    special: tuple[str, tuple[float, float], exact.ExactProbability, str] | None = None
+    special: tuple[str, tuple[float, float], Callable[[], exact.ExactProbability], str] | None = None
+    prob: exact.ExactProbability | None = None
     if ref is not None and to is not None and fo is not None:
         certain = ref.profile.labels[0]  # the certain range's name, e.g. r_g
-        try:
+        try:  # (basis, bounds, the exact probability, note); the probability is bounded work
             if (pair.kind == "scenario" and to.function == ref.sampler and to.event == ref.detection_event
                     and hi is not None):
-                special = ("sensor model", exact.acquisition_bounds(ref), exact.acquisition_late(ref, hi * 1e-9),
+                special = ("sensor model", exact.acquisition_bounds(ref), lambda: exact.acquisition_late(ref, hi * 1e-9),
                            "t0 is a scenario event: the acquisition waits for a successful sample; "
                            f"bounded because a sample at or inside {certain} always succeeds")
             elif (pair.kind == "scenario" and to.function == ref.warner and to.event == ref.warning_event
                   and hi is not None):
-                special = ("sensor model", exact.warning_bounds(ref), exact.warning_late(ref, hi * 1e-9),
+                special = ("sensor model", exact.warning_bounds(ref), lambda: exact.warning_late(ref, hi * 1e-9),
                            "t0 is a scenario event: the warning comes at the TTR crossing, later when no "
                            f"detection is available yet; bounded because detection is certain at {certain}")
             elif (fo.function == ref.warner and to.function == ref.brake and to.event == ref.onset_event
                   and lo is not None and hi is None):
                 special = ("given a timely detection", exact.lead_conditional_bounds(ref),
-                           exact.lead_short(ref, lo * 1e-9),
+                           lambda: exact.lead_short(ref, lo * 1e-9),
                            pair.reason + "; the bound holds when the warning is not late (a detection available "
                            "at the first prediction after the warning crossing); a late warning shortens the "
                            "lead by whole prediction periods: see the exact probability")
+            if special is not None:
+                basis, bounds, probability, note = special
+                try:
+                    prob = probability()
+                except exact.TooLarge as exc:  # the bounds stand; the note says why there is no probability
+                    special = (basis, bounds, probability, f"{note}; exact probability {exc}")
         except exact.NotExact as exc:
-            why_not = str(exc)
+            special, why_not = None, str(exc)
     if special is None:
         extra = f"; exact probability not available: {why_not}" if why_not and pair.kind != "physics" else ""
         return row(basis="none", best_ns=None, worst_ns=None, worst_is_supremum=False, davare_ns=None, duerr_ns=None,
                    enumeration=None, classification="not applicable", probability=None, meets_acceptance=None,
                    note=pair.reason + extra)
-    basis, (best, worst), prob, note = special
+    basis, (best, worst), _, note = special
     best_ns, worst_ns = _ns(best), _ns(worst)
     # worst is a supremum (approached, not reached): compare it strictly
     cls = _prob_class(best_ns, worst_ns - (1 if hi is not None else 0), lo, hi, prob)
-    meets = prob.value <= req.acceptance.max_violation_rate
+    meets = prob.value <= req.acceptance.max_violation_rate if prob is not None else None
     return row(basis=basis, best_ns=best_ns, worst_ns=worst_ns, worst_is_supremum=True,
                davare_ns=None, duerr_ns=None, enumeration=None, classification=cls,
                probability=prob, meets_acceptance=meets, note=note)
+
+
+def not_computed(report: AnalyticReport) -> list[str]:
+    """``"<requirement>: exact probability not computed: too large (N points > limit)"`` for
+    every constraint of ``report`` whose exact probability was over the work bound
+    (:data:`exact.MAX_POINTS`)."""
+    out = []
+    for c in report.constraints:
+        at = c.note.find(exact.TOO_LARGE)
+        if at >= 0:
+            out.append(f"{c.requirement}: exact probability {c.note[at:]}")
+    return out
 
 
 def evaluate_analytically(model: Model) -> AnalyticReport:
@@ -183,4 +202,4 @@ def evaluate_analytically(model: Model) -> AnalyticReport:
     return AnalyticReport(FORMAT, model.name, rows, derive(model), why_not)
 
 
-__all__ = ["AnalyticReport", "ConstraintAnalysis", "evaluate_analytically"]
+__all__ = ["AnalyticReport", "ConstraintAnalysis", "evaluate_analytically", "not_computed"]
