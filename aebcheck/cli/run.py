@@ -126,7 +126,8 @@ def run(
     model: Path = typer.Argument(..., help="The model YAML file."),
     runs: int | None = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Monte Carlo runs (default: the model's simulation.runs)."),
     seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed (default: the model's simulation.seed)."),
-    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Worker processes (default: the available cores; at most {JOBS_PER_CORE} x them); the results are the same for any number."),
+    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Worker processes (default: the available cores; at most {JOBS_PER_CORE} x them); "
+                                                                    "the results are the same for any number."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
     json_out: str | None = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
     out: str | None = typer.Option(None, "--out", metavar="DIR", help=OUT_HELP),

@@ -59,7 +59,8 @@ def sweep(
                                         "(repeatable: the grid of every combination)."),
     runs: int | None = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs per configuration [default: the model's simulation.runs]."),
     seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every configuration [default: the model's]."),
-    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers (local processes, or LocalCluster workers) [default: the available cores; at most {JOBS_PER_CORE} x them]."),
+    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers (local processes, or LocalCluster workers) [default: the available cores; "
+                                                                    f"at most {JOBS_PER_CORE} x them]."),
     executor: str = typer.Option("local", "--executor", help="local (worker processes) or dask (needs aebcheck[dask])."),
     scheduler: str | None = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address; without it a LocalCluster on 127.0.0.1 is started."),
     sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value in every configuration (repeatable)."),
