@@ -35,7 +35,7 @@ class Behavior:
     have no effect (allowed only for behaviors where a second job at the same
     instant with the same inputs has no effect after a first one did, e.g.
     one-shot assessments). ``retired`` True: no later job can have an effect (a
-    periodic behavior that retires must override ``wake``: the engine consults
+    behavior, periodic or triggered, that retires must override ``wake``: the engine consults
     neither for behaviors that keep the default). All must be exact; the
     engine's plain path ignores them.
     """
