@@ -4,6 +4,7 @@ triggered activation, link latency, horizon and steps that never occur."""
 from __future__ import annotations
 
 import dataclasses
+import gc
 
 import numpy as np
 import pytest
@@ -37,10 +38,26 @@ class Source(Echo):
     arity = 0
 
 
+class Tally(Echo):
+    """Test behavior with two inputs: publishes ``(t, k)`` at its ``k``-th job."""
+
+    arity = 2
+
+    def __init__(self, params, world, rng):
+        super().__init__(params, world, rng)
+        self.k = 0
+
+    def job(self, t):
+        super().job(t)
+        self.k += 1
+        return (t, self.k)
+
+
 @pytest.fixture
 def echo_library(monkeypatch):
     monkeypatch.setitem(lib.LIBRARY, "test.source", Source)
     monkeypatch.setitem(lib.LIBRARY, "test.echo", Echo)
+    monkeypatch.setitem(lib.LIBRARY, "test.tally", Tally)
     LOG.clear()
     yield LOG
 
@@ -223,6 +240,35 @@ def test_a_value_arriving_without_latency_is_not_overwritten_by_an_older_one(bas
     assert jobs_of(echo_library, "rd") == [(0, (None,)), (1 * MS, (1 * MS,)), (2 * MS, (1 * MS,)), (3 * MS, (1 * MS,)),
                                            (4 * MS, (1 * MS,)), (5 * MS, (1 * MS,)), (6 * MS, (1 * MS,)),
                                            (7 * MS, (1 * MS,))]
+
+
+def test_of_two_values_published_at_one_instant_the_later_one_wins_over_a_link(baseline, echo_library, monkeypatch):
+    # two jobs of mid at 0 (one per arrival) publish (0, 1) and then (0, 2) over a link with a
+    # random latency: 3 ms for the first, 0 for the second; the first, arriving at 3 ms, is the
+    # older publication and is dropped, so rd reads (0, 2) at 5 ms
+    import aebcheck.sim.run as run_module
+    link = t.Link("l", "radar", "ecu", t.UniformTime(0, 20 * MS))
+    scripted = iter([3 * MS, 0])
+    monkeypatch.setattr(run_module, "_latency_sampler", lambda plan, seed, run: lambda k: next(scripted))
+    m = model_of(baseline, [fn("s1", "test.source", periodic(10), 0, component="radar"),
+                            fn("s2", "test.source", periodic(10), 0, component="radar"),
+                            fn("mid", "test.tally", t.Triggered(), 0, ["s1", "s2"], component="radar"),
+                            fn("rd", "test.echo", periodic(10, 5), 0, ["mid"])], links=[link], horizon_ms=7)
+    simulate_run(m, 0, 0)
+    assert jobs_of(echo_library, "rd") == [(5 * MS, ((0, 2),))]
+
+
+def test_a_run_leaves_no_reference_cycle(baseline):
+    # the engine and the behaviors reference each other during the run; released at its end,
+    # a run's objects are freed at once, none is left for the garbage collector
+    simulate_run(baseline, 0, 0)
+    gc.collect()
+    gc.disable()
+    try:
+        simulate_run(baseline, 1, 0)
+        assert gc.collect() == 0
+    finally:
+        gc.enable()
 
 
 def test_a_triggered_activation_skipped_by_the_shortcut_still_counts_as_its_activation(baseline):
