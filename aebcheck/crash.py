@@ -43,8 +43,9 @@ def one_line(text: str, limit: int = MAX_SHOWN) -> str:
     """``text`` on one line: whitespace runs (line breaks too) as one space, other
     unprintable characters escaped, at most ``limit`` characters."""
     flat = " ".join(text.split())
-    flat = "".join(c if c.isprintable() else c.encode("unicode_escape", "backslashreplace").decode("ascii")
-                   for c in flat)
+    flat = "".join(
+        c if c.isprintable() else c.encode("unicode_escape", "backslashreplace").decode("ascii") for c in flat
+    )
     return flat if len(flat) <= limit else flat[: limit - 3] + "..."
 
 
@@ -53,8 +54,12 @@ def report_text(exc: BaseException, argv: list[str] | None = None) -> str:
     with its chained causes (a worker process's traceback included)."""
     from aebcheck import __version__
 
-    head = [f"aebcheck {__version__} internal error", f"python {sys.version.split()[0]} on {platform.platform()}",
-            "command: " + " ".join(sys.argv if argv is None else argv), ""]
+    head = [
+        f"aebcheck {__version__} internal error",
+        f"python {sys.version.split()[0]} on {platform.platform()}",
+        "command: " + " ".join(sys.argv if argv is None else argv),
+        "",
+    ]
     return "\n".join(head) + "".join(traceback.format_exception(exc))
 
 

@@ -80,8 +80,12 @@ def write_file(path: Path | str, data: bytes | str) -> None:
     replaced."""
     path = Path(path)
     st = _stat(path)
-    if (st is not None and _streamed(st)) or (st is not None and stat.S_ISREG(st.st_mode) and path.is_symlink() \
-            and not _same(st, _stat(Path(os.path.realpath(path))))):
+    if (st is not None and _streamed(st)) or (
+        st is not None
+        and stat.S_ISREG(st.st_mode)
+        and path.is_symlink()
+        and not _same(st, _stat(Path(os.path.realpath(path))))
+    ):
         _stream(path, data, st)
     else:
         write_atomic(path, data)

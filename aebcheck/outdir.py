@@ -68,9 +68,11 @@ def resolve_target(out: str | os.PathLike[str]) -> Path:
     text = os.fspath(out)
     real = Path(os.path.realpath(text)) if text.strip() else Path("/")
     if not text.strip() or Path(text).name in ("", ".", "..") or real.name == "":
-        raise OutDirError(f"the output directory {text!r} names no directory of its own (it must not be "
-                          "empty, '.', '..' or '/', since the dossier replaces it whole); "
-                          "give one such as reports/NAME")
+        raise OutDirError(
+            f"the output directory {text!r} names no directory of its own (it must not be "
+            "empty, '.', '..' or '/', since the dossier replaces it whole); "
+            "give one such as reports/NAME"
+        )
     return real
 
 
@@ -85,8 +87,10 @@ def check_target(out: str | os.PathLike[str], owned: Callable[[str], bool]) -> P
         foreign = _foreign(real, owned)
         if foreign:
             shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
-            raise OutDirError(f"{os.fspath(out)} holds files that aebcheck did not write ({shown}); "
-                              "it is replaced whole, so give a new or empty directory, or a previous dossier")
+            raise OutDirError(
+                f"{os.fspath(out)} holds files that aebcheck did not write ({shown}); "
+                "it is replaced whole, so give a new or empty directory, or a previous dossier"
+            )
     return real
 
 
@@ -106,8 +110,7 @@ def _foreign(top: Path, owned: Callable[[str], bool], rel: str = "") -> list[str
     return found
 
 
-def replace_directory(out: str | os.PathLike[str], files: Mapping[str, bytes],
-                      owned: Callable[[str], bool]) -> Path:
+def replace_directory(out: str | os.PathLike[str], files: Mapping[str, bytes], owned: Callable[[str], bool]) -> Path:
     """Write ``files`` (relative ``/``-separated path -> bytes) as the directory
     ``out``, replacing it whole (see the module's docstring); returns the
     resolved directory. Raises OutDirError (unusable directory, in use, a path
@@ -145,13 +148,20 @@ def _check_paths(files: Mapping[str, bytes], top: Path, name_max: int) -> None:
     root = top.resolve()
     for rel in files:
         parts = rel.split("/")
-        if rel.startswith("/") or "\\" in rel or "\0" in rel or any(p in ("", ".", "..") for p in parts) \
-                or not (root / rel).resolve().is_relative_to(root):
+        if (
+            rel.startswith("/")
+            or "\\" in rel
+            or "\0" in rel
+            or any(p in ("", ".", "..") for p in parts)
+            or not (root / rel).resolve().is_relative_to(root)
+        ):
             raise OutDirError(f"refusing to write {rel!r}: not a plain path inside the output directory")
         for part in parts:
             if len(os.fsencode(part)) > name_max:
-                raise OutDirError(f"cannot write {rel[:60]!r}...: a file name of {len(os.fsencode(part))} bytes, "
-                                  f"more than the {name_max} the file system allows")
+                raise OutDirError(
+                    f"cannot write {rel[:60]!r}...: a file name of {len(os.fsencode(part))} bytes, "
+                    f"more than the {name_max} the file system allows"
+                )
 
 
 def _name_max(directory: Path) -> int:
@@ -183,8 +193,9 @@ def _locked(lock: Path, shown: str) -> Iterator[None]:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             os.close(fd)
-            raise OutDirError(f"{shown} is in use by another aebcheck process (it holds {lock}); "
-                              "try again when that one has finished") from None
+            raise OutDirError(
+                f"{shown} is in use by another aebcheck process (it holds {lock}); try again when that one has finished"
+            ) from None
         except BaseException:
             os.close(fd)
             raise

@@ -113,7 +113,9 @@ def distance_for_ttr(ttr: float, v: float, a: float, t_r: float) -> float:
     return stopping_distance(v, a, t_r) + v * ttr
 
 
-def detection_probability_array(d: npt.ArrayLike, r_g: float, r_max: float, lam: float = 1.0) -> npt.NDArray[np.float64]:
+def detection_probability_array(
+    d: npt.ArrayLike, r_g: float, r_max: float, lam: float = 1.0
+) -> npt.NDArray[np.float64]:
     """:func:`detection_probability` element-wise over a numpy array of distances."""
     import numpy as np
 

@@ -57,8 +57,7 @@ def regenerate_one(model_path: Path, target: Path, created: str, shown_out: str)
             raise SystemExit("\n".join(str(p) for p in exc.problems)) from None
         runs, seed = model.simulation.runs, model.simulation.seed
         batch = simulate(model, runs, seed)
-        results = judge(model, batch, seed=seed, runs_requested=runs, created=created,
-                        analytic=analytic_data(model))
+        results = judge(model, batch, seed=seed, runs_requested=runs, created=created, analytic=analytic_data(model))
         try:
             return write_dossier(results, target, shown_out=shown_out)
         except ReportError as exc:  # e.g. the directory holds other files, or another run writes it
@@ -94,8 +93,9 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m aebcheck.regenerate", description=__doc__.splitlines()[0])
     parser.add_argument("--models", type=Path, default=ROOT / "models")
     parser.add_argument("--reports", type=Path, default=ROOT / "reports")
-    parser.add_argument("--timestamp", help="the dossiers' 'created' date, YYYY-MM-DDTHH:MM:SSZ "
-                        "(default: SOURCE_DATE_EPOCH, else now)")
+    parser.add_argument(
+        "--timestamp", help="the dossiers' 'created' date, YYYY-MM-DDTHH:MM:SSZ (default: SOURCE_DATE_EPOCH, else now)"
+    )
     parser.add_argument("--shown-reports", help="the reports directory as the Reproduce commands name it")
     args = parser.parse_args(argv)
     created = created_from(args.timestamp)

@@ -46,12 +46,19 @@ def simpy_run(model: t.Model, seed: int, i: int) -> tuple[int, int]:
     periods = [f.activation.period_ns for f in model.functions if isinstance(f.activation, t.Periodic)]
     t0 = max(periods)
     words = iter(draws.bits(seed, i, draws.PHASES).random_raw(3).tolist())
-    phase = {f.id: draws.phase_from_word(next(words), f.activation.phase.min_ns, f.activation.phase.max_ns)
-             for f in model.functions if isinstance(f.activation, t.Periodic)}
+    phase = {
+        f.id: draws.phase_from_word(next(words), f.activation.phase.min_ns, f.activation.phase.max_ns)
+        for f in model.functions
+        if isinstance(f.activation, t.Periodic)
+    }
     uniforms = draws.UniformBlock(draws.Stream(seed, i, draws.BEHAVIOR, 0))
     r_g, r_max = da.params["r_g"], da.params["r_max"]
     lam = physics.detection_lambda(da.params["p_at_max"])
-    v0, a, t_r = model.scenario.ego_speed.value, model.vehicle.braking.a_const, model.vehicle.braking.t_response_ns / 1e9
+    v0, a, t_r = (
+        model.scenario.ego_speed.value,
+        model.vehicle.braking.a_const,
+        model.vehicle.braking.t_response_ns / 1e9,
+    )
     h = tp.params["horizon"]
     thr_w = fn["warning_assessment"].params["threshold"] / 1e9
     thr_b = fn["collision_assessment"].params["threshold"] / 1e9
@@ -143,16 +150,24 @@ def main() -> None:
 
     same = int((ours_lead == simpy_lead).sum())
     events = int(batch.events.sum())
-    print(f"machine: {platform.processor() or platform.machine()}, python {platform.python_version()}, "
-          f"simpy {simpy.__version__}")
+    print(
+        f"machine: {platform.processor() or platform.machine()}, python {platform.python_version()}, "
+        f"simpy {simpy.__version__}"
+    )
     print(f"runs: {args.runs}, seed {args.seed}")
-    print(f"aebcheck engine: {ours:.3f} s  ({ours / args.runs * 1e6:.1f} us/run, {events / args.runs:.1f} events/run, "
-          f"{events / ours:,.0f} events/s)")
-    print(f"simpy          : {theirs:.3f} s  ({theirs / args.runs * 1e6:.1f} us/run, "
-          f"{sum(o[1] for o in out) / args.runs:.1f} scheduled events/run)")
+    print(
+        f"aebcheck engine: {ours:.3f} s  ({ours / args.runs * 1e6:.1f} us/run, {events / args.runs:.1f} events/run, "
+        f"{events / ours:,.0f} events/s)"
+    )
+    print(
+        f"simpy          : {theirs:.3f} s  ({theirs / args.runs * 1e6:.1f} us/run, "
+        f"{sum(o[1] for o in out) / args.runs:.1f} scheduled events/run)"
+    )
     print(f"speed-up       : {theirs / ours:.2f}x")
-    print(f"lead time t2 - t1 identical in {same} / {args.runs} runs; "
-          f"P(lead < 800 ms) ours {np.mean(ours_lead < 800_000_000):.4f}, simpy {np.mean(simpy_lead < 800_000_000):.4f}")
+    print(
+        f"lead time t2 - t1 identical in {same} / {args.runs} runs; "
+        f"P(lead < 800 ms) ours {np.mean(ours_lead < 800_000_000):.4f}, simpy {np.mean(simpy_lead < 800_000_000):.4f}"
+    )
     if same != args.runs:
         raise SystemExit("lead-time distributions differ")
 

@@ -47,12 +47,27 @@ def main() -> None:
     batch = simulate(model, args.runs, args.seed, jobs=args.jobs)
     wall = time.perf_counter() - start
     lead = batch.time("t2") - batch.time("t1")
-    print(f"simulate: {args.runs} runs on {args.jobs} workers in {wall:.2f} s "
-          f"({wall / args.runs * 1e6 * args.jobs:.1f} us/run/worker); "
-          f"P(t2 - t1 < 800 ms) = {(lead < 800_000_000).mean():.4f}")
+    print(
+        f"simulate: {args.runs} runs on {args.jobs} workers in {wall:.2f} s "
+        f"({wall / args.runs * 1e6 * args.jobs:.1f} us/run/worker); "
+        f"P(t2 - t1 < 800 ms) = {(lead < 800_000_000).mean():.4f}"
+    )
     with tempfile.TemporaryDirectory() as out:  # the whole command, dossier included, but not into reports/
-        cmd = [sys.executable, "-m", "aebcheck", "run", str(MODEL), "--runs", str(args.runs),
-               "--jobs", str(args.jobs), "--seed", str(args.seed), "--out", out]
+        cmd = [
+            sys.executable,
+            "-m",
+            "aebcheck",
+            "run",
+            str(MODEL),
+            "--runs",
+            str(args.runs),
+            "--jobs",
+            str(args.jobs),
+            "--seed",
+            str(args.seed),
+            "--out",
+            out,
+        ]
         start = time.perf_counter()
         proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
         wall = time.perf_counter() - start

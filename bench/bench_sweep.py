@@ -43,8 +43,10 @@ def main() -> int:
     lever = parse_lever(f"{FREQ}=10Hz..{10 + 0.5 * (args.configs - 1)}Hz:0.5Hz")
     plan = prepare_sweep(MODEL, [lever])
     total = args.configs * args.runs
-    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-          f"{platform.system()} {platform.release()}")
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+        f"{platform.system()} {platform.release()}"
+    )
     print(f"sweep: {args.configs} configurations x {args.runs} runs = {total} runs, executor {args.executor}")
     timings: dict[int, float] = {}
     documents: dict[int, str] = {}
@@ -60,8 +62,11 @@ def main() -> int:
             executor.shutdown()
         documents[workers] = dumps(sweep_document(sweep))
         reference = next(iter(timings))  # speed-up relative to the first worker count (1 by default)
-        print(f"  {workers} worker(s): {timings[workers]:7.2f} s  {total / timings[workers]:10.0f} runs/s  "
-              f"speed-up {timings[reference] / timings[workers]:.2f}x over {reference}", flush=True)
+        print(
+            f"  {workers} worker(s): {timings[workers]:7.2f} s  {total / timings[workers]:10.0f} runs/s  "
+            f"speed-up {timings[reference] / timings[workers]:.2f}x over {reference}",
+            flush=True,
+        )
     identical = len(set(documents.values())) == 1
     print(f"results identical across worker counts: {'yes' if identical else 'NO'}")
     passing = [r.configuration.label.split("=")[1] for r in sweep.results if r.verdict == "pass"]

@@ -22,12 +22,17 @@ def install_shim(project: Path, site: Path, monkeypatch: pytest.MonkeyPatch) -> 
     meta = tomllib.loads((project / "pyproject.toml").read_text(encoding="utf-8"))["project"]
     info = site / f"{meta['name'].replace('-', '_')}-{meta['version']}.dist-info"
     info.mkdir(parents=True)
-    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {meta['name']}\nVersion: {meta['version']}\n",
-                                   encoding="utf-8")
+    (info / "METADATA").write_text(
+        f"Metadata-Version: 2.1\nName: {meta['name']}\nVersion: {meta['version']}\n", encoding="utf-8"
+    )
     groups = meta.get("entry-points", {})
-    (info / "entry_points.txt").write_text("".join(
-        f"[{group}]\n" + "".join(f"{name} = {value}\n" for name, value in eps.items()) + "\n"
-        for group, eps in groups.items()), encoding="utf-8")
+    (info / "entry_points.txt").write_text(
+        "".join(
+            f"[{group}]\n" + "".join(f"{name} = {value}\n" for name, value in eps.items()) + "\n"
+            for group, eps in groups.items()
+        ),
+        encoding="utf-8",
+    )
     monkeypatch.syspath_prepend(str(project))
     monkeypatch.syspath_prepend(str(site))
 
@@ -53,17 +58,21 @@ def camera_model(tmp_path, camera_plugin):
     """``camera_model(phase="random", name=...)``: the baseline model with its sensor
     replaced by the plugin's ``sensor.camera_table`` (:data:`CAMERA_TABLE`), sampling
     at 10 Hz with ``phase``; returns the file's path."""
+
     def write(phase: str = "random", name: str = "aeb_camera") -> Path:
         text = BASELINE.read_text(encoding="utf-8")
-        for old, new in (("behavior: sensor.truncated_exponential", "behavior: sensor.camera_table"),
-                         ("params: {r_g: 136.44 m, r_max: 160.44 m}", f"params: {CAMERA_TABLE}"),
-                         ("{periodic: {frequency: 10 Hz, phase: random}}", f"{{periodic: {{frequency: 10 Hz, phase: {phase}}}}}"),
-                         ("name: aeb_highway_baseline", f"name: {name}")):
+        for old, new in (
+            ("behavior: sensor.truncated_exponential", "behavior: sensor.camera_table"),
+            ("params: {r_g: 136.44 m, r_max: 160.44 m}", f"params: {CAMERA_TABLE}"),
+            ("{periodic: {frequency: 10 Hz, phase: random}}", f"{{periodic: {{frequency: 10 Hz, phase: {phase}}}}}"),
+            ("name: aeb_highway_baseline", f"name: {name}"),
+        ):
             assert old in text, old
             text = text.replace(old, new, 1)
         path = tmp_path / f"{name}.yaml"
         path.write_text(text, encoding="utf-8")
         return path
+
     write.table = CAMERA_TABLE
     return write
 

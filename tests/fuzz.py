@@ -12,18 +12,82 @@ from hypothesis import strategies as st
 
 #: strings that have broken something somewhere: control characters, surrogates,
 #: path and markup tricks, quantities at the edges of their range
-HOSTILE_TEXT = ["", " ", "\x00", "a\x1b[2Jb", "\x9b", "\ud800", "x\udfff", "\uffff", "\t", "two\nlines", "\r",
-                "../../etc/passwd", "x/../../PWNED", "<script>alert(1)</script>", "```\n<img src=x onerror=alert(1)>",
-                "0 ms", "-1 ms", "1 ns", "9e9 s", "1e300 s", "1e-12 m/s^2", "3e8 m/s", "0 Hz", "1e9 Hz", "random",
-                "triggered", "NaN", "inf", "1e400", "\u202e", "A" * 300]
-HOSTILE_NUMBERS = [0, -1, 1, 2**31, 2**53 + 1, 2**63 - 1, 2**63, 2**64, -(2**63) - 1, 10**30, 0.0, -0.0, 0.5, 1.0,
-                   1e-300, 5e-324, 1e15, 1e16, 1e308, -1e308, float("nan"), float("inf"), float("-inf")]
+HOSTILE_TEXT = [
+    "",
+    " ",
+    "\x00",
+    "a\x1b[2Jb",
+    "\x9b",
+    "\ud800",
+    "x\udfff",
+    "\uffff",
+    "\t",
+    "two\nlines",
+    "\r",
+    "../../etc/passwd",
+    "x/../../PWNED",
+    "<script>alert(1)</script>",
+    "```\n<img src=x onerror=alert(1)>",
+    "0 ms",
+    "-1 ms",
+    "1 ns",
+    "9e9 s",
+    "1e300 s",
+    "1e-12 m/s^2",
+    "3e8 m/s",
+    "0 Hz",
+    "1e9 Hz",
+    "random",
+    "triggered",
+    "NaN",
+    "inf",
+    "1e400",
+    "\u202e",
+    "A" * 300,
+]
+HOSTILE_NUMBERS = [
+    0,
+    -1,
+    1,
+    2**31,
+    2**53 + 1,
+    2**63 - 1,
+    2**63,
+    2**64,
+    -(2**63) - 1,
+    10**30,
+    0.0,
+    -0.0,
+    0.5,
+    1.0,
+    1e-300,
+    5e-324,
+    1e15,
+    1e16,
+    1e308,
+    -1e308,
+    float("nan"),
+    float("inf"),
+    float("-inf"),
+]
 
-scalars = st.one_of(st.none(), st.booleans(), st.sampled_from(HOSTILE_NUMBERS), st.integers(), st.floats(),
-                    st.sampled_from(HOSTILE_TEXT), st.text(max_size=12))
-json_values = st.recursive(scalars, lambda inner: st.one_of(
-    st.lists(inner, max_size=3), st.dictionaries(st.sampled_from(HOSTILE_TEXT[:8]) | st.text(max_size=6), inner,
-                                                 max_size=3)), max_leaves=6)
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.sampled_from(HOSTILE_NUMBERS),
+    st.integers(),
+    st.floats(),
+    st.sampled_from(HOSTILE_TEXT),
+    st.text(max_size=12),
+)
+json_values = st.recursive(
+    scalars,
+    lambda inner: st.one_of(
+        st.lists(inner, max_size=3),
+        st.dictionaries(st.sampled_from(HOSTILE_TEXT[:8]) | st.text(max_size=6), inner, max_size=3),
+    ),
+    max_leaves=6,
+)
 
 
 def paths(data: Any, prefix: tuple = ()) -> list[tuple]:
@@ -46,8 +110,9 @@ def _resolve(data: Any, path: tuple) -> tuple[Any, Any] | None:
             node = node[part]
         except (KeyError, IndexError, TypeError):
             return None
-    if (isinstance(node, dict) and path[-1] in node) or (isinstance(node, list) and isinstance(path[-1], int) \
-            and path[-1] < len(node)):
+    if (isinstance(node, dict) and path[-1] in node) or (
+        isinstance(node, list) and isinstance(path[-1], int) and path[-1] < len(node)
+    ):
         return node, path[-1]
     return None
 
@@ -84,7 +149,7 @@ def mutated(draw, base: Any, all_paths: list[tuple], max_mutations: int = 3) -> 
         elif op == "delete":
             del container[key]
         elif op == "truncate" and isinstance(old, list):
-            del old[draw(st.integers(0, len(old))):]
+            del old[draw(st.integers(0, len(old))) :]
         elif op == "add" and isinstance(old, dict):
             old[draw(st.sampled_from(HOSTILE_TEXT) | st.text(max_size=6))] = draw(json_values)
         elif op == "add" and isinstance(old, list):

@@ -58,24 +58,27 @@ def test_every_exception_class_is_an_aebcheck_error_or_a_documented_outsider():
         assert f"`{name.rsplit('.', 1)[1]}`" in documented, name
 
 
-@pytest.mark.parametrize("name, builtin", [
-    ("aebcheck.model.units.UnitError", ValueError),
-    ("aebcheck.model.registry.UnknownBehavior", KeyError),
-    ("aebcheck.model.registry.PluginError", ValueError),
-    ("aebcheck.model.constraints.UnknownKind", KeyError),
-    ("aebcheck.model.types.UnknownId", KeyError),
-    ("aebcheck.model.build.BuildError", ValueError),
-    ("aebcheck.outdir.OutDirError", ValueError),
-    ("aebcheck.report.btf.BTFError", ValueError),
-    ("aebcheck.report.writers.base.ReportError", ValueError),
-    ("aebcheck.report.writers.base.WriterError", ValueError),
-    ("aebcheck.report.writers.UnknownFormat", ValueError),
-    ("aebcheck.sim.plan.SimulationError", ValueError),
-    ("aebcheck.analysis.assemble.CreatedError", ValueError),
-    ("aebcheck.analysis.resultscheck.ResultsError", ValueError),
-    ("aebcheck.levers.executors.ExecutorError", RuntimeError),
-    ("aebcheck.levers.grid.LeverError", ValueError),
-])
+@pytest.mark.parametrize(
+    "name, builtin",
+    [
+        ("aebcheck.model.units.UnitError", ValueError),
+        ("aebcheck.model.registry.UnknownBehavior", KeyError),
+        ("aebcheck.model.registry.PluginError", ValueError),
+        ("aebcheck.model.constraints.UnknownKind", KeyError),
+        ("aebcheck.model.types.UnknownId", KeyError),
+        ("aebcheck.model.build.BuildError", ValueError),
+        ("aebcheck.outdir.OutDirError", ValueError),
+        ("aebcheck.report.btf.BTFError", ValueError),
+        ("aebcheck.report.writers.base.ReportError", ValueError),
+        ("aebcheck.report.writers.base.WriterError", ValueError),
+        ("aebcheck.report.writers.UnknownFormat", ValueError),
+        ("aebcheck.sim.plan.SimulationError", ValueError),
+        ("aebcheck.analysis.assemble.CreatedError", ValueError),
+        ("aebcheck.analysis.resultscheck.ResultsError", ValueError),
+        ("aebcheck.levers.executors.ExecutorError", RuntimeError),
+        ("aebcheck.levers.grid.LeverError", ValueError),
+    ],
+)
 def test_the_builtin_base_callers_catch_is_kept(name, builtin):
     cls = _exception_classes()[name]
     assert issubclass(cls, AebcheckError) and issubclass(cls, builtin)
@@ -108,6 +111,7 @@ def test_the_lines_of_an_error():
 
 
 # --- the crash report ----------------------------------------------------------------------
+
 
 def _raised(exc: BaseException) -> BaseException:
     try:
@@ -155,4 +159,5 @@ def test_the_message_is_one_printable_line_of_bounded_length():
     assert crash.one_line("a\n  b\tc\x1b[2J") == "a b c\\x1b[2J"
     assert len(crash.one_line("x" * 5000)) == crash.MAX_SHOWN
     assert crash.internal_error(_raised(RuntimeError()), [Path("/proc/no/such")]).startswith(
-        "internal error: RuntimeError; the traceback")
+        "internal error: RuntimeError; the traceback"
+    )

@@ -128,9 +128,11 @@ def cycles(graph: dict[str, dict[str, bool]], within: set[str]) -> list[list[str
     return found
 
 
-def layer_violations(graph: dict[str, dict[str, bool]], package: str,
-                     forbidden: dict[str, tuple[str, ...]]) -> list[str]:
+def layer_violations(
+    graph: dict[str, dict[str, bool]], package: str, forbidden: dict[str, tuple[str, ...]]
+) -> list[str]:
     """``"a.b imports a.c.d"`` for each run-time import the layer rule forbids."""
+
     def layer(module: str) -> str:
         parts = module.split(".")
         return parts[1] if len(parts) > 1 else ""
@@ -173,28 +175,34 @@ def _package(tmp_path: Path, files: dict[str, str]) -> Path:
 
 
 def test_a_cycle_through_a_lazy_import_is_found(tmp_path):
-    root = _package(tmp_path, {
-        "__init__.py": "",
-        "model/__init__.py": "",
-        "model/a.py": "from pkg.model import b\n",
-        "model/b.py": "def f():\n    from .c import g\n",  # lazy and relative
-        "model/c.py": "import pkg.model.a\n",
-        "model/d.py": "from pkg.model.a import name\n",  # not on the cycle
-    })
+    root = _package(
+        tmp_path,
+        {
+            "__init__.py": "",
+            "model/__init__.py": "",
+            "model/a.py": "from pkg.model import b\n",
+            "model/b.py": "def f():\n    from .c import g\n",  # lazy and relative
+            "model/c.py": "import pkg.model.a\n",
+            "model/d.py": "from pkg.model.a import name\n",  # not on the cycle
+        },
+    )
     graph = import_graph(root, "pkg")
     assert graph["pkg.model.d"] == {"pkg.model.a": False}
     assert cycles(graph, set(graph)) == [["pkg.model.a", "pkg.model.b", "pkg.model.c"]]
 
 
 def test_a_forbidden_import_is_found_unless_it_is_for_type_checking_only(tmp_path):
-    root = _package(tmp_path, {
-        "__init__.py": "",
-        "model/__init__.py": "",
-        "model/a.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from pkg.sim.run import Run\n",
-        "model/b.py": "import pkg.sim.run\n",
-        "sim/__init__.py": "",
-        "sim/run.py": "from pkg.model import a\n",
-    })
+    root = _package(
+        tmp_path,
+        {
+            "__init__.py": "",
+            "model/__init__.py": "",
+            "model/a.py": "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from pkg.sim.run import Run\n",
+            "model/b.py": "import pkg.sim.run\n",
+            "sim/__init__.py": "",
+            "sim/run.py": "from pkg.model import a\n",
+        },
+    )
     graph = import_graph(root, "pkg")
     assert graph["pkg.model.a"] == {"pkg.sim.run": True}
     assert layer_violations(graph, "pkg", FORBIDDEN) == ["pkg.model.b imports pkg.sim.run"]

@@ -21,8 +21,12 @@ from aebcheck.outdir import OutDirError, replace_directory, resolve_target
 
 ROOT = Path(__file__).resolve().parents[1]
 EVERYTHING = lambda rel: True  # noqa: E731
-A = {"dossier.html": b"A" * 5000, "results.json": b'{"seed": 1}', "figures/a.svg": b"<svg>A</svg>",
-     "figures/only-a.svg": b"<svg>stale once B is written</svg>"}
+A = {
+    "dossier.html": b"A" * 5000,
+    "results.json": b'{"seed": 1}',
+    "figures/a.svg": b"<svg>A</svg>",
+    "figures/only-a.svg": b"<svg>stale once B is written</svg>",
+}
 B = {"dossier.html": b"B" * 7000, "results.json": b'{"seed": 2}', "figures/a.svg": b"<svg>B</svg>"}
 
 
@@ -183,6 +187,7 @@ def test_a_failed_rename_puts_the_old_directory_back(tmp_path, monkeypatch):
 
 # --- kill -9 and Ctrl-C at random moments of a writer --------------------------------------
 
+
 def _dossiers() -> list[dict[str, bytes]]:
     """Two real dossiers (different models, seeds and figure sets) as the writer writes them."""
     import json
@@ -209,8 +214,12 @@ def test_killed_writers_never_leave_a_mixed_dossier(tmp_path, swap):
     rng = random.Random(20251001)
     seen = {0: 0, 1: 0, None: 0}
     for k in range(16):
-        proc = subprocess.Popen([sys.executable, str(ROOT / "tests" / "outdir_writer.py"), str(pickled), str(out), swap],
-                                env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        proc = subprocess.Popen(
+            [sys.executable, str(ROOT / "tests" / "outdir_writer.py"), str(pickled), str(out), swap],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+        )
         assert proc.stdout.readline() == b"go\n"
         time.sleep(rng.uniform(0.0, 0.3))
         proc.send_signal(signal.SIGKILL if k % 2 else signal.SIGINT)

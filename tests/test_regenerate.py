@@ -62,7 +62,8 @@ def test_the_reproduce_command_regenerates_the_results(tmp_path, monkeypatch):
     html = (out / "dossier.html").read_text(encoding="utf-8")
     committed = (REPORTS / "aeb_highway_baseline" / "dossier.html").read_text(encoding="utf-8")
     assert html.replace(str(out), "reports/aeb_highway_baseline") == re.sub(
-        r'href="\.\./\.\./docs/', 'href="' + _docs_from(out), committed)
+        r'href="\.\./\.\./docs/', 'href="' + _docs_from(out), committed
+    )
 
 
 def _docs_from(out) -> str:

@@ -53,8 +53,10 @@ def created_timestamp(environ: Mapping[str, str] | None = None) -> str:
         digits = raw.strip()
         # ASCII digits only: str.isdigit() also accepts '²', which int() refuses
         if not (digits.isascii() and digits.isdigit() and len(digits) <= 12 and int(digits) <= MAX_EPOCH):
-            raise CreatedError(f"SOURCE_DATE_EPOCH must be an integer number of seconds from 0 to {MAX_EPOCH} "
-                               f"(9999-12-31T23:59:59Z), got '{printable(raw[:40])}'")
+            raise CreatedError(
+                f"SOURCE_DATE_EPOCH must be an integer number of seconds from 0 to {MAX_EPOCH} "
+                f"(9999-12-31T23:59:59Z), got '{printable(raw[:40])}'"
+            )
         when = _dt.datetime.fromtimestamp(int(digits), _dt.UTC)
     return when.strftime("%Y-%m-%dT%H:%M:%SZ")
 
@@ -67,10 +69,26 @@ def constraint_info(c: Constraint) -> ConstraintInfo:
 
 def requirement_result(req: Requirement, ev: Evaluation, d: Decision) -> RequirementResult:
     return RequirementResult(
-        req.id, req.level, req.title, req.text, req.rationale, req.derives_from,
-        constraint_info(constraint_of(req)), ev.quantity,
-        d.verdict, d.runs, d.violations, d.missing, d.violation_rate, d.interval, d.confidence,
-        d.max_violation_rate, d.runs_to_decide, summarize(ev), histogram(ev))
+        req.id,
+        req.level,
+        req.title,
+        req.text,
+        req.rationale,
+        req.derives_from,
+        constraint_info(constraint_of(req)),
+        ev.quantity,
+        d.verdict,
+        d.runs,
+        d.violations,
+        d.missing,
+        d.violation_rate,
+        d.interval,
+        d.confidence,
+        d.max_violation_rate,
+        d.runs_to_decide,
+        summarize(ev),
+        histogram(ev),
+    )
 
 
 #: confidence of the interval an exact probability is checked against: stricter than any
@@ -88,8 +106,9 @@ def analytic_data(model: Model) -> AnalyticReport:
     return AnalyticReport.from_dict(data)
 
 
-def crosscheck(analytic: AnalyticReport, entries: Iterable[RequirementResult],
-               confidence: float = CROSSCHECK_CONFIDENCE) -> tuple[CrossCheck, ...]:
+def crosscheck(
+    analytic: AnalyticReport, entries: Iterable[RequirementResult], confidence: float = CROSSCHECK_CONFIDENCE
+) -> tuple[CrossCheck, ...]:
     """Every exact probability of ``analytic`` beside the simulated rate of the
     same requirement or budget (in the analytic report's order). The exact value
     agrees when ``[exact - error_bound, exact + error_bound]`` meets the
@@ -107,9 +126,17 @@ def crosscheck(analytic: AnalyticReport, entries: Iterable[RequirementResult],
     return tuple(out)
 
 
-def judge(model: Model, batch: Batch, *, seed: int, runs_requested: int | None = None,
-          partial: bool = False, created: str | None = None, overrides: Mapping[str, str] | None = None,
-          analytic: AnalyticReport | None = None) -> Results:
+def judge(
+    model: Model,
+    batch: Batch,
+    *,
+    seed: int,
+    runs_requested: int | None = None,
+    partial: bool = False,
+    created: str | None = None,
+    overrides: Mapping[str, str] | None = None,
+    analytic: AnalyticReport | None = None,
+) -> Results:
     """Judge the simulated runs: evaluate every constrained requirement of ``model``
     on ``batch``, decide its verdict and roll the verdicts up to the paragraphs;
     root causes for every ECREQ that does not pass. ``created`` defaults to
@@ -119,8 +146,7 @@ def judge(model: Model, batch: Batch, *, seed: int, runs_requested: int | None =
     simulated rates (:func:`crosscheck`)."""
     evaluations = evaluate_model(model, batch)
     decisions = {rid: decide(ev, model.requirement(rid).acceptance) for rid, ev in evaluations.items()}
-    results = {rid: requirement_result(model.requirement(rid), evaluations[rid], decisions[rid])
-               for rid in evaluations}
+    results = {rid: requirement_result(model.requirement(rid), evaluations[rid], decisions[rid]) for rid in evaluations}
     ecreqs = [r.id for r in model.constrained if decides(r.level)]
     budgets = [r.id for r in model.constrained if not decides(r.level)]
     deciding = {rid: decisions[rid].verdict for rid in ecreqs}
@@ -140,15 +166,34 @@ def judge(model: Model, batch: Batch, *, seed: int, runs_requested: int | None =
     causes = root_causes(undecided, budgets, {rid: ev.violated for rid, ev in evaluations.items()}, parents)
     # the snapshot as JSON data, so that it survives results.json unchanged
     document = json.loads(json.dumps(thaw(model.document), ensure_ascii=False))
-    info = ModelInfo(model.source, model.sha256, model.name, model.title, model.description, document,
-                     {str(k): str(v) for k, v in (overrides or {}).items()}, dict(sorted(model.origins.items())))
+    info = ModelInfo(
+        model.source,
+        model.sha256,
+        model.name,
+        model.title,
+        model.description,
+        document,
+        {str(k): str(v) for k, v in (overrides or {}).items()},
+        dict(sorted(model.origins.items())),
+    )
     entries = [results[rid] for rid in ecreqs + budgets]
     return Results(
-        FORMAT, ToolInfo("aebcheck", __version__), info, int(seed), batch.runs,
+        FORMAT,
+        ToolInfo("aebcheck", __version__),
+        info,
+        int(seed),
+        batch.runs,
         batch.runs if runs_requested is None else int(runs_requested),
-        created_timestamp() if created is None else created, bool(partial),
-        tuple(results[rid] for rid in ecreqs), tuple(results[rid] for rid in budgets),
-        tuple(trace), tuple(paragraphs), tuple(causes),
-        analytic, crosscheck(analytic, entries) if analytic is not None else (),
-        tuple(c for c in (counterexample(model, batch, rid, evaluations[rid], seed) for rid in undecided)
-              if c is not None))
+        created_timestamp() if created is None else created,
+        bool(partial),
+        tuple(results[rid] for rid in ecreqs),
+        tuple(results[rid] for rid in budgets),
+        tuple(trace),
+        tuple(paragraphs),
+        tuple(causes),
+        analytic,
+        crosscheck(analytic, entries) if analytic is not None else (),
+        tuple(
+            c for c in (counterexample(model, batch, rid, evaluations[rid], seed) for rid in undecided) if c is not None
+        ),
+    )

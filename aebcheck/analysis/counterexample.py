@@ -97,9 +97,17 @@ def counterexample(model: Model, batch: Batch, requirement: str, ev: Evaluation,
     jobs_end = max((j.activation_ns for js in timeline.jobs.values() for j in js), default=last)
     start, stop = max(0, first - MARGIN_NS), min(last, jobs_end) + MARGIN_NS
     shown = timeline.window(start, stop)
-    lanes = tuple(Lane(f.id, f.title, f.component,
-                       tuple((j.activation_ns, j.output_ns, j.published) for j in shown.jobs[f.id]))
-                  for f in model.functions)
+    lanes = tuple(
+        Lane(f.id, f.title, f.component, tuple((j.activation_ns, j.output_ns, j.published) for j in shown.jobs[f.id]))
+        for f in model.functions
+    )
     value = float(ev.values[row])
-    return Counterexample(requirement, run, value if np.isfinite(value) else None, ev.quantity.unit,
-                          dict(timeline.steps), (start, stop), lanes)
+    return Counterexample(
+        requirement,
+        run,
+        value if np.isfinite(value) else None,
+        ev.quantity.unit,
+        dict(timeline.steps),
+        (start, stop),
+        lanes,
+    )

@@ -26,8 +26,16 @@ from aebcheck.model.constraints.base import MeasuredQuantity, StepColumns, toler
 from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import NEVER, Batch
 
-__all__ = ["Evaluation", "MeasuredQuantity", "evaluate", "evaluate_model", "formal", "limits", "quantity_of",
-           "tolerance_band"]
+__all__ = [
+    "Evaluation",
+    "MeasuredQuantity",
+    "evaluate",
+    "evaluate_model",
+    "formal",
+    "limits",
+    "quantity_of",
+    "tolerance_band",
+]
 
 
 @dataclass(frozen=True, eq=False)

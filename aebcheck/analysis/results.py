@@ -260,17 +260,29 @@ def _build(cls: type[D], data: Mapping[str, Any], **nested: Any) -> D:
 
 def _requirement(d: Mapping[str, Any]) -> RequirementResult:
     constraints.kind(d["constraint"]["kind"])  # the dossier shows it through its kind: unknown is malformed
-    return _build(RequirementResult, d, constraint=_build(ConstraintInfo, d["constraint"]),
-                  quantity=_build(MeasuredQuantity, d["quantity"]), summary=_build(Summary, d["summary"]),
-                  histogram=_build(Histogram, d["histogram"]), interval=tuple(d["interval"]))
+    return _build(
+        RequirementResult,
+        d,
+        constraint=_build(ConstraintInfo, d["constraint"]),
+        quantity=_build(MeasuredQuantity, d["quantity"]),
+        summary=_build(Summary, d["summary"]),
+        histogram=_build(Histogram, d["histogram"]),
+        interval=tuple(d["interval"]),
+    )
 
 
 def _results(d: Mapping[str, Any]) -> Results:
     return _build(
-        Results, d,
+        Results,
+        d,
         tool=_build(ToolInfo, d["tool"]),
-        model=_build(ModelInfo, d["model"], document=d["model"]["document"],
-                     overrides=dict(d["model"].get("overrides", {})), origins=dict(d["model"].get("origins", {}))),
+        model=_build(
+            ModelInfo,
+            d["model"],
+            document=d["model"]["document"],
+            overrides=dict(d["model"].get("overrides", {})),
+            origins=dict(d["model"].get("origins", {})),
+        ),
         requirements=tuple(_requirement(r) for r in d["requirements"]),
         budgets=tuple(_requirement(r) for r in d["budgets"]),
         trace=tuple(_build(TraceResult, t) for t in d["trace"]),
@@ -283,6 +295,8 @@ def _results(d: Mapping[str, Any]) -> Results:
 
 
 def _counterexample(d: Mapping[str, Any]) -> Counterexample:
-    lanes = tuple(_build(Lane, lane, jobs=tuple((int(a), None if o is None else int(o), bool(p))
-                                               for a, o, p in lane["jobs"])) for lane in d["lanes"])
+    lanes = tuple(
+        _build(Lane, lane, jobs=tuple((int(a), None if o is None else int(o), bool(p)) for a, o, p in lane["jobs"]))
+        for lane in d["lanes"]
+    )
     return _build(Counterexample, d, steps=dict(d["steps"]), window=tuple(d["window"]), lanes=lanes)

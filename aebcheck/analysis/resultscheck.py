@@ -129,8 +129,11 @@ def check(data: Any) -> None:
         raise ResultsError(f"not a results.json: {kind_of(data, _KINDS)}, not an object with 'format': {FORMAT}")
     if type(data.get("format")) is not int or data["format"] != FORMAT:  # True and 1.0 are not 1
         found = data.get("format")
-        shown = ("no 'format' key" if "format" not in data else
-                 f"format: {'a refused number' if isinstance(found, _Refused) else _short(found)}")
+        shown = (
+            "no 'format' key"
+            if "format" not in data
+            else f"format: {'a refused number' if isinstance(found, _Refused) else _short(found)}"
+        )
         raise ResultsError(f"not a results.json of format {FORMAT} ({shown})")
     found = string_problems(data, lines=_lines_allowed)
     if not found:  # the pointers are clean now: say where the refused numbers are
@@ -154,10 +157,12 @@ def _validator() -> Draft202012Validator:
     schema = json.loads(resources.files("aebcheck").joinpath("data/results.schema.json").read_text(encoding="utf-8"))
     # an integer is an int, not 1.0 (which the standard also counts): aebcheck writes ints as ints
     checker = Draft202012Validator.TYPE_CHECKER.redefine(
-        "integer", lambda _, v: isinstance(v, int) and not isinstance(v, bool))
+        "integer", lambda _, v: isinstance(v, int) and not isinstance(v, bool)
+    )
     # types-jsonschema leaves validators.extend unannotated
     cls: type[Draft202012Validator] = validators.extend(  # type: ignore[no-untyped-call]
-        Draft202012Validator, type_checker=checker)
+        Draft202012Validator, type_checker=checker
+    )
     return cls(schema)
 
 
@@ -169,15 +174,33 @@ def _schema_problems(data: Any) -> list[tuple[str, str]]:
     return sorted(found, key=lambda pm: pm[0])
 
 
-_KIND = {"string": "a string", "object": "an object", "array": "an array", "number": "a number",
-         "integer": "an integer", "boolean": "true or false", "null": "null"}
-_BOUNDS = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
-           "exclusiveMaximum": "less than"}
+_KIND = {
+    "string": "a string",
+    "object": "an object",
+    "array": "an array",
+    "number": "a number",
+    "integer": "an integer",
+    "boolean": "true or false",
+    "null": "null",
+}
+_BOUNDS = {
+    "minimum": "at least",
+    "maximum": "at most",
+    "exclusiveMinimum": "greater than",
+    "exclusiveMaximum": "less than",
+}
 
 
 #: a value's type in a message, in JSON's words
-_KINDS = {type(None): "null", bool: "true/false", str: "a string", dict: "an object", list: "an array",
-          int: "an integer", float: "a number"}
+_KINDS = {
+    type(None): "null",
+    bool: "true/false",
+    str: "a string",
+    dict: "an object",
+    list: "an array",
+    int: "an integer",
+    float: "a number",
+}
 
 
 def _short(value: object, width: int = 40) -> str:
@@ -203,8 +226,11 @@ def _message(err: ValidationError) -> str:
     if v == "const":
         return f"must be {value!r}, not {_short(inst)}"
     if v in _BOUNDS:
-        return f"must be {_BOUNDS[v]} {value:g}, not {_short(inst)}" if isinstance(value, float) \
+        return (
+            f"must be {_BOUNDS[v]} {value:g}, not {_short(inst)}"
+            if isinstance(value, float)
             else f"must be {_BOUNDS[v]} {value}, not {_short(inst)}"
+        )
     if v in ("minItems", "maxItems"):
         return f"must have {'at least' if v == 'minItems' else 'at most'} {value} items, not {len(inst)}"
     if v == "required":
@@ -213,8 +239,9 @@ def _message(err: ValidationError) -> str:
     if v == "additionalProperties":
         properties = err.schema.get("properties", {}) if isinstance(err.schema, Mapping) else {}
         extra = [k for k in inst if k not in properties]
-        return f"unknown key{'s' if len(extra) > 1 else ''} {', '.join(_short(k) for k in extra[:5])}" + \
-            (f" and {len(extra) - 5} more" if len(extra) > 5 else "")
+        return f"unknown key{'s' if len(extra) > 1 else ''} {', '.join(_short(k) for k in extra[:5])}" + (
+            f" and {len(extra) - 5} more" if len(extra) > 5 else ""
+        )
     if v == "pattern":
         return f"{_short(inst)} does not have the form {value}"
     return _short(err.message, 120)
@@ -305,8 +332,12 @@ def _summary(out: list[tuple[str, str]], ptr: str, summary: Mapping[str, Any], r
 def _histogram(out: list[tuple[str, str]], ptr: str, hist: Mapping[str, Any], runs: int) -> None:
     edges, counts = hist["edges"], hist["counts"]
     if len(edges) != (len(counts) + 1 if counts else 0):
-        out.append((ptr + "/edges", f"{len(edges)} edges for {len(counts)} counts "
-                                    "(one more than the counts, or none without counts)"))
+        out.append(
+            (
+                ptr + "/edges",
+                f"{len(edges)} edges for {len(counts)} counts (one more than the counts, or none without counts)",
+            )
+        )
     elif any(a >= b for a, b in pairwise(edges)):
         out.append((ptr + "/edges", "edges must increase"))
     if sum(counts) > runs:

@@ -45,8 +45,9 @@ def _ratio(num: int, den: int) -> float | None:
     return None if den == 0 else num / den
 
 
-def co_violation(requirement: str, r_violated: np.ndarray, budget: str, b_violated: np.ndarray,
-                 depth: int | None = None) -> RootCause:
+def co_violation(
+    requirement: str, r_violated: np.ndarray, budget: str, b_violated: np.ndarray, depth: int | None = None
+) -> RootCause:
     """The co-violation statistics of one requirement/budget pair (same run order)."""
     n = int(r_violated.shape[0])
     n_r, n_b = int(np.count_nonzero(r_violated)), int(np.count_nonzero(b_violated))
@@ -63,8 +64,13 @@ def _sort_key(rc: RootCause, order: int) -> tuple[bool, float, float, int, int]:
     violations they accompany, then by lift, closeness in the budget tree,
     and file order."""
     associated = rc.lift is not None and rc.lift > 1.0
-    return (not associated, -(rc.p_budget_given_violation or 0.0), -(rc.lift or 0.0),
-            rc.depth if rc.depth is not None else 1 << 30, order)
+    return (
+        not associated,
+        -(rc.p_budget_given_violation or 0.0),
+        -(rc.lift or 0.0),
+        rc.depth if rc.depth is not None else 1 << 30,
+        order,
+    )
 
 
 def derivation_depths(parents: Mapping[str, tuple[str, ...]], root: str) -> dict[str, int]:
@@ -87,8 +93,12 @@ def derivation_depths(parents: Mapping[str, tuple[str, ...]], root: str) -> dict
     return depths
 
 
-def root_causes(requirements: list[str], budgets: list[str], violated: Mapping[str, np.ndarray],
-                parents: Mapping[str, tuple[str, ...]]) -> list[RootCause]:
+def root_causes(
+    requirements: list[str],
+    budgets: list[str],
+    violated: Mapping[str, np.ndarray],
+    parents: Mapping[str, tuple[str, ...]],
+) -> list[RootCause]:
     """For each requirement (in the given order) every budget, most explanatory first.
 
     ``violated`` maps ids to per-run violation masks (missing counts as violated);
@@ -97,7 +107,8 @@ def root_causes(requirements: list[str], budgets: list[str], violated: Mapping[s
     out: list[RootCause] = []
     for rid in requirements:
         depths = derivation_depths(parents, rid)
-        found = [(co_violation(rid, violated[rid], bid, violated[bid], depths.get(bid)), i)
-                 for i, bid in enumerate(budgets)]
+        found = [
+            (co_violation(rid, violated[rid], bid, violated[bid], depths.get(bid)), i) for i, bid in enumerate(budgets)
+        ]
         out.extend(rc for rc, _ in sorted(found, key=lambda item: _sort_key(*item)))
     return out

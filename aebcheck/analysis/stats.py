@@ -55,7 +55,9 @@ def _stirling_correction(x: float) -> float:
     """``lgamma(x) - ((x - 1/2) ln x - x + ln sqrt(2 pi))`` for ``x >= 10``
     (Stirling series; truncation error below 1e-15)."""
     inv, inv2 = 1.0 / x, 1.0 / (x * x)
-    return inv * (1 / 12 - inv2 * (1 / 360 - inv2 * (1 / 1260 - inv2 * (1 / 1680 - inv2 * (1 / 1188 - inv2 * 691 / 360360)))))
+    return inv * (
+        1 / 12 - inv2 * (1 / 360 - inv2 * (1 / 1260 - inv2 * (1 / 1680 - inv2 * (1 / 1188 - inv2 * 691 / 360360))))
+    )
 
 
 def log_beta(a: float, b: float) -> float:
@@ -65,8 +67,13 @@ def log_beta(a: float, b: float) -> float:
     p, q = min(a, b), max(a, b)
     if p >= 10.0:
         corr = _stirling_correction(p) + _stirling_correction(q) - _stirling_correction(p + q)
-        return (-0.5 * math.log(q) + 0.5 * math.log(2 * math.pi) + corr
-                + (p - 0.5) * math.log(p / (p + q)) + q * math.log1p(-p / (p + q)))
+        return (
+            -0.5 * math.log(q)
+            + 0.5 * math.log(2 * math.pi)
+            + corr
+            + (p - 0.5) * math.log(p / (p + q))
+            + q * math.log1p(-p / (p + q))
+        )
     if q >= 10.0:
         corr = _stirling_correction(q) - _stirling_correction(p + q)
         return math.lgamma(p) + corr + p - p * math.log(p + q) + (q - 0.5) * math.log1p(-p / (p + q))

@@ -129,5 +129,6 @@ def histogram(ev: Evaluation, bins: int = TARGET_BINS) -> Histogram:
     last = max(zero, int(np.nonzero(counts)[0][-1]) + 1)
     if upper is not None and lower is not None:
         last = max(last, int(np.searchsorted(edges, upper - width / 2)) + 1)
-    return Histogram(tuple(float(e) for e in edges[first:last + 1]),
-                     tuple(int(c) for c in counts[first:last]), closed, threshold)
+    return Histogram(
+        tuple(float(e) for e in edges[first : last + 1]), tuple(int(c) for c in counts[first:last]), closed, threshold
+    )

@@ -58,8 +58,17 @@ def decide(ev: Evaluation, acceptance: Acceptance) -> Decision:
     interval = clopper_pearson(k, n, acceptance.confidence)
     v = verdict(k, n, interval, acceptance.max_violation_rate)
     more = runs_to_decide(k, n, acceptance.confidence, acceptance.max_violation_rate) if v == "inconclusive" else None
-    return Decision(v, n, k, ev.missing_count, k / n if n else 0.0, interval, acceptance.confidence,
-                    acceptance.max_violation_rate, more)
+    return Decision(
+        v,
+        n,
+        k,
+        ev.missing_count,
+        k / n if n else 0.0,
+        interval,
+        acceptance.confidence,
+        acceptance.max_violation_rate,
+        more,
+    )
 
 
 def combine(verdicts: list[Verdict]) -> Compliance:
@@ -80,8 +89,9 @@ def beneath(node: str, parents: Mapping[str, tuple[str, ...]], deciding: Mapping
     return tuple(rid for rid in deciding if rid in below)
 
 
-def roll_up(node: str, parents: Mapping[str, tuple[str, ...]],
-            deciding: Mapping[str, Verdict]) -> tuple[Compliance, tuple[str, ...]]:
+def roll_up(
+    node: str, parents: Mapping[str, tuple[str, ...]], deciding: Mapping[str, Verdict]
+) -> tuple[Compliance, tuple[str, ...]]:
     """``(compliance, ECREQ ids)`` of a paragraph or upper-level requirement."""
     ids = beneath(node, parents, deciding)
     return combine([deciding[i] for i in ids]), ids

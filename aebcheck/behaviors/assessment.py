@@ -47,11 +47,13 @@ class CollisionAssessment(Assessment):
     event = "brake_request"
 
 
-def _declare(name: str, description: str, threshold: str, default_ns: int, decides: Decides,
-             cls: type[Assessment], issues: str) -> Declaration:
+def _declare(
+    name: str, description: str, threshold: str, default_ns: int, decides: Decides, cls: type[Assessment], issues: str
+) -> Declaration:
     """One assessment: a ``threshold`` parameter, one track input, one decision event."""
     return Declaration(
-        name=name, description=description,
+        name=name,
+        description=description,
         params=(Param("threshold", "time", threshold, default_ns),),
         inputs=(Input("track", "the prediction's track (tau, TTR)"),),
         publishes="signal",
@@ -65,10 +67,19 @@ WARNING = _declare(
     "assessment.warning",
     "Warning assessment: issues the forward-collision warning at its first activation "
     "with a tracked object and TTR < threshold.",
-    "TTR below which the warning is issued", 800_000_000, Decides.WARNING, WarningAssessment, "issues the warning")
+    "TTR below which the warning is issued",
+    800_000_000,
+    Decides.WARNING,
+    WarningAssessment,
+    "issues the warning",
+)
 
 COLLISION = _declare(
     "assessment.collision",
-    "Collision assessment: sends the brake request at its first activation with a "
-    "tracked object and TTR < threshold.",
-    "TTR below which braking is requested", 0, Decides.BRAKE_REQUEST, CollisionAssessment, "requests braking")
+    "Collision assessment: sends the brake request at its first activation with a tracked object and TTR < threshold.",
+    "TTR below which braking is requested",
+    0,
+    Decides.BRAKE_REQUEST,
+    CollisionAssessment,
+    "requests braking",
+)

@@ -62,7 +62,7 @@ def horizon_ns(params: Params) -> int:
 DECLARATION = Declaration(
     name="prediction.constant_speed",
     description="Trajectory prediction at constant ego speed: predicts the object distance at "
-                "activation + horizon and the Time-To-React TTR = (d_pred - s_stop(v)) / v.",
+    "activation + horizon and the Time-To-React TTR = (d_pred - s_stop(v)) / v.",
     params=(Param("horizon", "time", "prediction horizon h", 0, range=NON_NEGATIVE),),
     inputs=(Input("detection", "the last detection (t_meas, d_meas)"),),
     publishes="track",

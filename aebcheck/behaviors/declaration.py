@@ -253,8 +253,10 @@ class Declaration:
             raise DeclarationError(f"behavior {self.name!r}: " + "; ".join(problems))
         bound = self.simulation.__dict__.get("arity")
         if bound is not None and bound != len(self.inputs):
-            raise DeclarationError(f"behavior {self.name!r}: {self.simulation.__name__} is bound to {bound} "
-                                   f"input(s) by another declaration, this one declares {len(self.inputs)}")
+            raise DeclarationError(
+                f"behavior {self.name!r}: {self.simulation.__name__} is bound to {bound} "
+                f"input(s) by another declaration, this one declares {len(self.inputs)}"
+            )
         self.simulation.arity = len(self.inputs)  # the engine gives it one register per input
 
     @property

@@ -29,8 +29,7 @@ class ForwardDetection(Behavior):
 
 DECLARATION = Declaration(
     name="detection.forward",
-    description="Object detection: forwards a successful detection with the sample's timestamp "
-                "and measured distance.",
+    description="Object detection: forwards a successful detection with the sample's timestamp and measured distance.",
     params=(),
     inputs=(Input("detection", "the sensor's detections"),),
     publishes="detection",

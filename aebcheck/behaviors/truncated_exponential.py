@@ -85,8 +85,14 @@ def profile(params: Params) -> DetectionProfile:
         out: FloatArray = physics.detection_probability_array(d, r_g, r_max, lam)
         return out
 
-    return DetectionProfile(max_range=r_max, certain_range=r_g, kinks=(r_g,), probability=probability,
-                            labels=("r_g", "r_max"), formula="physics.detection_probability")
+    return DetectionProfile(
+        max_range=r_max,
+        certain_range=r_g,
+        kinks=(r_g,),
+        probability=probability,
+        labels=("r_g", "r_max"),
+        formula="physics.detection_probability",
+    )
 
 
 def check(params: Params) -> Iterable[tuple[str, str]]:
@@ -99,14 +105,18 @@ def check(params: Params) -> Iterable[tuple[str, str]]:
 DECLARATION = Declaration(
     name="sensor.truncated_exponential",
     description="Environment sensor: one Bernoulli detection draw per sample with the truncated "
-                "exponential detection probability of the paper (section IV, Object Detection).",
+    "exponential detection probability of the paper (section IV, Object Detection).",
     params=(
         Param("r_g", "length", "guaranteed detection range: p = 1 at or below it", range=NON_NEGATIVE),
         Param("r_max", "length", "maximum range: p = 0 beyond it", range=POSITIVE),
-        Param("p_at_max", "probability",
-              "detection probability just inside r_max; lambda = -ln(p_at_max). "
-              "Default exp(-1), i.e. lambda = 1, the paper's equation",
-              math.exp(-1.0), range=PROBABILITY),
+        Param(
+            "p_at_max",
+            "probability",
+            "detection probability just inside r_max; lambda = -ln(p_at_max). "
+            "Default exp(-1), i.e. lambda = 1, the paper's equation",
+            math.exp(-1.0),
+            range=PROBABILITY,
+        ),
     ),
     inputs=(),  # a source: it samples the scenario
     publishes="detection",

@@ -32,7 +32,7 @@ class TwoPhaseBrake(Behavior):
 DECLARATION = Declaration(
     name="actuation.two_phase_brake",
     description="Brake control: brake onset at its first activation at or after a brake request "
-                "has arrived, then the vehicle's two-phase braking profile in closed form.",
+    "has arrived, then the vehicle's two-phase braking profile in closed form.",
     params=(),
     inputs=(Input("signal", "the brake request"),),
     publishes="signal",

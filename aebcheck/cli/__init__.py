@@ -69,8 +69,9 @@ def exit_for(exc: BaseException) -> int:
 def _typer_handles(exc: BaseException) -> bool:
     """Exceptions typer turns into exit codes itself: its exits and usage errors, and
     a closed stdout (EPIPE, e.g. ``aebcheck behaviors | head -1``)."""
-    return (isinstance(exc, (typer.Exit, typer.Abort, typer.TyperException))
-            or (isinstance(exc, OSError) and exc.errno == errno.EPIPE))
+    return isinstance(exc, (typer.Exit, typer.Abort, typer.TyperException)) or (
+        isinstance(exc, OSError) and exc.errno == errno.EPIPE
+    )
 
 
 class Commands(TyperGroup):
@@ -124,7 +125,9 @@ def _plugin_warnings() -> None:
 
 @app.callback()
 def _root(
-    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version and exit."),
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
 ) -> None:
     """aebcheck: does the architecture meet the timing that regulations demand?"""
     _plugin_warnings()

@@ -37,8 +37,17 @@ def bounds_table(report) -> Table:
     for col in ("constraint", "steps", "limit", "basis", "best", "worst", "Davare 2007", "Duerr 2019", "verdict"):
         t.add_column(col)
     for c in report.constraints:
-        t.add_row(c.requirement, f"{c.from_step} -> {c.to_step}", _limit(c), c.basis, _ms(c.best_ns),
-                  _ms(c.worst_ns, c.worst_is_supremum), _ms(c.davare_ns), _ms(c.duerr_ns), c.classification)
+        t.add_row(
+            c.requirement,
+            f"{c.from_step} -> {c.to_step}",
+            _limit(c),
+            c.basis,
+            _ms(c.best_ns),
+            _ms(c.worst_ns, c.worst_is_supremum),
+            _ms(c.davare_ns),
+            _ms(c.duerr_ns),
+            c.classification,
+        )
     return t
 
 
@@ -59,16 +68,26 @@ def probability_table(report) -> Table:
     for c in report.constraints:
         if c.probability is not None:
             p = c.probability
-            t.add_row(c.requirement, f"{p.value:.6%}", f"{p.error_bound:.1e}", f"{c.max_violation_rate:g}",
-                      "yes" if c.meets_acceptance else "no")
+            t.add_row(
+                c.requirement,
+                f"{p.value:.6%}",
+                f"{p.error_bound:.1e}",
+                f"{c.max_violation_rate:g}",
+                "yes" if c.meets_acceptance else "no",
+            )
     return t
 
 
 def analyze(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file."),
     json_out: str = typer.Option(None, "--json", metavar="FILE|-", help="Write the analysis as JSON ('-': stdout)."),
-    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. "
-                            "functions.data_acquisition.activation.periodic.frequency=20Hz (repeatable)."),
+    sets: list[str] = typer.Option(
+        [],
+        "--set",
+        metavar="PATH=VALUE",
+        help="Override a model value by dotted path, e.g. "
+        "functions.data_acquisition.activation.periodic.frequency=20Hz (repeatable).",
+    ),
 ) -> None:
     """Analytic bounds, design quantities and exact violation probabilities."""
     from aebcheck.analysis.analytic import evaluate_analytically, not_computed

@@ -31,21 +31,36 @@ def describe(decl, origin) -> dict:
     for p in decl.params:
         values = None if p.default is None else (p.default if p.many else (p.default,))
         rng = p.range
-        params.append({
-            "name": p.name, "dimension": p.dimension, "unit": "s" if p.dimension == "time" else SI_UNIT.get(p.dimension, ""),
-            "many": p.many, "required": p.default is None,
-            "default": None if values is None else ", ".join(format_value(v, p.dimension) for v in values),
-            "default_si": None if values is None else [_si(v, p.dimension) for v in values] if p.many
-            else _si(values[0], p.dimension),
-            "range": None if rng is None else rng.interval(lambda x, d=p.dimension: format_value(x, d)),
-            "range_si": None if rng is None else {
-                "min": None if rng.min is None else _si(rng.min, p.dimension),
-                "max": None if rng.max is None else _si(rng.max, p.dimension),
-                "min_open": rng.min_open, "max_open": rng.max_open},
-            "description": p.description,
-        })
+        params.append(
+            {
+                "name": p.name,
+                "dimension": p.dimension,
+                "unit": "s" if p.dimension == "time" else SI_UNIT.get(p.dimension, ""),
+                "many": p.many,
+                "required": p.default is None,
+                "default": None if values is None else ", ".join(format_value(v, p.dimension) for v in values),
+                "default_si": None
+                if values is None
+                else [_si(v, p.dimension) for v in values]
+                if p.many
+                else _si(values[0], p.dimension),
+                "range": None if rng is None else rng.interval(lambda x, d=p.dimension: format_value(x, d)),
+                "range_si": None
+                if rng is None
+                else {
+                    "min": None if rng.min is None else _si(rng.min, p.dimension),
+                    "max": None if rng.max is None else _si(rng.max, p.dimension),
+                    "min_open": rng.min_open,
+                    "max_open": rng.max_open,
+                },
+                "description": p.description,
+            }
+        )
     return {
-        "name": decl.name, "description": decl.description, "origin": str(origin), "role": decl.role.role.value,
+        "name": decl.name,
+        "description": decl.description,
+        "origin": str(origin),
+        "role": decl.role.role.value,
         "inputs": [{"reads": i.reads, "triggers": i.triggers, "description": i.description} for i in decl.inputs],
         "publishes": decl.publishes,
         "events": [{"name": e.name, "timing": e.timing.value, "description": e.description} for e in decl.events],
@@ -55,9 +70,12 @@ def describe(decl, origin) -> dict:
 
 def _text(d: dict) -> list[str]:
     inputs = ", ".join(f"{i['reads']}" + ("" if i["triggers"] else " (does not trigger)") for i in d["inputs"])
-    lines = [f"{d['name']}  [{d['role']}, {d['origin']}]", f"  {d['description']}",
-             f"  inputs: {inputs or 'none'} -> publishes: {d['publishes']}",
-             f"  events: {', '.join(e['name'] for e in d['events'])} (and activation, output)"]
+    lines = [
+        f"{d['name']}  [{d['role']}, {d['origin']}]",
+        f"  {d['description']}",
+        f"  inputs: {inputs or 'none'} -> publishes: {d['publishes']}",
+        f"  events: {', '.join(e['name'] for e in d['events'])} (and activation, output)",
+    ]
     if not d["parameters"]:
         return [*lines, "  parameters: none"]
     lines.append("  parameters:")

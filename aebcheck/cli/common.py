@@ -109,8 +109,11 @@ def write_dossier_into(results: Results | Source, out: str, formats: tuple[str, 
     try:
         return write_dossier(results, out, formats or FORMATS, shown_out=out)
     except KeyboardInterrupt as exc:
-        done = (f"the new dossier in {out} is complete (Ctrl-C came as it was swapped in)"
-                if isinstance(exc, InterruptedAfterSwap) else f"no file written, {out} is as it was")
+        done = (
+            f"the new dossier in {out} is complete (Ctrl-C came as it was swapped in)"
+            if isinstance(exc, InterruptedAfterSwap)
+            else f"no file written, {out} is as it was"
+        )
         raise Interruption(f"interrupted while writing the dossier: {done}") from None
     except OSError as exc:
         raise FileError(f"cannot write the dossier into {out}: {exc.strerror or exc}") from None
@@ -124,13 +127,22 @@ def capped_jobs(jobs: int | None, err: Console, remote: bool = False) -> int | N
 
     if jobs is None or remote or jobs <= max_jobs():
         return jobs
-    err.print(f"warning: --jobs {jobs} is more than {JOBS_PER_CORE} x the {available_cores()} available cores; "
-              f"using {max_jobs()} workers (the results are the same for any number)", markup=False)
+    err.print(
+        f"warning: --jobs {jobs} is more than {JOBS_PER_CORE} x the {available_cores()} available cores; "
+        f"using {max_jobs()} workers (the results are the same for any number)",
+        markup=False,
+    )
     return max_jobs()
 
 
-STYLE = {"pass": "green", "fail": "bold red", "inconclusive": "yellow",
-          "complies": "green", "does-not-comply": "bold red", "not-demonstrated": "yellow"}
+STYLE = {
+    "pass": "green",
+    "fail": "bold red",
+    "inconclusive": "yellow",
+    "complies": "green",
+    "does-not-comply": "bold red",
+    "not-demonstrated": "yellow",
+}
 
 
 def fmt_rate(p: float) -> str:

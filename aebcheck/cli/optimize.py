@@ -29,9 +29,14 @@ def evidence_table(opt, title: str):
 
     table = Table(title=title, title_justify="left")
     table.add_column("Id")
-    columns = [(label, opt.evidence[i]) for label, i in (("at " + (opt.found.text if opt.found else "?"), opt.boundary.found),
-               ("at neighbour " + (opt.neighbour.text if opt.neighbour else "?"), opt.boundary.neighbour))
-               if i is not None and i in opt.evidence]
+    columns = [
+        (label, opt.evidence[i])
+        for label, i in (
+            ("at " + (opt.found.text if opt.found else "?"), opt.boundary.found),
+            ("at neighbour " + (opt.neighbour.text if opt.neighbour else "?"), opt.boundary.neighbour),
+        )
+        if i is not None and i in opt.evidence
+    ]
     for label, _ in columns:
         table.add_column(label)
     for k, o in enumerate(columns[0][1].outcomes if columns else ()):
@@ -39,8 +44,10 @@ def evidence_table(opt, title: str):
         for _, result in columns:
             d = result.outcomes[k].decision
             lo, hi = d.interval
-            cells.append(f"{d.violations}/{d.runs} = {fmt_rate(d.violation_rate)} "
-                         f"[{fmt_rate(lo)}, {fmt_rate(hi)}] {verdict_cell(d.verdict)}")
+            cells.append(
+                f"{d.violations}/{d.runs} = {fmt_rate(d.violation_rate)} "
+                f"[{fmt_rate(lo)}, {fmt_rate(hi)}] {verdict_cell(d.verdict)}"
+            )
         table.add_row(*cells)
     return table
 
@@ -49,30 +56,60 @@ def print_optimum(opt, view: Console) -> None:
     b = opt.boundary
     if opt.evidence and b.found is not None:
         view.print(evidence_table(opt, f"Evidence ({opt.path})"))
-    view.print(f"evaluations: {opt.evaluations}, runs simulated: {opt.total_runs} (seed {opt.seed}, "
-               "common random numbers)", highlight=False)
+    view.print(
+        f"evaluations: {opt.evaluations}, runs simulated: {opt.total_runs} (seed {opt.seed}, common random numbers)",
+        highlight=False,
+    )
     if b.monotone:
         view.print("monotonicity: the verdicts of the evaluated points are ordered along the lever", highlight=False)
     else:
-        view.print("[bold red]monotonicity does NOT hold[/] on the evaluated points: the lever is not "
-                   "monotone here, and bisection may have missed passing values", highlight=False)
+        view.print(
+            "[bold red]monotonicity does NOT hold[/] on the evaluated points: the lever is not "
+            "monotone here, and bisection may have missed passing values",
+            highlight=False,
+        )
     view.print(opt.statement(), markup=False, highlight=False)
 
 
 def optimize(
     model: Path = typer.Argument(..., help="The model YAML file."),
-    lever: str = typer.Option(..., "--lever", metavar="PATH", help="The lever's model path, e.g. functions.data_acquisition.activation.periodic.frequency."),
-    range_: str = typer.Option(..., "--range", metavar="LO..HI", help="The values to search, e.g. 10Hz..20Hz (or LO..HI:STEP)."),
-    goal: str = typer.Option("min", "--goal", help="min: the smallest passing value (the lever helps as it grows); max: the largest."),
+    lever: str = typer.Option(
+        ...,
+        "--lever",
+        metavar="PATH",
+        help="The lever's model path, e.g. functions.data_acquisition.activation.periodic.frequency.",
+    ),
+    range_: str = typer.Option(
+        ..., "--range", metavar="LO..HI", help="The values to search, e.g. 10Hz..20Hz (or LO..HI:STEP)."
+    ),
+    goal: str = typer.Option(
+        "min", "--goal", help="min: the smallest passing value (the lever helps as it grows); max: the largest."
+    ),
     runs: int = typer.Option(2000, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs of a first evaluation at a value."),
-    max_runs: int | None = typer.Option(None, "--max-runs", min=1, max=MAX_RUNS, help=f"Cap of the adaptive runs at an inconclusive value [default: 16 x --runs, at most {MAX_RUNS}]."),
-    tolerance: str | None = typer.Option(None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."),
-    seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every evaluation [default: the model's]."),
-    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers [default: the available cores; at most {JOBS_PER_CORE} x them]."),
+    max_runs: int | None = typer.Option(
+        None,
+        "--max-runs",
+        min=1,
+        max=MAX_RUNS,
+        help=f"Cap of the adaptive runs at an inconclusive value [default: 16 x --runs, at most {MAX_RUNS}].",
+    ),
+    tolerance: str | None = typer.Option(
+        None, "--tolerance", metavar="STEP", help="Step between candidate values, e.g. 0.5Hz [default: (HI-LO)/64]."
+    ),
+    seed: int | None = typer.Option(
+        None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every evaluation [default: the model's]."
+    ),
+    jobs: int | None = typer.Option(
+        None, "--jobs", "-j", min=1, help=f"Workers [default: the available cores; at most {JOBS_PER_CORE} x them]."
+    ),
     executor: str = typer.Option("local", "--executor", help="local or dask."),
     scheduler: str | None = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address."),
-    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value at every evaluation (repeatable)."),
-    json_out: str | None = typer.Option(None, "--json", metavar="FILE", help="Write the search as JSON; '-' for stdout."),
+    sets: list[str] = typer.Option(
+        [], "--set", metavar="PATH=VALUE", help="Override a model value at every evaluation (repeatable)."
+    ),
+    json_out: str | None = typer.Option(
+        None, "--json", metavar="FILE", help="Write the search as JSON; '-' for stdout."
+    ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Only the answer."),
 ) -> None:
     """Find the smallest (--goal min) or largest (--goal max) value of a lever for
@@ -111,8 +148,19 @@ def optimize(
     pool = make_executor(executor, jobs=jobs, scheduler=scheduler)
     interrupted = False
     try:
-        opt = search(str(model), lever, values, goal="max" if goal == "max" else "min", runs=runs, max_runs=cap,
-                     seed=seed, executor=pool, jobs=jobs, base_overrides=base_sets, on_point=progress)
+        opt = search(
+            str(model),
+            lever,
+            values,
+            goal="max" if goal == "max" else "min",
+            runs=runs,
+            max_runs=cap,
+            seed=seed,
+            executor=pool,
+            jobs=jobs,
+            base_overrides=base_sets,
+            on_point=progress,
+        )
     except (Interrupted, KeyboardInterrupt):
         interrupted = True
     finally:

@@ -21,10 +21,19 @@ from aebcheck.model.types import MAX_RUN_INDEX, MAX_SEED
 
 def replay(
     model_path: Path = typer.Argument(..., metavar="MODEL", help="Model file."),
-    run: int = typer.Option(..., "--run", "-r", min=0, max=MAX_RUN_INDEX, help="Run index (as in the dossier's counterexample)."),
+    run: int = typer.Option(
+        ..., "--run", "-r", min=0, max=MAX_RUN_INDEX, help="Run index (as in the dossier's counterexample)."
+    ),
     seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed [default: the model's]."),
-    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value (repeatable), as for the run being replayed."),
-    btf: str | None = typer.Option(None, "--btf", metavar="FILE|-", help="Write the run as a BTF 2.1.3 trace ('-': stdout, then the tables go to stderr)."),
+    sets: list[str] = typer.Option(
+        [], "--set", metavar="PATH=VALUE", help="Override a model value (repeatable), as for the run being replayed."
+    ),
+    btf: str | None = typer.Option(
+        None,
+        "--btf",
+        metavar="FILE|-",
+        help="Write the run as a BTF 2.1.3 trace ('-': stdout, then the tables go to stderr).",
+    ),
 ) -> None:
     """Replay one run of MODEL job by job: its steps and its requirements' values."""
     from aebcheck.analysis import created_timestamp

@@ -21,7 +21,9 @@ FORMAT_HELP = f"Comma-separated outputs: {', '.join(advertised())} (default: {',
 
 def report(
     results: Path = typer.Argument(..., metavar="RESULTS.json", help="A results.json written by 'aebcheck run'."),
-    out: Path = typer.Option(..., "--out", metavar="DIR", help="Directory of the dossier (replaced whole: new, empty or a previous dossier)."),
+    out: Path = typer.Option(
+        ..., "--out", metavar="DIR", help="Directory of the dossier (replaced whole: new, empty or a previous dossier)."
+    ),
     formats: str = typer.Option(",".join(DEFAULT), "--format", metavar="LIST", help=FORMAT_HELP),
 ) -> None:
     """Render the homologation dossier from results.json (no simulation)."""

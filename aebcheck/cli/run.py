@@ -42,9 +42,17 @@ if TYPE_CHECKING:  # the layers are imported when the command runs: a fast --hel
     from aebcheck.model.types import Model
 
 
-def execute(model: Model, *, runs: int, seed: int, jobs: int | None = None,
-            progress: bool = False, err: Console | None = None, overrides: dict[str, str] | None = None,
-            created: str | None = None) -> Results | None:
+def execute(
+    model: Model,
+    *,
+    runs: int,
+    seed: int,
+    jobs: int | None = None,
+    progress: bool = False,
+    err: Console | None = None,
+    overrides: dict[str, str] | None = None,
+    created: str | None = None,
+) -> Results | None:
     """Simulate ``runs`` runs, analyse them and add the analytic evaluation (cheap,
     no simulation) with its cross-check. ``jobs`` changes only the speed: the
     runs' random streams depend on the seed and the run index alone, so the
@@ -93,8 +101,10 @@ def _analytic(model: Model, err: Console) -> AnalyticReport | None:
     try:
         report = analytic_data(model)
     except Exception as exc:  # noqa: BLE001 - a defect there must not cost the run
-        err.print(f"warning: analytic evaluation failed ({type(exc).__name__}: {exc}); "
-                  "results and dossier omit it", markup=False)
+        err.print(
+            f"warning: analytic evaluation failed ({type(exc).__name__}: {exc}); results and dossier omit it",
+            markup=False,
+        )
         return None
     for line in not_computed(report):  # over the analysis's work bound; the rest of it stands
         err.print(f"note: analytic evaluation: {line}", markup=False)
@@ -112,8 +122,10 @@ def _partial(model: Model, exc, opts: dict) -> Results | None:
 
 
 #: the --out and --format help, from the registry of output formats
-OUT_HELP = (f"Write the dossier into DIR: {', '.join(f for w in SHIPPED for f in w.files)} "
-            "(default without --json: reports/<model name>).")
+OUT_HELP = (
+    f"Write the dossier into DIR: {', '.join(f for w in SHIPPED for f in w.files)} "
+    "(default without --json: reports/<model name>)."
+)
 FORMAT_HELP = f"With --out: comma-separated outputs among {', '.join(advertised())} (default: {','.join(DEFAULT)})."
 
 
@@ -124,16 +136,38 @@ def exit_code(results: Results, allow_inconclusive: bool) -> int:
 
 def run(
     model: Path = typer.Argument(..., help="The model YAML file."),
-    runs: int | None = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Monte Carlo runs (default: the model's simulation.runs)."),
-    seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed (default: the model's simulation.seed)."),
-    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Worker processes (default: the available cores; at most {JOBS_PER_CORE} x them); "
-                                                                    "the results are the same for any number."),
-    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable)."),
-    json_out: str | None = typer.Option(None, "--json", metavar="FILE", help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory)."),
+    runs: int | None = typer.Option(
+        None, "--runs", "-n", min=1, max=MAX_RUNS, help="Monte Carlo runs (default: the model's simulation.runs)."
+    ),
+    seed: int | None = typer.Option(
+        None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed (default: the model's simulation.seed)."
+    ),
+    jobs: int | None = typer.Option(
+        None,
+        "--jobs",
+        "-j",
+        min=1,
+        help=f"Worker processes (default: the available cores; at most {JOBS_PER_CORE} x them); "
+        "the results are the same for any number.",
+    ),
+    sets: list[str] = typer.Option(
+        [],
+        "--set",
+        metavar="PATH=VALUE",
+        help="Override a model value by dotted path, e.g. simulation.runs=500 (repeatable).",
+    ),
+    json_out: str | None = typer.Option(
+        None,
+        "--json",
+        metavar="FILE",
+        help="Where to write the results JSON; '-' for stdout (it is also in the dossier directory).",
+    ),
     out: str | None = typer.Option(None, "--out", metavar="DIR", help=OUT_HELP),
     formats: str | None = typer.Option(None, "--format", metavar="LIST", help=FORMAT_HELP),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no verdict table (errors only)."),
-    allow_inconclusive: bool = typer.Option(False, "--allow-inconclusive", help="Count inconclusive verdicts as passing for the exit code."),
+    allow_inconclusive: bool = typer.Option(
+        False, "--allow-inconclusive", help="Count inconclusive verdicts as passing for the exit code."
+    ),
 ) -> None:
     """Simulate MODEL, judge its requirements and budgets, write the homologation
     dossier (default: reports/<model name>/) and the results JSON.
@@ -159,16 +193,26 @@ def run(
         check_out_dir(out)
     n = runs if runs is not None else loaded.simulation.runs
     s = seed if seed is not None else loaded.simulation.seed
-    results = execute(loaded, runs=n, seed=s, jobs=capped_jobs(jobs, err), progress=show_progress(quiet), err=err,
-                      overrides=overrides, created=created)
+    results = execute(
+        loaded,
+        runs=n,
+        seed=s,
+        jobs=capped_jobs(jobs, err),
+        progress=show_progress(quiet),
+        err=err,
+        overrides=overrides,
+        created=created,
+    )
     con = console(stderr=json_out == "-")  # stdout stays pure JSON with --json -
     if results is None:
-        raise Interruption("interrupted before any run completed (or by a second Ctrl-C, which keeps none); "
-                           "no file written")
+        raise Interruption(
+            "interrupted before any run completed (or by a second Ctrl-C, which keeps none); no file written"
+        )
     if results.partial:
         print_results(results, con if not quiet else err)
-        raise Interruption(f"interrupted: PARTIAL results of {results.runs} of {results.runs_requested} runs; "
-                           "no file written")
+        raise Interruption(
+            f"interrupted: PARTIAL results of {results.runs} of {results.runs_requested} runs; no file written"
+        )
     if not quiet:
         print_results(results, con)
     if out is not None:
@@ -179,6 +223,7 @@ def run(
 
 
 # --- terminal view ----------------------------------------------------------------------
+
 
 def _table(title: str, rows, caption: str | None = None):
     from rich.table import Table
@@ -194,8 +239,16 @@ def _table(title: str, rows, caption: str | None = None):
         verdict = verdict_cell(r.verdict)
         if r.verdict == "inconclusive":
             verdict += f" (~{r.runs_to_decide} runs to decide)" if r.runs_to_decide else " (undecidable at this rate)"
-        table.add_row(r.id, r.constraint.formal, str(r.runs), violations, fmt_rate(r.violation_rate), ci,
-                      "<= " + fmt_rate(r.max_violation_rate), verdict)
+        table.add_row(
+            r.id,
+            r.constraint.formal,
+            str(r.runs),
+            violations,
+            fmt_rate(r.violation_rate),
+            ci,
+            "<= " + fmt_rate(r.max_violation_rate),
+            verdict,
+        )
     return table
 
 
@@ -204,16 +257,24 @@ def root_cause_lines(results: Results, top: int = 3) -> list[str]:
     positively associated budgets."""
     lines = []
     for req in (r for r in results.requirements if r.verdict != "pass"):
-        causes = [rc for rc in results.root_causes if rc.requirement == req.id and rc.both > 0
-                  and rc.lift is not None and rc.lift > 1.0][:top]
+        causes = [
+            rc
+            for rc in results.root_causes
+            if rc.requirement == req.id and rc.both > 0 and rc.lift is not None and rc.lift > 1.0
+        ][:top]
         if not causes:
             lines.append(f"{req.id} ({req.verdict}): no budget violation goes with its violations")
         for rc in causes:
-            otherwise = ("" if rc.p_budget_given_no_violation is None
-                         else f", vs {fmt_rate(rc.p_budget_given_no_violation)} of the other runs")
-            lines.append(f"{req.id} ({req.verdict}): {rc.budget} violated in "
-                         f"{fmt_rate(rc.p_budget_given_violation or 0.0)} of its violations "
-                         f"({rc.both} of {rc.requirement_violations}){otherwise}; lift {rc.lift:.2f}")
+            otherwise = (
+                ""
+                if rc.p_budget_given_no_violation is None
+                else f", vs {fmt_rate(rc.p_budget_given_no_violation)} of the other runs"
+            )
+            lines.append(
+                f"{req.id} ({req.verdict}): {rc.budget} violated in "
+                f"{fmt_rate(rc.p_budget_given_violation or 0.0)} of its violations "
+                f"({rc.both} of {rc.requirement_violations}){otherwise}; lift {rc.lift:.2f}"
+            )
     return lines
 
 
@@ -225,12 +286,16 @@ def crosscheck_lines(results: Results) -> list[str]:
         return []
     conf = f"{checks[0].confidence * 100:g} %"
     bad = [c for c in checks if not c.agrees]
-    lines = [f"Analytic cross-check: {len(checks) - len(bad)} of {len(checks)} exact violation probabilities "
-             f"inside the simulated rate's {conf} Clopper-Pearson interval"]
+    lines = [
+        f"Analytic cross-check: {len(checks) - len(bad)} of {len(checks)} exact violation probabilities "
+        f"inside the simulated rate's {conf} Clopper-Pearson interval"
+    ]
     for c in bad:
         lo, hi = c.interval
-        lines.append(f"[bold red]ERROR[/]: {c.requirement}: exact {fmt_rate(c.exact)} outside the simulated "
-                     f"[{fmt_rate(lo)}, {fmt_rate(hi)}] @{conf} ({c.violations} of {c.runs} runs)")
+        lines.append(
+            f"[bold red]ERROR[/]: {c.requirement}: exact {fmt_rate(c.exact)} outside the simulated "
+            f"[{fmt_rate(lo)}, {fmt_rate(hi)}] @{conf} ({c.violations} of {c.runs} runs)"
+        )
     return lines
 
 
@@ -240,8 +305,9 @@ def print_results(results: Results, console: Console) -> None:
     from aebcheck.report.commands import replay_command
 
     if results.partial:
-        console.print(f"[bold yellow]PARTIAL[/]: {results.runs} of {results.runs_requested} runs "
-                      "completed (interrupted)")
+        console.print(
+            f"[bold yellow]PARTIAL[/]: {results.runs} of {results.runs_requested} runs completed (interrupted)"
+        )
     head = f"{results.model.name}: {results.runs} runs, seed {results.seed}"
     console.print(_table(f"Requirements ({head})", results.requirements))
     console.print(_table("Budgets (white-box diagnostics; they do not decide compliance)", results.budgets))
@@ -258,8 +324,11 @@ def print_results(results: Results, console: Console) -> None:
     for cx in results.counterexamples:
         value = "a step never occurred" if cx.value is None else f"{cx.value:.6g} {cx.unit}"
         command = replay_command(results.model.path, cx.run, results.seed, results.model.overrides)
-        console.print(f"Counterexample: {cx.requirement} is violated worst in run {cx.run} ({value}); {command}",
-                      markup=False, highlight=False)
+        console.print(
+            f"Counterexample: {cx.requirement} is violated worst in run {cx.run} ({value}); {command}",
+            markup=False,
+            highlight=False,
+        )
     failing = [r.id for r in results.requirements if r.verdict != "pass"]
     tag = "PARTIAL, " if results.partial else ""
     if failing:

@@ -53,19 +53,44 @@ def sweep_table(results: list[ConfigurationResult], paths: list[str], title: str
 
 def sweep(
     model: Path = typer.Argument(..., help="The model YAML file."),
-    vary: list[str] = typer.Option(..., "--vary", metavar="PATH=VALUES",
-                                   help="A lever and its values: PATH=V1,V2,... or ranges LO..HI:STEP, e.g. "
-                                        "functions.data_acquisition.activation.periodic.frequency=10Hz..20Hz:2.5Hz "
-                                        "(repeatable: the grid of every combination)."),
-    runs: int | None = typer.Option(None, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs per configuration [default: the model's simulation.runs]."),
-    seed: int | None = typer.Option(None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every configuration [default: the model's]."),
-    jobs: int | None = typer.Option(None, "--jobs", "-j", min=1, help=f"Workers (local processes, or LocalCluster workers) [default: the available cores; "
-                                                                    f"at most {JOBS_PER_CORE} x them]."),
-    executor: str = typer.Option("local", "--executor", help="local (worker processes) or dask (needs aebcheck[dask])."),
-    scheduler: str | None = typer.Option(None, "--scheduler", metavar="ADDRESS", help="Dask scheduler address; without it a LocalCluster on 127.0.0.1 is started."),
-    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE", help="Override a model value in every configuration (repeatable)."),
+    vary: list[str] = typer.Option(
+        ...,
+        "--vary",
+        metavar="PATH=VALUES",
+        help="A lever and its values: PATH=V1,V2,... or ranges LO..HI:STEP, e.g. "
+        "functions.data_acquisition.activation.periodic.frequency=10Hz..20Hz:2.5Hz "
+        "(repeatable: the grid of every combination).",
+    ),
+    runs: int | None = typer.Option(
+        None, "--runs", "-n", min=1, max=MAX_RUNS, help="Runs per configuration [default: the model's simulation.runs]."
+    ),
+    seed: int | None = typer.Option(
+        None, "--seed", "-s", min=0, max=MAX_SEED, help="Seed of every configuration [default: the model's]."
+    ),
+    jobs: int | None = typer.Option(
+        None,
+        "--jobs",
+        "-j",
+        min=1,
+        help=f"Workers (local processes, or LocalCluster workers) [default: the available cores; "
+        f"at most {JOBS_PER_CORE} x them].",
+    ),
+    executor: str = typer.Option(
+        "local", "--executor", help="local (worker processes) or dask (needs aebcheck[dask])."
+    ),
+    scheduler: str | None = typer.Option(
+        None,
+        "--scheduler",
+        metavar="ADDRESS",
+        help="Dask scheduler address; without it a LocalCluster on 127.0.0.1 is started.",
+    ),
+    sets: list[str] = typer.Option(
+        [], "--set", metavar="PATH=VALUE", help="Override a model value in every configuration (repeatable)."
+    ),
     out: Path = typer.Option(Path("sweep"), "--out", "-o", help="Directory of sweep.json and the sweep dossier."),
-    json_out: str | None = typer.Option(None, "--json", metavar="FILE", help="Where to write sweep.json instead of OUT/sweep.json; '-' for stdout."),
+    json_out: str | None = typer.Option(
+        None, "--json", metavar="FILE", help="Where to write sweep.json instead of OUT/sweep.json; '-' for stdout."
+    ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress lines and no table."),
 ) -> None:
     """Run MODEL for every combination of the lever values and judge each configuration.
@@ -95,8 +120,11 @@ def sweep(
 
     def progress(result, total: int) -> None:
         if not quiet:
-            err.print(f"[{result.configuration.index + 1}/{total}] {result.configuration.label}: "
-                      f"{verdict_cell(result.verdict)}", highlight=False)
+            err.print(
+                f"[{result.configuration.index + 1}/{total}] {result.configuration.label}: "
+                f"{verdict_cell(result.verdict)}",
+                highlight=False,
+            )
 
     jobs = capped_jobs(jobs, err, remote=scheduler is not None)
     pool = make_executor(executor, jobs=jobs, scheduler=scheduler)
@@ -111,8 +139,10 @@ def sweep(
     if interrupted:
         if partial.results:
             (view if not quiet else err).print(sweep_table(list(partial.results), paths, "PARTIAL " + title))
-        raise Interruption(f"interrupted: PARTIAL sweep, {len(partial.results)} of {len(plan.configurations)} "
-                           "configurations; no file written")
+        raise Interruption(
+            f"interrupted: PARTIAL sweep, {len(partial.results)} of {len(plan.configurations)} "
+            "configurations; no file written"
+        )
     if not quiet:
         view.print(sweep_table(list(done.results), paths, title))
     doc = sweep_document(done)

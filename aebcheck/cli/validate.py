@@ -29,8 +29,9 @@ def _check(path: str, overrides: dict[str, str]) -> list[Problem]:
 def validate(
     models: list[str] = typer.Argument(..., metavar="MODEL...", help="Model files to check."),
     fmt: str = typer.Option("text", "--format", help="Output format: text or json."),
-    sets: list[str] = typer.Option([], "--set", metavar="PATH=VALUE",
-                                   help="Override a value after 'extends', e.g. --set simulation.runs=1000."),
+    sets: list[str] = typer.Option(
+        [], "--set", metavar="PATH=VALUE", help="Override a value after 'extends', e.g. --set simulation.runs=1000."
+    ),
 ) -> None:
     """Check model files: YAML, schema, units and semantics, with line-accurate messages."""
     if fmt not in ("text", "json"):

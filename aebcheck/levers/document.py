@@ -43,29 +43,48 @@ def _decision(rid: str, level: str, d: Decision) -> dict[str, Any]:
 
 
 def _result(r: ConfigurationResult) -> dict[str, Any]:
-    return {"index": r.configuration.index,
-            "values": {path: v.text for path, v in r.configuration.values},
-            "model_sha256": r.model_sha256, "runs": r.runs, "verdict": r.verdict,
-            "requirements": [_decision(o.id, o.level, o.decision) for o in r.outcomes]}
+    return {
+        "index": r.configuration.index,
+        "values": {path: v.text for path, v in r.configuration.values},
+        "model_sha256": r.model_sha256,
+        "runs": r.runs,
+        "verdict": r.verdict,
+        "requirements": [_decision(o.id, o.level, o.decision) for o in r.outcomes],
+    }
 
 
 def _head(kind: str, model_path: str, sha256: str, seed: int) -> dict[str, Any]:
-    return {"format": FORMAT, "kind": kind, "tool": {"name": "aebcheck", "version": __version__},
-            "created": created_timestamp(), "model": {"path": model_path, "sha256": sha256}, "seed": seed,
-            "common_random_numbers": True}
+    return {
+        "format": FORMAT,
+        "kind": kind,
+        "tool": {"name": "aebcheck", "version": __version__},
+        "created": created_timestamp(),
+        "model": {"path": model_path, "sha256": sha256},
+        "seed": seed,
+        "common_random_numbers": True,
+    }
 
 
 def sweep_document(sweep: Sweep) -> dict[str, Any]:
     """The ``sweep.json`` document of a finished sweep."""
     doc = _head("sweep", sweep.model_path, sweep.model_sha256, sweep.seed)
-    doc.update({
-        "runs": sweep.runs,
-        "levers": [_lever(lever) for lever in sweep.levers],
-        "requirements": [{"id": r.id, "level": r.level, "title": r.title,
-                          "max_violation_rate": r.max_violation_rate, "confidence": r.confidence}
-                         for r in sweep.requirements],
-        "configurations": [_result(r) for r in sweep.results],
-    })
+    doc.update(
+        {
+            "runs": sweep.runs,
+            "levers": [_lever(lever) for lever in sweep.levers],
+            "requirements": [
+                {
+                    "id": r.id,
+                    "level": r.level,
+                    "title": r.title,
+                    "max_violation_rate": r.max_violation_rate,
+                    "confidence": r.confidence,
+                }
+                for r in sweep.requirements
+            ],
+            "configurations": [_result(r) for r in sweep.results],
+        }
+    )
     return doc
 
 
@@ -74,17 +93,35 @@ def optimize_document(opt: Optimum) -> dict[str, Any]:
     doc = _head("optimize", opt.model_path, opt.model_sha256, opt.seed)
     b = opt.boundary
     text = lambda i: None if i is None else opt.candidates[i].text  # noqa: E731
-    doc.update({
-        "lever": {"path": opt.path, "values": [_value(v) for v in opt.candidates]},
-        "goal": opt.goal, "runs": opt.runs, "max_runs": opt.max_runs,
-        "result": {"found": text(b.found), "neighbour": text(b.neighbour), "last_fail": text(b.last_fail),
-                   "narrowed": b.narrowed, "monotone": b.monotone, "statement": opt.statement()},
-        "evaluations": [{"value": opt.candidates[p.index].text, "runs": p.runs, "verdict": p.verdict,
-                         "requirements": [_decision(o.id, o.level, o.decision)
-                                          # the optimizer's points carry their configuration's result
-                                          for o in cast(ConfigurationResult, p.detail).outcomes]}
-                        for p in b.points],
-    })
+    doc.update(
+        {
+            "lever": {"path": opt.path, "values": [_value(v) for v in opt.candidates]},
+            "goal": opt.goal,
+            "runs": opt.runs,
+            "max_runs": opt.max_runs,
+            "result": {
+                "found": text(b.found),
+                "neighbour": text(b.neighbour),
+                "last_fail": text(b.last_fail),
+                "narrowed": b.narrowed,
+                "monotone": b.monotone,
+                "statement": opt.statement(),
+            },
+            "evaluations": [
+                {
+                    "value": opt.candidates[p.index].text,
+                    "runs": p.runs,
+                    "verdict": p.verdict,
+                    "requirements": [
+                        _decision(o.id, o.level, o.decision)
+                        # the optimizer's points carry their configuration's result
+                        for o in cast(ConfigurationResult, p.detail).outcomes
+                    ],
+                }
+                for p in b.points
+            ],
+        }
+    )
     return doc
 
 

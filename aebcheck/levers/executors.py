@@ -26,8 +26,9 @@ from aebcheck.errors import AebcheckError
 from aebcheck.limits import available_cores
 
 #: the Dask extra's import error, turned into this message for the user
-DASK_MISSING = ("--executor dask needs the optional extra: pip install 'aebcheck[dask]' "
-                "(or pip install 'dask[distributed]')")
+DASK_MISSING = (
+    "--executor dask needs the optional extra: pip install 'aebcheck[dask]' (or pip install 'dask[distributed]')"
+)
 
 
 class ExecutorError(AebcheckError, RuntimeError):
@@ -106,8 +107,9 @@ class DaskExecutor(cf.Executor):
                 self._cluster.close()
 
 
-def dask_executor(scheduler: str | None = None, *, workers: int | None = None,
-                  retries: int = 2, timeout: float = 10.0) -> DaskExecutor:
+def dask_executor(
+    scheduler: str | None = None, *, workers: int | None = None, retries: int = 2, timeout: float = 10.0
+) -> DaskExecutor:
     """Connect to the Dask scheduler at ``scheduler`` (``tcp://host:8786``), or
     start a :class:`distributed.LocalCluster` on loopback with ``workers``
     single-threaded worker processes (default: the available cores). ``timeout``:
@@ -124,8 +126,14 @@ def dask_executor(scheduler: str | None = None, *, workers: int | None = None,
         return DaskExecutor(client, retries=retries)
     n = workers or available_cores()
     # loopback only: a sweep must not open ports to the network; no dashboard
-    cluster = LocalCluster(host="127.0.0.1", n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    cluster = LocalCluster(
+        host="127.0.0.1",
+        n_workers=n,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    )
     return DaskExecutor(Client(cluster), cluster=cluster, retries=retries)
 
 
@@ -137,8 +145,7 @@ def local_executor(jobs: int | None = None) -> cf.Executor:
     return cf.ProcessPoolExecutor(max_workers=jobs or available_cores(), initializer=ignore_sigint)
 
 
-def make_executor(kind: str = "local", *, jobs: int | None = None,
-                  scheduler: str | None = None) -> cf.Executor:
+def make_executor(kind: str = "local", *, jobs: int | None = None, scheduler: str | None = None) -> cf.Executor:
     """The executor for ``--executor kind`` (``local`` or ``dask``)."""
     if kind == "local":
         if scheduler:

@@ -149,8 +149,10 @@ def parse_range(text: str) -> tuple[Value, ...]:
         v = next(v for v in (lo, hi, step) if v.si is None)
         raise LeverError(f"range {text!r}: {v.text!r} is not a number with a unit")
     if len({lo.dimension, hi.dimension, step.dimension}) != 1:
-        raise LeverError(f"range {text!r}: LO, HI and STEP must have the same dimension "
-                         f"(got {lo.dimension}, {hi.dimension}, {step.dimension})")
+        raise LeverError(
+            f"range {text!r}: LO, HI and STEP must have the same dimension "
+            f"(got {lo.dimension}, {hi.dimension}, {step.dimension})"
+        )
     if step_si == 0:
         raise LeverError(f"range {text!r}: the step must not be zero")
     if (hi_si - lo_si) * step_si < 0:
@@ -187,8 +189,10 @@ def parse_lever(spec: str) -> Lever:
     if not sep or not path:
         raise LeverError(f"cannot read --vary {spec!r}: write PATH=V1,V2,... or PATH=LO..HI:STEP")
     if not _PATH.fullmatch(path):
-        raise LeverError(f"--vary {spec!r}: {path!r} is not a dotted model path such as "
-                         "functions.data_acquisition.activation.periodic.frequency")
+        raise LeverError(
+            f"--vary {spec!r}: {path!r} is not a dotted model path such as "
+            "functions.data_acquisition.activation.periodic.frequency"
+        )
     values = parse_values(rest)
     seen: dict[object, str] = {}
     for v in values:

@@ -81,24 +81,32 @@ class Optimum:
             if self.boundary.narrowed:
                 return f"no value of {self.path} in {lo}..{hi} passes every ECREQ"
             end = hi if self.goal == "min" else lo
-            return (f"no value of {self.path} in {lo}..{hi} is proven to pass every ECREQ: at {end} the "
-                    f"verdict is still inconclusive after --max-runs {self.max_runs}")
+            return (
+                f"no value of {self.path} in {lo}..{hi} is proven to pass every ECREQ: at {end} the "
+                f"verdict is still inconclusive after --max-runs {self.max_runs}"
+            )
         if self.boundary.found == (0 if self.goal == "min" else len(self.candidates) - 1):
             end = "lower" if self.goal == "min" else "upper"
-            return (f"every ECREQ already passes at the {end} end of the range, {self.found.text}: "
-                    f"the boundary lies beyond it; widen --range")
+            return (
+                f"every ECREQ already passes at the {end} end of the range, {self.found.text}: "
+                f"the boundary lies beyond it; widen --range"
+            )
         neighbour = self.neighbour  # not at the end of the range (above): there is one
         if self.boundary.narrowed and neighbour is not None:
-            return (f"{extreme} value of {self.path} for which every ECREQ passes: {self.found.text} "
-                    f"(it fails at {neighbour.text}); it lies between {lo} and {hi}")
+            return (
+                f"{extreme} value of {self.path} for which every ECREQ passes: {self.found.text} "
+                f"(it fails at {neighbour.text}); it lies between {lo} and {hi}"
+            )
         if self.last_fail is not None:
             other = f"{self.last_fail.text} (fails)"
         else:
             other = f"{lo if self.goal == 'min' else hi} (inconclusive)"
         ends = (other, f"{self.found.text} (passes)")
         a, b = ends if self.goal == "min" else ends[::-1]
-        return (f"the boundary of {self.path} could not be narrowed within --max-runs {self.max_runs}: "
-                f"it lies between {a} and {b}; {self.found.text} is the {extreme} value proven to pass")
+        return (
+            f"the boundary of {self.path} could not be narrowed within --max-runs {self.max_runs}: "
+            f"it lies between {a} and {b}; {self.found.text} is the {extreme} value proven to pass"
+        )
 
 
 def candidates(range_text: str, tolerance: str | None = None) -> tuple[Value, ...]:
@@ -121,8 +129,10 @@ def candidates(range_text: str, tolerance: str | None = None) -> tuple[Value, ..
     else:
         units = [unit_of(lo.text), unit_of(hi.text)]
         width = (hi.si - lo.si) / DEFAULT_DIVISIONS
-        values = tuple(Value(format_value(lo.si + k * width, units), lo.si + k * width, lo.dimension)
-                       for k in range(DEFAULT_DIVISIONS + 1))
+        values = tuple(
+            Value(format_value(lo.si + k * width, units), lo.si + k * width, lo.dimension)
+            for k in range(DEFAULT_DIVISIONS + 1)
+        )
     if values[-1].si != hi.si:
         values = (*values, Value(hi.text, hi.si, hi.dimension))
     return values
@@ -130,16 +140,29 @@ def candidates(range_text: str, tolerance: str | None = None) -> tuple[Value, ..
 
 def _runs_to_decide(result: ConfigurationResult) -> int | None:
     """The largest number of runs an inconclusive ECREQ asks for (None if none knows)."""
-    wanted = [o.decision.runs_to_decide for o in result.outcomes
-              if decides(o.level) and o.decision.verdict == "inconclusive"
-              and o.decision.runs_to_decide is not None]
+    wanted = [
+        o.decision.runs_to_decide
+        for o in result.outcomes
+        if decides(o.level) and o.decision.verdict == "inconclusive" and o.decision.runs_to_decide is not None
+    ]
     return max(wanted) if wanted else None
 
 
-def optimize(path: str, lever_path: str, values: tuple[Value, ...], *, goal: Literal["min", "max"] = "min",
-             runs: int, max_runs: int, seed: int | None = None, executor: cf.Executor | None = None,
-             jobs: int | None = None, chunk_size: int | None = None, base_overrides: Mapping[str, str] | None = None,
-             on_point: Callable[[Value, ConfigurationResult], None] | None = None) -> Optimum:
+def optimize(
+    path: str,
+    lever_path: str,
+    values: tuple[Value, ...],
+    *,
+    goal: Literal["min", "max"] = "min",
+    runs: int,
+    max_runs: int,
+    seed: int | None = None,
+    executor: cf.Executor | None = None,
+    jobs: int | None = None,
+    chunk_size: int | None = None,
+    base_overrides: Mapping[str, str] | None = None,
+    on_point: Callable[[Value, ConfigurationResult], None] | None = None,
+) -> Optimum:
     """Find the extreme value of ``lever_path`` among ``values`` (ascending) for
     which every ECREQ of the model at ``path`` passes."""
     numbers = [v.si for v in values]
@@ -159,8 +182,9 @@ def optimize(path: str, lever_path: str, values: tuple[Value, ...], *, goal: Lit
         configuration = Configuration(index, ((lever_path, values[index]),))
         if index not in models:
             models[index] = load_model(path, overrides={**base_overrides, **configuration.overrides})
-        batch = batches[index] = extend_runs(models[index], batches.get(index), n, seed,
-                                             executor=executor, jobs=jobs, chunk_size=chunk_size)
+        batch = batches[index] = extend_runs(
+            models[index], batches.get(index), n, seed, executor=executor, jobs=jobs, chunk_size=chunk_size
+        )
         result = judge_configuration(models[index], configuration, batch, n)
         evidence[index] = result
         if on_point is not None:
@@ -170,4 +194,3 @@ def optimize(path: str, lever_path: str, values: tuple[Value, ...], *, goal: Lit
     with interrupt.deferred_sigint():  # Ctrl-C stops at the next evaluation or chunk (KeyboardInterrupt, Interrupted)
         boundary = find_boundary(len(values), evaluate, goal=goal, runs=runs, max_runs=max_runs)
     return Optimum(path, base.sha256, lever_path, goal, tuple(values), seed, runs, max_runs, boundary, evidence)
-

@@ -117,8 +117,9 @@ def check_runs(batch: Batch, runs: int) -> None:
     came back twice, or a lost one, would break this)."""
     if batch.runs != runs or not np.array_equal(batch.run_index, np.arange(runs, dtype=np.int64)):
         seen = np.unique(batch.run_index).size
-        raise RunAccountingError(f"expected runs 0..{runs - 1} once each, got {batch.runs} rows "
-                                 f"with {seen} distinct run indices")
+        raise RunAccountingError(
+            f"expected runs 0..{runs - 1} once each, got {batch.runs} rows with {seen} distinct run indices"
+        )
 
 
 def judge(model: Model, batch: Batch) -> tuple[Outcome, ...]:
@@ -133,16 +134,34 @@ def judge_configuration(model: Model, configuration: Configuration, batch: Batch
     return ConfigurationResult(configuration, model.sha256, runs, judge(model, batch))
 
 
-def extend_runs(model: Model, batch: Batch | None, runs: int, seed: int, *, executor: cf.Executor | None = None,
-                jobs: int | None = None, chunk_size: int | None = None) -> Batch:
+def extend_runs(
+    model: Model,
+    batch: Batch | None,
+    runs: int,
+    seed: int,
+    *,
+    executor: cf.Executor | None = None,
+    jobs: int | None = None,
+    chunk_size: int | None = None,
+) -> Batch:
     """Runs ``0 .. runs - 1`` of ``model``, reusing ``batch`` (runs ``0 .. m - 1`` of the
     same model and seed, or None): only runs ``m .. runs - 1`` are simulated. Run
     ``i`` depends only on ``(seed, i)``, so the result equals simulating from scratch."""
     have = 0 if batch is None else batch.runs
     if batch is not None and have >= runs:
-        return batch if have == runs else Batch(batch.step_ids, batch.run_index[:runs], batch.v0[:runs],
-                                                batch.times[:runs], batch.speed[:runs], batch.gap[:runs],
-                                                batch.events[:runs])
+        return (
+            batch
+            if have == runs
+            else Batch(
+                batch.step_ids,
+                batch.run_index[:runs],
+                batch.v0[:runs],
+                batch.times[:runs],
+                batch.speed[:runs],
+                batch.gap[:runs],
+                batch.events[:runs],
+            )
+        )
     new = simulate(model, runs - have, seed, start=have, executor=executor, jobs=jobs, chunk_size=chunk_size)
     return new if batch is None else Batch.concat([batch, new])
 
@@ -166,8 +185,9 @@ class SweepPlan:
     models: tuple[Model, ...]
 
 
-def prepare_sweep(path: str, levers: tuple[Lever, ...] | list[Lever],
-                  base_overrides: Mapping[str, str] | None = None) -> SweepPlan:
+def prepare_sweep(
+    path: str, levers: tuple[Lever, ...] | list[Lever], base_overrides: Mapping[str, str] | None = None
+) -> SweepPlan:
     """Expand the grid and load every configuration before simulating any, so that
     a bad value fails at once (``LeverError``, ``ModelError``), not after hours."""
     levers = tuple(levers)
@@ -178,9 +198,16 @@ def prepare_sweep(path: str, levers: tuple[Lever, ...] | list[Lever],
     return SweepPlan(str(path), base, levers, configurations, models)
 
 
-def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None = None,
-                  executor: cf.Executor | None = None, jobs: int | None = None, chunk_size: int | None = None,
-                  on_result: Callable[[ConfigurationResult, int], None] | None = None) -> Sweep:
+def execute_sweep(
+    plan: SweepPlan,
+    *,
+    runs: int | None = None,
+    seed: int | None = None,
+    executor: cf.Executor | None = None,
+    jobs: int | None = None,
+    chunk_size: int | None = None,
+    on_result: Callable[[ConfigurationResult, int], None] | None = None,
+) -> Sweep:
     """Simulate and judge every configuration of ``plan`` with one seed (common
     random numbers). ``runs``/``seed`` default to the base model's ``simulation``;
     one ``executor`` serves every configuration (None: a local pool of ``jobs``
@@ -197,8 +224,10 @@ def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None 
     own = local_executor(jobs) if executor is None and jobs != 1 else None
     pool = own if own is not None else executor
     try:
-        with interrupt.deferred_sigint(), \
-                contextlib.closing(_batches(plan.models, runs, seed, pool, jobs, chunk_size)) as batches:
+        with (
+            interrupt.deferred_sigint(),
+            contextlib.closing(_batches(plan.models, runs, seed, pool, jobs, chunk_size)) as batches,
+        ):
             # a Ctrl-C between configurations stops at the next checkpoint
             for configuration, model, batch in zip(plan.configurations, plan.models, batches, strict=True):
                 results.append(judge_configuration(model, configuration, batch, runs))
@@ -213,8 +242,9 @@ def execute_sweep(plan: SweepPlan, *, runs: int | None = None, seed: int | None 
     return make_sweep(plan, runs, seed, tuple(results))
 
 
-def _batches(models: tuple[Model, ...], runs: int, seed: int, pool: cf.Executor | None, jobs: int | None,
-             chunk_size: int | None) -> Generator[Batch, None, None]:
+def _batches(
+    models: tuple[Model, ...], runs: int, seed: int, pool: cf.Executor | None, jobs: int | None, chunk_size: int | None
+) -> Generator[Batch, None, None]:
     """Each model's batch, in order. With a pool the next model's first chunks are
     queued before this one's are collected; closing the generator cancels them."""
     if pool is None:
@@ -225,8 +255,11 @@ def _batches(models: tuple[Model, ...], runs: int, seed: int, pool: cf.Executor 
     try:
         for k, model in enumerate(models):
             current = ahead or submit_batch(model, runs, seed, pool, jobs=jobs, chunk_size=chunk_size)
-            ahead = (submit_batch(models[k + 1], runs, seed, pool, jobs=jobs, chunk_size=chunk_size)
-                     if k + 1 < len(models) else None)
+            ahead = (
+                submit_batch(models[k + 1], runs, seed, pool, jobs=jobs, chunk_size=chunk_size)
+                if k + 1 < len(models)
+                else None
+            )
             yield current.collect()
     finally:
         if ahead is not None:
@@ -236,15 +269,32 @@ def _batches(models: tuple[Model, ...], runs: int, seed: int, pool: cf.Executor 
 def make_sweep(plan: SweepPlan, runs: int, seed: int, results: tuple[ConfigurationResult, ...]) -> Sweep:
     """A :class:`Sweep` of (possibly partial) ``results``."""
     base = plan.base
-    infos = tuple(RequirementInfo(r.id, r.level, r.title, r.acceptance.max_violation_rate, r.acceptance.confidence)
-                  for r in base.constrained)
+    infos = tuple(
+        RequirementInfo(r.id, r.level, r.title, r.acceptance.max_violation_rate, r.acceptance.confidence)
+        for r in base.constrained
+    )
     return Sweep(plan.path, base.sha256, base.name, seed, runs, plan.levers, infos, results)
 
 
-def run_sweep(path: str, levers: tuple[Lever, ...] | list[Lever], *, runs: int | None = None,
-              seed: int | None = None, executor: cf.Executor | None = None, jobs: int | None = None,
-              chunk_size: int | None = None, base_overrides: Mapping[str, str] | None = None,
-              on_result: Callable[[ConfigurationResult, int], None] | None = None) -> Sweep:
+def run_sweep(
+    path: str,
+    levers: tuple[Lever, ...] | list[Lever],
+    *,
+    runs: int | None = None,
+    seed: int | None = None,
+    executor: cf.Executor | None = None,
+    jobs: int | None = None,
+    chunk_size: int | None = None,
+    base_overrides: Mapping[str, str] | None = None,
+    on_result: Callable[[ConfigurationResult, int], None] | None = None,
+) -> Sweep:
     """:func:`prepare_sweep` then :func:`execute_sweep`."""
-    return execute_sweep(prepare_sweep(path, levers, base_overrides), runs=runs, seed=seed, executor=executor,
-                         jobs=jobs, chunk_size=chunk_size, on_result=on_result)
+    return execute_sweep(
+        prepare_sweep(path, levers, base_overrides),
+        runs=runs,
+        seed=seed,
+        executor=executor,
+        jobs=jobs,
+        chunk_size=chunk_size,
+        on_result=on_result,
+    )

@@ -64,8 +64,10 @@ class BudgetPath:
 
     def describe(self) -> str:
         """``"budgets along a -> b -> c: sum 490 ms of 800 ms (slack 310 ms); unbudgeted segments: b -> c"``."""
-        text = (f"budgets along {' -> '.join(self.steps)}: sum {format_ns(self.sum_ns)} of "
-                f"{format_ns(self.limit_ns)} (slack {format_ns(self.slack_ns)})")
+        text = (
+            f"budgets along {' -> '.join(self.steps)}: sum {format_ns(self.sum_ns)} of "
+            f"{format_ns(self.limit_ns)} (slack {format_ns(self.slack_ns)})"
+        )
         if self.unbudgeted:
             text += "; unbudgeted segments: " + ", ".join(f"{s.from_step} -> {s.to_step}" for s in self.unbudgeted)
         return text
@@ -84,8 +86,11 @@ def budget_paths(model: Model) -> tuple[BudgetPath, ...]:
         limit = _latency_max(req)
         if limit is None:
             continue
-        kids = [b for b in model.requirements
-                if b.level == "budget" and req.id in b.derives_from and _latency_max(b) is not None]
+        kids = [
+            b
+            for b in model.requirements
+            if b.level == "budget" and req.id in b.derives_from and _latency_max(b) is not None
+        ]
         if kids:
             path = _walk(model, req, limit, kids)
             if path is not None:
@@ -118,8 +123,9 @@ def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) 
     cur = a
     for _ in range(len(chain.steps) + 1):
         if cur == b:
-            return BudgetPath(requirement=req.id, from_step=a, to_step=b, limit_ns=limit.max_ns or 0,
-                              segments=tuple(segments))
+            return BudgetPath(
+                requirement=req.id, from_step=a, to_step=b, limit_ns=limit.max_ns or 0, segments=tuple(segments)
+            )
         if cur in starting:
             k, to, max_ns = starting[cur]
             segments.append(Segment(cur, to, k.id, max_ns))

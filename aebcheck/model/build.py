@@ -72,8 +72,9 @@ def _value_dist(value: Any, pointer: str, dimension: str) -> t.ValueDistribution
         return t.FixedValue(_q(si, value, pointer, dimension))
     if "uniform" in value:
         u = value["uniform"]
-        return t.Uniform(_q(si, u["min"], pointer + "/uniform/min", dimension),
-                         _q(si, u["max"], pointer + "/uniform/max", dimension))
+        return t.Uniform(
+            _q(si, u["min"], pointer + "/uniform/min", dimension), _q(si, u["max"], pointer + "/uniform/max", dimension)
+        )
     if "normal" in value:
         n, p = value["normal"], pointer + "/normal"
         opt = {k: _q(si, n[k], f"{p}/{k}", dimension) for k in ("min", "max") if k in n}
@@ -149,56 +150,124 @@ def _chain(cid: str, raw: Mapping[str, Any]) -> t.EventChain:
                 observation = t.Observation(event=obs["scenario"])
             else:
                 observation = t.Observation(event=obs["event"], function=obs["function"], at=obs.get("at", "output"))
-        steps.append(t.Step(id=sid, chain=cid, description=s.get("description", ""),
-                            depends_on=tuple(s.get("depends_on", ())), observes=observation))
-    return t.EventChain(id=cid, title=raw.get("title", cid), view=raw["view"], steps=tuple(steps),
-                        refines=raw.get("refines"), realizes=tuple(raw.get("realizes", {}).items()))
+        steps.append(
+            t.Step(
+                id=sid,
+                chain=cid,
+                description=s.get("description", ""),
+                depends_on=tuple(s.get("depends_on", ())),
+                observes=observation,
+            )
+        )
+    return t.EventChain(
+        id=cid,
+        title=raw.get("title", cid),
+        view=raw["view"],
+        steps=tuple(steps),
+        refines=raw.get("refines"),
+        realizes=tuple(raw.get("realizes", {}).items()),
+    )
 
 
-def build_model(doc: dict[str, Any], source: str = "", sha256: str = "", sources: tuple[str, ...] = (),
-                origins: dict[str, str] | None = None) -> t.Model:
+def build_model(
+    doc: dict[str, Any],
+    source: str = "",
+    sha256: str = "",
+    sources: tuple[str, ...] = (),
+    origins: dict[str, str] | None = None,
+) -> t.Model:
     """Normalise a composed, schema-valid document into a :class:`Model`."""
     regulations = tuple(
-        t.Regulation(rid, r.get("title", ""), r.get("series", ""), tuple(
-            t.Paragraph(id=pid, regulation=rid, title=p.get("title", ""), text=p.get("text", ""),
-                        confirmed=bool(p.get("confirmed", True)))
-            for pid, p in r.get("paragraphs", {}).items()))
-        for rid, r in doc.get("regulations", {}).items())
+        t.Regulation(
+            rid,
+            r.get("title", ""),
+            r.get("series", ""),
+            tuple(
+                t.Paragraph(
+                    id=pid,
+                    regulation=rid,
+                    title=p.get("title", ""),
+                    text=p.get("text", ""),
+                    confirmed=bool(p.get("confirmed", True)),
+                )
+                for pid, p in r.get("paragraphs", {}).items()
+            ),
+        )
+        for rid, r in doc.get("regulations", {}).items()
+    )
     requirements = []
     for rid, r in doc.get("requirements", {}).items():
         p = _ptr("requirements", rid)
         acc = r.get("acceptance", {})
-        requirements.append(t.Requirement(
-            id=rid, level=r["level"], title=r.get("title", ""), text=r.get("text", ""),
-            derives_from=tuple(r.get("derives_from", ())),
-            constraint=_constraint(r["constraint"], p + "/constraint") if "constraint" in r else None,
-            acceptance=t.Acceptance(float(acc.get("max_violation_rate", 0.0)), float(acc.get("confidence", 0.95))),
-            rationale=r.get("rationale", "")))
+        requirements.append(
+            t.Requirement(
+                id=rid,
+                level=r["level"],
+                title=r.get("title", ""),
+                text=r.get("text", ""),
+                derives_from=tuple(r.get("derives_from", ())),
+                constraint=_constraint(r["constraint"], p + "/constraint") if "constraint" in r else None,
+                acceptance=t.Acceptance(float(acc.get("max_violation_rate", 0.0)), float(acc.get("confidence", 0.95))),
+                rationale=r.get("rationale", ""),
+            )
+        )
     functions = []
     for fid, f in doc.get("functions", {}).items():
         p = _ptr("functions", fid)
-        functions.append(t.Function(
-            id=fid, title=f.get("title", fid), component=f["component"], behavior=f["behavior"],
-            params=_params(f["behavior"], f.get("params", {}), p + "/params"),
-            activation=_activation(f["activation"], p + "/activation"),
-            execution=_time_dist(f.get("execution", "0 ms"), p + "/execution"),
-            inputs=tuple(f.get("inputs", ()))))
+        functions.append(
+            t.Function(
+                id=fid,
+                title=f.get("title", fid),
+                component=f["component"],
+                behavior=f["behavior"],
+                params=_params(f["behavior"], f.get("params", {}), p + "/params"),
+                activation=_activation(f["activation"], p + "/activation"),
+                execution=_time_dist(f.get("execution", "0 ms"), p + "/execution"),
+                inputs=tuple(f.get("inputs", ())),
+            )
+        )
     links = tuple(
         t.Link(lid, lk["from"], lk["to"], _time_dist(lk.get("latency", "0 ms"), _ptr("links", lid, "latency")))
-        for lid, lk in doc.get("links", {}).items())
+        for lid, lk in doc.get("links", {}).items()
+    )
     sc = doc["scenario"]
-    scenario = t.Scenario(_value_dist(sc["ego"]["speed"], "/scenario/ego/speed", "speed"),
-                          sc.get("object", {}).get("kind", "stationary"), sc.get("description", ""))
+    scenario = t.Scenario(
+        _value_dist(sc["ego"]["speed"], "/scenario/ego/speed", "speed"),
+        sc.get("object", {}).get("kind", "stationary"),
+        sc.get("description", ""),
+    )
     br = doc["vehicle"]["braking"]
-    vehicle = t.Vehicle(t.Braking(_q(si, br["a_const"], "/vehicle/braking/a_const", "acceleration"),
-                                  _q(time_ns, br["t_response"], "/vehicle/braking/t_response")))
+    vehicle = t.Vehicle(
+        t.Braking(
+            _q(si, br["a_const"], "/vehicle/braking/a_const", "acceleration"),
+            _q(time_ns, br["t_response"], "/vehicle/braking/t_response"),
+        )
+    )
     sim = doc.get("simulation", {})
-    simulation = t.Simulation(int(sim.get("runs", 10_000)), int(sim.get("seed", 0)),
-                              _q(time_ns, sim.get("horizon", "60 s"), "/simulation/horizon"))
+    simulation = t.Simulation(
+        int(sim.get("runs", 10_000)),
+        int(sim.get("seed", 0)),
+        _q(time_ns, sim.get("horizon", "60 s"), "/simulation/horizon"),
+    )
     return t.Model(
-        format=int(doc["aebcheck"]), name=doc["name"], title=doc.get("title", doc["name"]),
-        description=doc.get("description", ""), regulations=regulations, requirements=tuple(requirements),
+        format=int(doc["aebcheck"]),
+        name=doc["name"],
+        title=doc.get("title", doc["name"]),
+        description=doc.get("description", ""),
+        regulations=regulations,
+        requirements=tuple(requirements),
         chains=tuple(_chain(cid, c) for cid, c in doc.get("chains", {}).items()),
-        components=tuple(t.Component(cid, c["kind"], c.get("title", "")) for cid, c in doc.get("components", {}).items()),
-        links=links, functions=tuple(functions), scenario=scenario, vehicle=vehicle, simulation=simulation,
-        source=source, sha256=sha256, sources=sources, document=doc, origins=origins or {})
+        components=tuple(
+            t.Component(cid, c["kind"], c.get("title", "")) for cid, c in doc.get("components", {}).items()
+        ),
+        links=links,
+        functions=tuple(functions),
+        scenario=scenario,
+        vehicle=vehicle,
+        simulation=simulation,
+        source=source,
+        sha256=sha256,
+        sources=sources,
+        document=doc,
+        origins=origins or {},
+    )

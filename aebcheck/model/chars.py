@@ -31,8 +31,7 @@ PROSE_KEYS = frozenset({"text", "description", "rationale"})
 _ANY = "\x00-\x08\x0b-\x1f\x7f-\x9f\ud800-\udfff\ufffe\uffff"
 _ALWAYS_BAD = re.compile(f"[{_ANY}]")
 _ONE_LINE_BAD = re.compile(f"[\t\n{_ANY}]")
-_NAMES = {0x00: "NUL", 0x09: "tab", 0x0A: "line break", 0x0D: "carriage return", 0x1B: "ESC", 0x7F: "DEL",
-          0x9B: "CSI"}
+_NAMES = {0x00: "NUL", 0x09: "tab", 0x0A: "line break", 0x0D: "carriage return", 0x1B: "ESC", 0x7F: "DEL", 0x9B: "CSI"}
 
 
 def bad_character(text: str, lines: bool = False) -> str | None:
@@ -49,8 +48,10 @@ def bad_character(text: str, lines: bool = False) -> str | None:
         return f"non-character U+{code:04X} {where}"
     name = f" ({_NAMES[code]})" if code in _NAMES else ""
     if code in (0x09, 0x0A):
-        return (f"{_NAMES[code]} {where} in a one-line value: only {', '.join(sorted(PROSE_KEYS))} "
-                "may hold tabs and line breaks (fold a long value with '>-')")
+        return (
+            f"{_NAMES[code]} {where} in a one-line value: only {', '.join(sorted(PROSE_KEYS))} "
+            "may hold tabs and line breaks (fold a long value with '>-')"
+        )
     return f"control character U+{code:04X}{name} {where}"
 
 
@@ -78,8 +79,7 @@ def nodes(data: object, base: str = "") -> Iterator[tuple[str, object]]:
             stack.extend((f"{ptr}/{i}", v) for i, v in reversed(list(enumerate(value))))
 
 
-def string_problems(data: object, base: str = "", lines: Callable[[str], bool] = is_prose
-                    ) -> list[tuple[str, str]]:
+def string_problems(data: object, base: str = "", lines: Callable[[str], bool] = is_prose) -> list[tuple[str, str]]:
     """``(pointer, why)`` for every key and string of plain ``data`` that
     :func:`bad_character` refuses, in document order; ``lines(pointer)`` says where
     tabs and line breaks are allowed (by default in :data:`PROSE_KEYS`). A bad key

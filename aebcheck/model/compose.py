@@ -55,9 +55,11 @@ def _load_base(path: str) -> Tree:
     names, so no message may show its content: not its keys, not a parser's quote
     of it. A model that does not parse says where; ``aebcheck validate`` on it alone
     says what."""
+
     def not_a_model(why: str) -> ModelError:
-        return ModelError([Problem(path, 0, 0, "", f"{path} is not an aebcheck model ({why}); "
-                                                   "its content is not shown")])
+        return ModelError(
+            [Problem(path, 0, 0, "", f"{path} is not an aebcheck model ({why}); its content is not shown")]
+        )
 
     try:
         tree = load_file(path)
@@ -65,8 +67,10 @@ def _load_base(path: str) -> Tree:
         if all(p.line == 0 for p in exc.problems):  # no such file, too large, ...: nothing of it quoted
             raise
         first = min((p for p in exc.problems if p.line), key=lambda p: (p.line, p.col))
-        raise not_a_model(f"it does not load: a problem at line {first.line}, column {first.col}, "
-                          f"which 'aebcheck validate' of that file shows") from None
+        raise not_a_model(
+            f"it does not load: a problem at line {first.line}, column {first.col}, "
+            f"which 'aebcheck validate' of that file shows"
+        ) from None
     if not isinstance(tree.data, dict) or FORMAT_KEY not in tree.data:
         raise not_a_model(f"no '{FORMAT_KEY}: 1' format key")
     return tree
@@ -94,8 +98,10 @@ def _compose(path: str, chain: tuple[str, ...]) -> tuple[Tree, list[str]]:
         base, sources = _compose(base_path, here)
     except ModelError as exc:
         # the base itself unreadable: say so at the 'extends' line of this file
-        problems = [Problem.at(mark, "/extends", f"extends {ext!r}: {p.message}")
-                    if p.path == base_path and p.line == 0 else p for p in exc.problems]
+        problems = [
+            Problem.at(mark, "/extends", f"extends {ext!r}: {p.message}") if p.path == base_path and p.line == 0 else p
+            for p in exc.problems
+        ]
         raise ModelError(problems) from None
     merged = Tree(deep_merge(base.data, tree.data))
     _remark(merged.data, "", tree, base, merged)
@@ -128,8 +134,7 @@ def apply_overrides(tree: Tree, overrides: Mapping[str, object], path: str) -> l
             continue
         if isinstance(raw, str):
             try:  # the base names the key assigned to: it decides whether the value may span lines
-                value = parse_text(raw, note, base=pointer(dotted_path.rsplit(".", 1)[-1]),
-                                   require_mapping=False).data
+                value = parse_text(raw, note, base=pointer(dotted_path.rsplit(".", 1)[-1]), require_mapping=False).data
             except ModelError as exc:
                 problems.append(Problem(path, 0, 0, "", f"{note}: cannot read the value: {exc.problems[0].message}"))
                 continue
@@ -189,8 +194,9 @@ def _resolve(doc: object, dotted_path: str) -> tuple[list[Any] | dict[str, Any],
         if isinstance(node, list):
             seg = segs[i]
             if not seg.isdigit() or int(seg) >= len(node):
-                raise ValueError(f"unknown path {dotted_path!r}: {where} is a list of {len(node)}, "
-                                 f"{seg!r} is not an index in it")
+                raise ValueError(
+                    f"unknown path {dotted_path!r}: {where} is a list of {len(node)}, {seg!r} is not an index in it"
+                )
             key: int | str = int(seg)
             child = node[int(seg)]
             j = i + 1

@@ -29,7 +29,7 @@ def find_cycle(graph: Graph) -> list[str] | None:
                 stack.pop()
             elif state.get(nxt) == 1:
                 path = [n for n, _ in stack]
-                return [*path[path.index(nxt):], nxt]
+                return [*path[path.index(nxt) :], nxt]
             elif not state.get(nxt):
                 state[nxt] = 1
                 stack.append((nxt, iter(graph.get(nxt, ()))))

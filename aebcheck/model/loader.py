@@ -30,8 +30,9 @@ def canonical_sha256(document: object) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def check_model(path: str | os.PathLike[str], overrides: Mapping[str, object] | None = None
-                ) -> tuple[Model | None, list[Problem]]:
+def check_model(
+    path: str | os.PathLike[str], overrides: Mapping[str, object] | None = None
+) -> tuple[Model | None, list[Problem]]:
     """Load and check ``path``; return the model (None if any error) and every
     problem, including ``info`` findings such as the budget sums."""
     path = os.fspath(path)
@@ -63,8 +64,9 @@ def check_document(doc: object) -> list[Problem]:
     return [p for p in problems if p.severity == "error"]
 
 
-def _judge(tree: Tree, source: str = "", sources: tuple[str, ...] = (),
-           origins: dict[str, str] | None = None) -> tuple[Model | None, list[Problem]]:
+def _judge(
+    tree: Tree, source: str = "", sources: tuple[str, ...] = (), origins: dict[str, str] | None = None
+) -> tuple[Model | None, list[Problem]]:
     """Schema, normalisation (``source``, ``sources``, ``origins``: as for
     :func:`build_model`) and semantic checks of a composed tree."""
     problems = validate(tree)
@@ -91,8 +93,9 @@ def load_model(path: str | os.PathLike[str], overrides: Mapping[str, object] | N
     return model
 
 
-def model_from_document(document: Mapping[str, object], *, source: str = "",
-                        origins: Mapping[str, str] | None = None) -> Model:
+def model_from_document(
+    document: Mapping[str, object], *, source: str = "", origins: Mapping[str, str] | None = None
+) -> Model:
     """The :class:`Model` of a composed document given as plain data: the snapshot
     that results.json carries (``model.document``), so that the dossier is drawn
     from a typed model, built once. Normalised and semantically checked as a model

@@ -62,7 +62,12 @@ def slug_collisions(doc: object) -> list[tuple[str, str]]:
         if key not in first:
             first[key] = str(ident)
         elif first[key] != str(ident):
-            out.append((pointer(*path), f"{kind} id {str(ident)!r} differs from {kind} {first[key]!r} only in "
-                        f"case or punctuation: both would be named {key[1]!r} in the dossier's anchors "
-                        "and file names; rename one"))
+            out.append(
+                (
+                    pointer(*path),
+                    f"{kind} id {str(ident)!r} differs from {kind} {first[key]!r} only in "
+                    f"case or punctuation: both would be named {key[1]!r} in the dossier's anchors "
+                    "and file names; rename one",
+                )
+            )
     return out

@@ -72,8 +72,11 @@ def did_you_mean(word: str, candidates: Iterable[str]) -> str:
     """``"; did you mean 'frequency'?"`` for the closest candidate, or ``""``."""
     word, pool = str(word), [str(c) for c in candidates]
     prefixed = [c for c in pool if word and (c.startswith(word) or word.startswith(c))]  # 'adas' -> 'adas_ecu'
-    close = difflib.get_close_matches(word, prefixed, n=1, cutoff=0.0) if prefixed else \
-        difflib.get_close_matches(word, pool, n=1, cutoff=0.6)
+    close = (
+        difflib.get_close_matches(word, prefixed, n=1, cutoff=0.0)
+        if prefixed
+        else difflib.get_close_matches(word, pool, n=1, cutoff=0.6)
+    )
     return f"; did you mean {close[0]!r}?" if close else ""
 
 

@@ -45,24 +45,53 @@ _STEP = "no step of a driver-assistance function takes an hour"
 RANGES: tuple[Range, ...] = (
     Range("a link latency", "time", None, "1 h", _dist("/links/*/latency"), _STEP),
     Range("an execution time", "time", None, "1 h", _dist("/functions/*/execution"), _STEP),
-    Range("an activation period", "period", "1 us", "1 h", ("/functions/*/activation/periodic/period",
-          "/functions/*/activation/periodic/frequency"), "1 MHz down to once an hour"),
+    Range(
+        "an activation period",
+        "period",
+        "1 us",
+        "1 h",
+        ("/functions/*/activation/periodic/period", "/functions/*/activation/periodic/frequency"),
+        "1 MHz down to once an hour",
+    ),
     Range("a prediction horizon", "time", "-1 h", "1 h", ("/functions/*/params/horizon",), _STEP),
     Range("a TTR threshold", "time", "-1 h", "1 h", ("/functions/*/params/threshold",), _STEP),
-    Range("a sensor range", "length", None, "10 km", ("/functions/*/params/r_g", "/functions/*/params/r_max"),
-          "no vehicle sensor sees 10 km"),
-    Range("the ego speed", "speed", None, "150 m/s", (_EGO, _EGO + "/uniform/*", _EGO + "/normal/*",
-          _EGO + "/choice/values/*"), "faster than any road vehicle, 540 km/h"),
-    Range("a_const", "acceleration", "0.1 m/s^2", "50 m/s^2", ("/vehicle/braking/a_const",),
-          "emergency braking between 0.01 g and 5 g"),
+    Range(
+        "a sensor range",
+        "length",
+        None,
+        "10 km",
+        ("/functions/*/params/r_g", "/functions/*/params/r_max"),
+        "no vehicle sensor sees 10 km",
+    ),
+    Range(
+        "the ego speed",
+        "speed",
+        None,
+        "150 m/s",
+        (_EGO, _EGO + "/uniform/*", _EGO + "/normal/*", _EGO + "/choice/values/*"),
+        "faster than any road vehicle, 540 km/h",
+    ),
+    Range(
+        "a_const",
+        "acceleration",
+        "0.1 m/s^2",
+        "50 m/s^2",
+        ("/vehicle/braking/a_const",),
+        "emergency braking between 0.01 g and 5 g",
+    ),
     Range("a brake response time", "time", None, "1 h", ("/vehicle/braking/t_response",), _STEP),
     Range("the simulated time per run", "time", None, "1 h", ("/simulation/horizon",), _STEP),
     Range("a time limit", "time", "-1 h", "1 h", (_LIMIT + "min", _LIMIT + "max", _LIMIT + "within"), _STEP),
     Range("a deceleration limit", "acceleration", "-50 m/s^2", "50 m/s^2", (_LIMIT + "min",), "beyond 5 g"),
-    Range("a distance limit", "length", "-10 km", "10 km", (_LIMIT + "min", _LIMIT + "max"),
-          "beyond any sensor range"),
-    Range("a speed limit", "speed", "-150 m/s", "150 m/s", (_LIMIT + "min", _LIMIT + "max"),
-          "faster than any road vehicle"),
+    Range("a distance limit", "length", "-10 km", "10 km", (_LIMIT + "min", _LIMIT + "max"), "beyond any sensor range"),
+    Range(
+        "a speed limit",
+        "speed",
+        "-150 m/s",
+        "150 m/s",
+        (_LIMIT + "min", _LIMIT + "max"),
+        "faster than any road vehicle",
+    ),
 )
 
 _ALL_DIMENSIONS = tuple(UNITS)
@@ -79,7 +108,7 @@ def _at(data: object, parts: list[str], ptr: str = "") -> Iterator[tuple[str, ob
         return
     head, rest = parts[0], parts[1:]
     if isinstance(data, dict):
-        for key in (data if head == "*" else [head] if head in data else []):
+        for key in data if head == "*" else [head] if head in data else []:
             yield from _at(data[key], rest, ptr + pointer(key))
     elif isinstance(data, list) and head == "*":
         for i, item in enumerate(data):
@@ -115,6 +144,11 @@ def out_of_range(document: object) -> list[tuple[str, str]]:
                 value = 1 / q.value if q.dimension == "frequency" and q.value > 0 else q.value
                 if not _within(value, r):
                     shown = f" (a period of {float(value):g} s)" if q.dimension == "frequency" else ""
-                    found.append((ptr, f"{dotted(ptr)}: {text!r}{shown} is outside the accepted range of "
-                                       f"{r.quantity}: {_span(r)} ({r.why})"))
+                    found.append(
+                        (
+                            ptr,
+                            f"{dotted(ptr)}: {text!r}{shown} is outside the accepted range of "
+                            f"{r.quantity}: {_span(r)} ({r.why})",
+                        )
+                    )
     return found

@@ -100,8 +100,10 @@ class Registry(Mapping[str, Declaration]):
         self._origin: dict[str, Origin] = {}
         for decl, origin in declarations:
             if decl.name in self._by_name:
-                raise PluginError(f"behavior {decl.name!r} of {origin} is already registered "
-                                  f"({self._origin[decl.name]}); uninstall one of them")
+                raise PluginError(
+                    f"behavior {decl.name!r} of {origin} is already registered "
+                    f"({self._origin[decl.name]}); uninstall one of them"
+                )
             self._by_name[decl.name] = decl
             self._origin[decl.name] = origin
         self.skipped: tuple[str, ...] = tuple(skipped)
@@ -127,8 +129,9 @@ class Registry(Mapping[str, Declaration]):
 
     def extended(self, *declarations: Declaration, origin: Origin = IN_PROCESS) -> Registry:
         """This registry with more declarations (a clash is a :class:`PluginError`)."""
-        return Registry([*((d, self._origin[d.name]) for d in self.values()), *((d, origin) for d in declarations)],
-                        self.skipped)
+        return Registry(
+            [*((d, self._origin[d.name]) for d in self.values()), *((d, origin) for d in declarations)], self.skipped
+        )
 
 
 def _describe(ep: metadata.EntryPoint) -> str:

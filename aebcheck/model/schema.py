@@ -26,8 +26,9 @@ def schema_text() -> str:
     return schemadef.dumps()
 
 
-def _x_dimension(validator: Draft7Validator, dimension: str, instance: object,
-                 schema: Mapping[str, Any]) -> Iterator[ValidationError]:
+def _x_dimension(
+    validator: Draft7Validator, dimension: str, instance: object, schema: Mapping[str, Any]
+) -> Iterator[ValidationError]:
     if not isinstance(instance, str) or instance in schema.get("x-literals", ()):
         return
     try:
@@ -49,18 +50,33 @@ def _validator() -> Draft7Validator:
     if not _built or _built[0][0] is not behaviors:
         # types-jsonschema leaves validators.extend unannotated
         cls: type[Draft7Validator] = validators.extend(  # type: ignore[no-untyped-call]
-            Draft7Validator, {"x-dimension": _x_dimension})
+            Draft7Validator, {"x-dimension": _x_dimension}
+        )
         _built[:] = [(behaviors, cls(schemadef.model_schema(behaviors)))]
     return _built[0][1]
 
 
-_KIND = {"string": "a string", "object": "a mapping", "array": "a list", "number": "a number",
-         "integer": "a whole number", "boolean": "true or false", "null": "empty"}
+_KIND = {
+    "string": "a string",
+    "object": "a mapping",
+    "array": "a list",
+    "number": "a number",
+    "integer": "a whole number",
+    "boolean": "true or false",
+    "null": "empty",
+}
 
 
 #: a value's type in a message, in YAML's words (results.json's reader uses JSON's)
-KINDS = {type(None): "empty", bool: "true/false", str: "a string", dict: "a mapping", list: "a list",
-         int: "a number", float: "a number"}
+KINDS = {
+    type(None): "empty",
+    bool: "true/false",
+    str: "a string",
+    dict: "a mapping",
+    list: "a list",
+    int: "a number",
+    float: "a number",
+}
 
 
 def kind_of(value: object, kinds: Mapping[type, str] = KINDS) -> str:
@@ -75,8 +91,12 @@ def _message(err: ValidationError, where: str) -> str:
     if v == "x-dimension":
         return f"{where}: {err.message}"
     if v == "type":
-        if isinstance(schema, dict) and "x-dimension" in schema and isinstance(inst, (int, float)) \
-                and not isinstance(inst, bool):
+        if (
+            isinstance(schema, dict)
+            and "x-dimension" in schema
+            and isinstance(inst, (int, float))
+            and not isinstance(inst, bool)
+        ):
             dim = schema["x-dimension"]
             try:
                 parse_quantity(inst, dim)
@@ -95,8 +115,12 @@ def _message(err: ValidationError, where: str) -> str:
         if hint:
             return f"{where} {hint}" + (did_you_mean(inst, ["triggered"]) if "triggered" in hint else "")
         return f"{where}: {inst!r} does not match the pattern {value}"
-    bounds = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
-              "exclusiveMaximum": "less than"}
+    bounds = {
+        "minimum": "at least",
+        "maximum": "at most",
+        "exclusiveMinimum": "greater than",
+        "exclusiveMaximum": "less than",
+    }
     if v in bounds:
         return f"{where} must be {bounds[v]} {value} (got {inst!r})"
     if v == "uniqueItems":
@@ -140,11 +164,15 @@ def validate(tree: Tree) -> list[Problem]:
                 msg = f"unknown key {err.instance!r} in {scope}{did_you_mean(err.instance, allowed)}"
                 msg += f" (allowed here: {', '.join(allowed)})"
             elif err.validator == "maxLength":
-                msg = f"id {err.instance[:24]!r}... in {scope} has {len(err.instance)} characters, more than " \
-                      f"the {err.validator_value} allowed (the dossier names files after ids)"
+                msg = (
+                    f"id {err.instance[:24]!r}... in {scope} has {len(err.instance)} characters, more than "
+                    f"the {err.validator_value} allowed (the dossier names files after ids)"
+                )
             else:
-                msg = f"invalid id {err.instance!r} in {scope}: an id starts with a letter or digit " \
-                      "and has only letters, digits, '_', '-', '.' and spaces"
+                msg = (
+                    f"invalid id {err.instance!r} in {scope}: an id starts with a letter or digit "
+                    "and has only letters, digits, '_', '-', '.' and spaces"
+                )
             add(Problem.at(mark, kptr, msg))
         elif err.validator == "required" and isinstance(err.instance, dict):
             for key in err.validator_value:
@@ -157,7 +185,9 @@ def validate(tree: Tree) -> list[Problem]:
             add(Problem.at(tree.mark(ptr), ptr, _message(err, where)))
     hinted = {ptr for ptr, _ in suggested}
     for ptr, key, p in missing:
-        if (ptr, key) not in suggested and not (key == "*" and ptr in hinted):  # "unknown key 'frequncy'; did you mean 'frequency'" says it all
+        if (ptr, key) not in suggested and not (
+            key == "*" and ptr in hinted
+        ):  # "unknown key 'frequncy'; did you mean 'frequency'" says it all
             add(p)
     return sorted(found.values(), key=lambda p: (p.path, p.line, p.col, p.message))
 

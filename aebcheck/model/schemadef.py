@@ -53,8 +53,12 @@ def obj(desc: str, props: Schema, required: tuple[str, ...] = (), **extra: Any) 
 
 def idmap(desc: str, item: Schema) -> Schema:
     """A mapping keyed by id (the key is the element's id)."""
-    return {"type": "object", "description": desc, "propertyNames": {"pattern": ID_PATTERN, "maxLength": ID_MAX},
-            "additionalProperties": item}
+    return {
+        "type": "object",
+        "description": desc,
+        "propertyNames": {"pattern": ID_PATTERN, "maxLength": ID_MAX},
+        "additionalProperties": item,
+    }
 
 
 def text(desc: str) -> Schema:
@@ -62,7 +66,11 @@ def text(desc: str) -> Schema:
 
 
 def qty(desc: str, dim: str, positive: bool = False, example: str = "") -> Schema:
-    out: Schema = {"type": "string", "description": f"{desc} (a quantity with unit, e.g. '{example}')", "x-dimension": dim}
+    out: Schema = {
+        "type": "string",
+        "description": f"{desc} (a quantity with unit, e.g. '{example}')",
+        "x-dimension": dim,
+    }
     if positive:
         out["x-positive"] = True
     return out
@@ -74,13 +82,21 @@ def ref_list(desc: str) -> Schema:
 
 def time_dist(desc: str, positive: bool = False) -> Schema:
     return {
-        "type": ["string", "object"], "description": f"{desc}: a time ('10 ms') or {{uniform: {{min, max}}}}",
-        "x-dimension": "time", "properties": {
-            "uniform": obj("uniformly distributed between min and max (inclusive, integer ns)", {
-                "min": qty("smallest value", "time", example="5 ms"),
-                "max": qty("largest value", "time", example="10 ms"),
-            }, ("min", "max"))},
-        "required": ["uniform"], "additionalProperties": False,
+        "type": ["string", "object"],
+        "description": f"{desc}: a time ('10 ms') or {{uniform: {{min, max}}}}",
+        "x-dimension": "time",
+        "properties": {
+            "uniform": obj(
+                "uniformly distributed between min and max (inclusive, integer ns)",
+                {
+                    "min": qty("smallest value", "time", example="5 ms"),
+                    "max": qty("largest value", "time", example="10 ms"),
+                },
+                ("min", "max"),
+            )
+        },
+        "required": ["uniform"],
+        "additionalProperties": False,
         "x-message": "must be a time such as '10 ms' or {uniform: {min: 5 ms, max: 10 ms}}",
     } | ({"x-positive": True} if positive else {})
 
@@ -90,23 +106,42 @@ def value_dist(desc: str, dim: str, example: str) -> Schema:
         return qty(d, dim, example=example)
 
     return {
-        "type": ["string", "object"], "x-dimension": dim, "minProperties": 1, "maxProperties": 1,
+        "type": ["string", "object"],
+        "x-dimension": dim,
+        "minProperties": 1,
+        "maxProperties": 1,
         "description": f"{desc}: a value ('{example}') or one of the distributions uniform, normal, choice",
         "properties": {
-            "uniform": obj("uniform between min and max", {"min": q("lower bound"), "max": q("upper bound")},
-                           ("min", "max")),
-            "normal": obj("normal, truncated to [min, max] when given", {
-                "mean": q("mean"), "sd": q("standard deviation"), "min": q("truncation lower bound"),
-                "max": q("truncation upper bound")}, ("mean", "sd")),
-            "choice": obj("one of the values per run, optionally weighted", {
-                "values": {"type": "array", "description": "the values", "items": q("a value"), "minItems": 1},
-                "weights": {"type": "array", "description": "relative weights, one per value (default equal)",
-                            "items": {"type": "number", "minimum": 0}, "minItems": 1},
-            }, ("values",)),
+            "uniform": obj(
+                "uniform between min and max", {"min": q("lower bound"), "max": q("upper bound")}, ("min", "max")
+            ),
+            "normal": obj(
+                "normal, truncated to [min, max] when given",
+                {
+                    "mean": q("mean"),
+                    "sd": q("standard deviation"),
+                    "min": q("truncation lower bound"),
+                    "max": q("truncation upper bound"),
+                },
+                ("mean", "sd"),
+            ),
+            "choice": obj(
+                "one of the values per run, optionally weighted",
+                {
+                    "values": {"type": "array", "description": "the values", "items": q("a value"), "minItems": 1},
+                    "weights": {
+                        "type": "array",
+                        "description": "relative weights, one per value (default equal)",
+                        "items": {"type": "number", "minimum": 0},
+                        "minItems": 1,
+                    },
+                },
+                ("values",),
+            ),
         },
         "additionalProperties": False,
         "x-message": f"must be a value such as '{example}' or one of "
-                     "{uniform: ...}, {normal: ...}, {choice: ...}",
+        "{uniform: ...}, {normal: ...}, {choice: ...}",
     }
 
 
@@ -174,14 +209,22 @@ def _constraint() -> Schema:
     branches: list[Schema] = []
     refined: list[Schema] = []
     for k in kinds:
-        then = {"required": [f.name for f in k.fields if f.required],
-                "propertyNames": {"enum": ["kind", *(f.name for f in k.fields)]},
-                "properties": {f.name: _value(f.value) for f in k.fields if f.value is not None}}
-        cases = [{"if": {"properties": {"kind": {"const": k.name}, r.selector: {"const": r.equals}}},
-                  "then": {"properties": {name: _value(v) for name, v in r.values}}} for r in k.refinements]
+        then = {
+            "required": [f.name for f in k.fields if f.required],
+            "propertyNames": {"enum": ["kind", *(f.name for f in k.fields)]},
+            "properties": {f.name: _value(f.value) for f in k.fields if f.value is not None},
+        }
+        cases = [
+            {
+                "if": {"properties": {"kind": {"const": k.name}, r.selector: {"const": r.equals}}},
+                "then": {"properties": {name: _value(v) for name, v in r.values}},
+            }
+            for r in k.refinements
+        ]
         # a kind with refined fields comes after the others, followed by its refinements
-        (refined if cases else branches).extend([{"if": {"properties": {"kind": {"const": k.name}}}, "then": then},
-                                                 *cases])
+        (refined if cases else branches).extend(
+            [{"if": {"properties": {"kind": {"const": k.name}}}, "then": then}, *cases]
+        )
     users: dict[str, list[tuple[str, Field]]] = {}
     for role in ("step", "selector", "bound"):
         for k in kinds:
@@ -189,82 +232,147 @@ def _constraint() -> Schema:
                 if f.role == role:
                     users.setdefault(f.name, []).append((k.name, f))
     names = [k.name for k in kinds]
-    return obj("the timing (or physical) constraint on event-chain steps", {
-        "kind": {"type": "string", "description": _either(names), "enum": names},
-        **{name: _listed(u) for name, u in users.items()},
-    }, ("kind",), allOf=branches + refined)
+    return obj(
+        "the timing (or physical) constraint on event-chain steps",
+        {
+            "kind": {"type": "string", "description": _either(names), "enum": names},
+            **{name: _listed(u) for name, u in users.items()},
+        },
+        ("kind",),
+        allOf=branches + refined,
+    )
 
 
 def _observes() -> Schema:
-    return obj("what a white-box step observes: a function event or a scenario event", {
-        "function": text("the observed function's id"),
-        "event": text("activation, output, or an event of the function's behavior"),
-        "at": {"type": "string", "description": "instant of a behavior event's job: output (default) or activation",
-               "enum": ["output", "activation"]},
-        "scenario": {"type": "string", "description": "a scenario event", "enum": list(SCENARIO_EVENTS)},
-    }, (), **{"if": {"required": ["scenario"]}, "then": {"propertyNames": {"enum": ["scenario"]}},
-              "else": {"required": ["function", "event"]}})
+    return obj(
+        "what a white-box step observes: a function event or a scenario event",
+        {
+            "function": text("the observed function's id"),
+            "event": text("activation, output, or an event of the function's behavior"),
+            "at": {
+                "type": "string",
+                "description": "instant of a behavior event's job: output (default) or activation",
+                "enum": ["output", "activation"],
+            },
+            "scenario": {"type": "string", "description": "a scenario event", "enum": list(SCENARIO_EVENTS)},
+        },
+        (),
+        **{
+            "if": {"required": ["scenario"]},
+            "then": {"propertyNames": {"enum": ["scenario"]}},
+            "else": {"required": ["function", "event"]},
+        },
+    )
 
 
 def _function(behaviors: registry.Registry) -> Schema:
-    branches = [{"if": {"properties": {"behavior": {"const": name}}, "required": ["behavior"]},
-                 "then": {"properties": {"params": _params(spec)}}} for name, spec in behaviors.items()]
-    periodic = obj("activated at phase + k * period", {
-        "period": qty("activation period", "time", True, "100 ms"),
-        "frequency": qty("activation frequency", "frequency", True, "10 Hz"),
-        "phase": time_dist("offset of the first activation, or 'random' (uniform in [0, period))") | {
-            "x-literals": ["random"]},
-    }, (), oneOf=[{"required": ["period"]}, {"required": ["frequency"]}],
-        **{"x-message": "give exactly one of 'period' and 'frequency'"})
-    return obj("a function allocated to a component, implemented by a library behavior", {
-        "title": text("display name"),
-        "description": text("free text"),
-        "component": text("id of the component it runs on"),
-        "behavior": {"type": "string", "description": "built-in behavior, see docs/model-format.md",
-                     "enum": list(behaviors)},
-        "params": {"type": "object", "description": "the behavior's parameters (quantities with units)"},
-        "activation": {"type": ["string", "object"], "description": "'triggered' (by an input) or {periodic: ...}",
-                       "pattern": whole("triggered"), "properties": {"periodic": periodic},
-                       "required": ["periodic"], "additionalProperties": False,
-                       "x-message": "must be 'triggered' or {periodic: {frequency: 10 Hz, phase: random}}"},
-        "execution": time_dist("execution time of one job (default 0 ms)"),
-        "inputs": ref_list("ids of the functions whose output it reads (data flow)"),
-    }, ("component", "behavior", "activation"), allOf=branches)
+    branches = [
+        {
+            "if": {"properties": {"behavior": {"const": name}}, "required": ["behavior"]},
+            "then": {"properties": {"params": _params(spec)}},
+        }
+        for name, spec in behaviors.items()
+    ]
+    periodic = obj(
+        "activated at phase + k * period",
+        {
+            "period": qty("activation period", "time", True, "100 ms"),
+            "frequency": qty("activation frequency", "frequency", True, "10 Hz"),
+            "phase": time_dist("offset of the first activation, or 'random' (uniform in [0, period))")
+            | {"x-literals": ["random"]},
+        },
+        (),
+        oneOf=[{"required": ["period"]}, {"required": ["frequency"]}],
+        **{"x-message": "give exactly one of 'period' and 'frequency'"},
+    )
+    return obj(
+        "a function allocated to a component, implemented by a library behavior",
+        {
+            "title": text("display name"),
+            "description": text("free text"),
+            "component": text("id of the component it runs on"),
+            "behavior": {
+                "type": "string",
+                "description": "built-in behavior, see docs/model-format.md",
+                "enum": list(behaviors),
+            },
+            "params": {"type": "object", "description": "the behavior's parameters (quantities with units)"},
+            "activation": {
+                "type": ["string", "object"],
+                "description": "'triggered' (by an input) or {periodic: ...}",
+                "pattern": whole("triggered"),
+                "properties": {"periodic": periodic},
+                "required": ["periodic"],
+                "additionalProperties": False,
+                "x-message": "must be 'triggered' or {periodic: {frequency: 10 Hz, phase: random}}",
+            },
+            "execution": time_dist("execution time of one job (default 0 ms)"),
+            "inputs": ref_list("ids of the functions whose output it reads (data flow)"),
+        },
+        ("component", "behavior", "activation"),
+        allOf=branches,
+    )
 
 
 def _requirement() -> Schema:
-    return obj("a requirement of the ontology", {
-        "level": {"type": "string", "description": "LREQ, TREQ, ECREQ or budget", "enum": list(LEVELS)},
-        "title": text("short name"),
-        "text": text("the requirement's wording"),
-        "rationale": text("why it holds or how it was derived"),
-        "derives_from": {**ref_list("parents: paragraph ids (LREQ) or requirement ids"), "minItems": 1},
-        "constraint": _constraint(),
-        "acceptance": obj("when the constraint counts as met over the Monte Carlo runs", {
-            "max_violation_rate": {"type": "number", "description": "largest tolerated violation rate, 0 = never",
-                                   "minimum": 0, "maximum": 1},
-            "confidence": {"type": "number", "description": "confidence level of the interval (default 0.95)",
-                           "exclusiveMinimum": 0, "exclusiveMaximum": 1},
-        }),
-    }, ("level", "derives_from"))
+    return obj(
+        "a requirement of the ontology",
+        {
+            "level": {"type": "string", "description": "LREQ, TREQ, ECREQ or budget", "enum": list(LEVELS)},
+            "title": text("short name"),
+            "text": text("the requirement's wording"),
+            "rationale": text("why it holds or how it was derived"),
+            "derives_from": {**ref_list("parents: paragraph ids (LREQ) or requirement ids"), "minItems": 1},
+            "constraint": _constraint(),
+            "acceptance": obj(
+                "when the constraint counts as met over the Monte Carlo runs",
+                {
+                    "max_violation_rate": {
+                        "type": "number",
+                        "description": "largest tolerated violation rate, 0 = never",
+                        "minimum": 0,
+                        "maximum": 1,
+                    },
+                    "confidence": {
+                        "type": "number",
+                        "description": "confidence level of the interval (default 0.95)",
+                        "exclusiveMinimum": 0,
+                        "exclusiveMaximum": 1,
+                    },
+                },
+            ),
+        },
+        ("level", "derives_from"),
+    )
 
 
 def _chain() -> Schema:
-    step = obj("a step: a named event of the chain", {
-        "description": text("what happens at this step"),
-        "depends_on": ref_list("steps it causally depends on (same chain)"),
-        "observes": _observes(),
-    })
-    return obj("an event chain", {
-        "title": text("display name"),
-        "description": text("free text"),
-        "view": {"type": "string", "description": "black-box (system boundary) or white-box (functions)",
-                 "enum": ["black-box", "white-box"]},
-        "refines": text("white-box: id of the black-box chain it refines"),
-        "realizes": idmap("white-box: black-box step id -> white-box step that realizes it",
-                          text("a white-box step id")),
-        "steps": {**idmap("steps by id, in causal order", step), "minProperties": 1},
-    }, ("view", "steps"))
+    step = obj(
+        "a step: a named event of the chain",
+        {
+            "description": text("what happens at this step"),
+            "depends_on": ref_list("steps it causally depends on (same chain)"),
+            "observes": _observes(),
+        },
+    )
+    return obj(
+        "an event chain",
+        {
+            "title": text("display name"),
+            "description": text("free text"),
+            "view": {
+                "type": "string",
+                "description": "black-box (system boundary) or white-box (functions)",
+                "enum": ["black-box", "white-box"],
+            },
+            "refines": text("white-box: id of the black-box chain it refines"),
+            "realizes": idmap(
+                "white-box: black-box step id -> white-box step that realizes it", text("a white-box step id")
+            ),
+            "steps": {**idmap("steps by id, in causal order", step), "minProperties": 1},
+        },
+        ("view", "steps"),
+    )
 
 
 TOP_REQUIRED = ("aebcheck", "name", "requirements", "chains", "components", "functions", "scenario", "vehicle")
@@ -272,10 +380,15 @@ TOP_REQUIRED = ("aebcheck", "name", "requirements", "chains", "components", "fun
 
 def _document(behaviors: registry.Registry) -> Schema:
     """The schema of a complete (composed) model document."""
-    paragraph = obj("a digitized paragraph", {
-        "title": text("heading"), "text": text("the paragraph's text (or a faithful paraphrase)"),
-        "confirmed": {"type": "boolean", "description": "false when the number is unverified (default true)"},
-    }, ("text",))
+    paragraph = obj(
+        "a digitized paragraph",
+        {
+            "title": text("heading"),
+            "text": text("the paragraph's text (or a faithful paraphrase)"),
+            "confirmed": {"type": "boolean", "description": "false when the number is unverified (default true)"},
+        },
+        ("text",),
+    )
     return {
         "type": "object",
         "description": "a complete model (or the composition of a model and what it extends)",
@@ -283,44 +396,93 @@ def _document(behaviors: registry.Registry) -> Schema:
         "properties": {
             "aebcheck": {"description": "format version", "const": 1},
             "extends": text("a model file this one extends (relative path); mappings merge, the rest is replaced"),
-            "name": {"type": "string", "description": "identifier of the model (the default dossier directory "
-                     "reports/<name>)", "pattern": whole(r"[A-Za-z0-9][A-Za-z0-9_.-]*"), "maxLength": ID_MAX,
-                     "x-message": f"must start with a letter or digit and have only letters, digits, '_', '-' "
-                                  f"and '.', at most {ID_MAX} characters (it names the dossier's directory)"},
+            "name": {
+                "type": "string",
+                "description": "identifier of the model (the default dossier directory reports/<name>)",
+                "pattern": whole(r"[A-Za-z0-9][A-Za-z0-9_.-]*"),
+                "maxLength": ID_MAX,
+                "x-message": f"must start with a letter or digit and have only letters, digits, '_', '-' "
+                f"and '.', at most {ID_MAX} characters (it names the dossier's directory)",
+            },
             "title": text("display name"),
             "description": text("free text"),
-            "regulations": idmap("regulations by id", obj("a regulation", {
-                "title": text("official title"), "series": text("series of amendments"),
-                "paragraphs": idmap("digitized paragraphs by id, e.g. 'UN-R131 5.2.1'", paragraph),
-            })),
+            "regulations": idmap(
+                "regulations by id",
+                obj(
+                    "a regulation",
+                    {
+                        "title": text("official title"),
+                        "series": text("series of amendments"),
+                        "paragraphs": idmap("digitized paragraphs by id, e.g. 'UN-R131 5.2.1'", paragraph),
+                    },
+                ),
+            ),
             "requirements": idmap("requirements by id (LREQ, TREQ, ECREQ, budgets)", _requirement()),
             "chains": idmap("event chains by id", _chain()),
-            "components": idmap("hardware components by id", obj("a component", {
-                "kind": {"type": "string", "description": "sensor, ecu, actuation-ecu or gateway",
-                         "enum": ["sensor", "ecu", "actuation-ecu", "gateway"]},
-                "title": text("display name"),
-            }, ("kind",))),
-            "links": idmap("communication links by id", obj("a link between components", {
-                "from": text("source component"), "to": text("target component"),
-                "latency": time_dist("transfer latency (default 0 ms)"),
-            }, ("from", "to"))),
+            "components": idmap(
+                "hardware components by id",
+                obj(
+                    "a component",
+                    {
+                        "kind": {
+                            "type": "string",
+                            "description": "sensor, ecu, actuation-ecu or gateway",
+                            "enum": ["sensor", "ecu", "actuation-ecu", "gateway"],
+                        },
+                        "title": text("display name"),
+                    },
+                    ("kind",),
+                ),
+            ),
+            "links": idmap(
+                "communication links by id",
+                obj(
+                    "a link between components",
+                    {
+                        "from": text("source component"),
+                        "to": text("target component"),
+                        "latency": time_dist("transfer latency (default 0 ms)"),
+                    },
+                    ("from", "to"),
+                ),
+            ),
             "functions": idmap("functions by id", _function(behaviors)),
-            "scenario": obj("the traffic scenario", {
-                "description": text("free text"),
-                "ego": obj("the ego vehicle", {"speed": value_dist("initial speed", "speed", "30 m/s")},
-                           ("speed",)),
-                "object": obj("the object ahead", {
-                    "kind": {"type": "string", "description": "stationary", "enum": ["stationary"]}}),
-            }, ("ego",)),
-            "vehicle": obj("ego vehicle dynamics", {"braking": obj("two-phase braking profile", {
-                "a_const": qty("constant deceleration after the ramp", "acceleration", True, "4 m/s^2"),
-                "t_response": qty("duration of the linear ramp", "time", False, "0.6 s"),
-            }, ("a_const", "t_response"))}, ("braking",)),
-            "simulation": obj("Monte Carlo settings", {
-                "runs": {"type": "integer", "description": "number of runs", "minimum": 1, "maximum": MAX_RUNS},
-                "seed": {"type": "integer", "description": "random seed", "minimum": 0, "maximum": MAX_SEED},
-                "horizon": qty("simulated time per run", "time", True, "30 s"),
-            }),
+            "scenario": obj(
+                "the traffic scenario",
+                {
+                    "description": text("free text"),
+                    "ego": obj(
+                        "the ego vehicle", {"speed": value_dist("initial speed", "speed", "30 m/s")}, ("speed",)
+                    ),
+                    "object": obj(
+                        "the object ahead",
+                        {"kind": {"type": "string", "description": "stationary", "enum": ["stationary"]}},
+                    ),
+                },
+                ("ego",),
+            ),
+            "vehicle": obj(
+                "ego vehicle dynamics",
+                {
+                    "braking": obj(
+                        "two-phase braking profile",
+                        {
+                            "a_const": qty("constant deceleration after the ramp", "acceleration", True, "4 m/s^2"),
+                            "t_response": qty("duration of the linear ramp", "time", False, "0.6 s"),
+                        },
+                        ("a_const", "t_response"),
+                    )
+                },
+                ("braking",),
+            ),
+            "simulation": obj(
+                "Monte Carlo settings",
+                {
+                    "runs": {"type": "integer", "description": "number of runs", "minimum": 1, "maximum": MAX_RUNS},
+                    "seed": {"type": "integer", "description": "random seed", "minimum": 0, "maximum": MAX_SEED},
+                    "horizon": qty("simulated time per run", "time", True, "30 s"),
+                },
+            ),
         },
         "required": list(TOP_REQUIRED),
     }

@@ -25,36 +25,48 @@ def check_architecture(model: t.Model, r: Report) -> None:
     for link in model.links:
         for key, cid in (("from", link.source), ("to", link.target)):
             if cid not in cids:
-                r.error(pointer("links", link.id, key), f"link {link.id!r} {key} unknown component {cid!r}"
-                        f"{did_you_mean(cid, cids)}")
+                r.error(
+                    pointer("links", link.id, key),
+                    f"link {link.id!r} {key} unknown component {cid!r}{did_you_mean(cid, cids)}",
+                )
         _non_negative(link.latency, pointer("links", link.id, "latency"), "latency", r)
     linked = {(lk.source, lk.target) for lk in model.links}
     links_ok = all(lk.source in cids and lk.target in cids for lk in model.links)
     for f in model.functions:
         base = pointer("functions", f.id)
         if f.component not in cids:
-            r.error(base + "/component", f"function {f.id!r} runs on unknown component {f.component!r}"
-                    f"{did_you_mean(f.component, cids)}")
+            r.error(
+                base + "/component",
+                f"function {f.id!r} runs on unknown component {f.component!r}{did_you_mean(f.component, cids)}",
+            )
         for i, src in enumerate(f.inputs):
             if src not in fids:
-                r.error(f"{base}/inputs/{i}", f"function {f.id!r} reads unknown function {src!r}"
-                        f"{did_you_mean(src, fids)}")
+                r.error(
+                    f"{base}/inputs/{i}", f"function {f.id!r} reads unknown function {src!r}{did_you_mean(src, fids)}"
+                )
                 continue
             _value_kind(f, i, model.function(src), f"{base}/inputs/{i}", r)
             a, b = model.function(src).component, f.component
             if links_ok and a != b and a in cids and b in cids and (a, b) not in linked:
-                r.error(f"{base}/inputs/{i}", f"function {f.id!r} on {b!r} reads {src!r} on {a!r}, but no link "
-                        f"goes from {a!r} to {b!r}")
+                r.error(
+                    f"{base}/inputs/{i}",
+                    f"function {f.id!r} on {b!r} reads {src!r} on {a!r}, but no link goes from {a!r} to {b!r}",
+                )
             elif a != b and _quiet_over_latency(model, f, i, a, b):
-                r.error(f"{base}/inputs/{i}", f"function {f.id!r} reads {src!r} through an input that does not "
-                        f"trigger it, over a link with latency ({a!r} -> {b!r}): the engine supports such an "
-                        "input only on one component or over a link without latency")
+                r.error(
+                    f"{base}/inputs/{i}",
+                    f"function {f.id!r} reads {src!r} through an input that does not "
+                    f"trigger it, over a link with latency ({a!r} -> {b!r}): the engine supports such an "
+                    "input only on one component or over a link without latency",
+                )
         _input_count(f, base, r)
         if isinstance(f.activation, t.Triggered) and not f.inputs:
             r.error(base + "/activation", f"function {f.id!r} is triggered but has no inputs, so it never runs")
         elif isinstance(f.activation, t.Triggered) and not _triggering(f):
-            r.error(base + "/activation", f"function {f.id!r} is triggered, but none of its behavior's inputs "
-                    "triggers it, so it never runs")
+            r.error(
+                base + "/activation",
+                f"function {f.id!r} is triggered, but none of its behavior's inputs triggers it, so it never runs",
+            )
         if isinstance(f.activation, t.Periodic):
             _phase(f, base + "/activation/periodic/phase", r)
         _non_negative(f.execution, base + "/execution", "execution time", r)
@@ -64,7 +76,12 @@ def check_architecture(model: t.Model, r: Report) -> None:
         r.error(pointer("functions", cycle[0], "inputs"), f"data-flow cycle in function inputs: {' -> '.join(cycle)}")
     _activation_budget(model, r)
     braking = model.vehicle.braking
-    _speed(model.scenario.ego_speed, "/scenario/ego/speed", physics.min_braking_speed(braking.a_const, braking.t_response_ns / 1e9), r)
+    _speed(
+        model.scenario.ego_speed,
+        "/scenario/ego/speed",
+        physics.min_braking_speed(braking.a_const, braking.t_response_ns / 1e9),
+        r,
+    )
     if braking.t_response_ns < 0:
         r.error("/vehicle/braking/t_response", "t_response must not be negative")
 
@@ -74,8 +91,11 @@ def _activation_budget(model: t.Model, r: Report) -> None:
     events of one run (:data:`types.MAX_EVENTS_PER_RUN`, ``docs/semantics.md``, "Bounded
     work"); the error is at the period of the function activated most often."""
     horizon = model.simulation.horizon_ns
-    counts = [(horizon // f.activation.period_ns + 1, k) for k, f in enumerate(model.functions)
-              if isinstance(f.activation, t.Periodic) and f.activation.period_ns > 0]
+    counts = [
+        (horizon // f.activation.period_ns + 1, k)
+        for k, f in enumerate(model.functions)
+        if isinstance(f.activation, t.Periodic) and f.activation.period_ns > 0
+    ]
     total = sum(c for c, _ in counts)
     if total <= t.MAX_EVENTS_PER_RUN:
         return
@@ -86,9 +106,12 @@ def _activation_budget(model: t.Model, r: Report) -> None:
     if ptr not in r.tree.marks:  # given as a frequency
         ptr = pointer("functions", f.id, "activation", "periodic", "frequency")
     together = f" (the periodic functions together: {total:,})" if total != count else ""
-    r.error(ptr, f"function {f.id!r} is activated every {format_ns(f.activation.period_ns)}: {count:,} activations "
-            f"within the horizon of {format_ns(horizon)}{together}, more than the {t.MAX_EVENTS_PER_RUN:,} events a "
-            "run may process; lengthen the period or shorten simulation.horizon")
+    r.error(
+        ptr,
+        f"function {f.id!r} is activated every {format_ns(f.activation.period_ns)}: {count:,} activations "
+        f"within the horizon of {format_ns(horizon)}{together}, more than the {t.MAX_EVENTS_PER_RUN:,} events a "
+        "run may process; lengthen the period or shorten simulation.horizon",
+    )
 
 
 def _value_kind(f: t.Function, slot: int, src: t.Function, ptr: str, r: Report) -> None:
@@ -96,22 +119,29 @@ def _value_kind(f: t.Function, slot: int, src: t.Function, ptr: str, r: Report) 
     spec, given = registry.current().get(f.behavior), registry.current().get(src.behavior)
     if spec is None or given is None or slot >= len(spec.inputs) or spec.inputs[slot].reads == given.publishes:
         return
-    r.error(ptr, f"function {f.id!r} (behavior {f.behavior}) reads a {spec.inputs[slot].reads}, but {src.id!r} "
-            f"(behavior {src.behavior}) outputs a {given.publishes}")
+    r.error(
+        ptr,
+        f"function {f.id!r} (behavior {f.behavior}) reads a {spec.inputs[slot].reads}, but {src.id!r} "
+        f"(behavior {src.behavior}) outputs a {given.publishes}",
+    )
 
 
 def _triggering(f: t.Function) -> bool:
     """Some input of its behavior activates it when it is triggered (unknown behavior: assume so)."""
     spec = registry.current().get(f.behavior)
-    return spec is None or any(i.triggers for i in spec.inputs[:len(f.inputs)])
+    return spec is None or any(i.triggers for i in spec.inputs[: len(f.inputs)])
 
 
 def _quiet_over_latency(model: t.Model, f: t.Function, slot: int, a: str, b: str) -> bool:
     """Input ``slot`` of triggered ``f`` does not trigger it and crosses a link ``a -> b``
     with latency (the engine activates every triggered reader at the end of a link)."""
     spec = registry.current().get(f.behavior)
-    if not isinstance(f.activation, t.Triggered) or spec is None or slot >= len(spec.inputs) \
-            or spec.inputs[slot].triggers:
+    if (
+        not isinstance(f.activation, t.Triggered)
+        or spec is None
+        or slot >= len(spec.inputs)
+        or spec.inputs[slot].triggers
+    ):
         return False
     link = model.link_between(a, b)
     return link is not None and not (isinstance(link.latency, t.Fixed) and link.latency.value_ns == 0)
@@ -137,8 +167,13 @@ def _params(f: t.Function, base: str, r: Report) -> None:
     try:
         found = list(spec.check(f.params))
     except Exception as exc:  # noqa: BLE001 - a plugin's bug: said, with its name, instead of a traceback
-        found = [("", f"the checks of behavior {spec.name} ({registry.current().origin(spec.name)}) failed: "
-                      f"{type(exc).__name__}: {exc}")]
+        found = [
+            (
+                "",
+                f"the checks of behavior {spec.name} ({registry.current().origin(spec.name)}) failed: "
+                f"{type(exc).__name__}: {exc}",
+            )
+        ]
     for name, message in found:
         r.error(f"{base}/{name}" if name else base, message)
 
@@ -153,8 +188,7 @@ def _input_count(f: t.Function, base: str, r: Report) -> None:
     if f.inputs:
         r.error(base + "/inputs", f"function {f.id!r}: behavior {f.behavior} takes {expected}, got {len(f.inputs)}")
     else:
-        r.error(base, f"function {f.id!r}: behavior {f.behavior} takes {expected}, got none (add 'inputs')",
-                key=True)
+        r.error(base, f"function {f.id!r}: behavior {f.behavior} takes {expected}, got none (add 'inputs')", key=True)
 
 
 def _non_negative(dist: t.TimeDistribution, ptr: str, what: str, r: Report) -> None:
@@ -212,9 +246,12 @@ def _speed(dist: t.ValueDistribution, ptr: str, limit: float, r: Report) -> None
             if dist.sd > 0 and (dist.max is None or dist.min <= dist.max):
                 mass = normal_mass(dist.mean, dist.sd, dist.min, dist.max)
                 if mass < MIN_NORMAL_MASS:
-                    r.error(ptr + "/normal", f"the truncated normal ego speed holds only {100 * mass:.3g} % of its "
-                            f"probability mass in [min, max]; it needs at least {100 * MIN_NORMAL_MASS:g} % to be "
-                            "sampled by rejection (move mean, min or max, or widen sd)")
+                    r.error(
+                        ptr + "/normal",
+                        f"the truncated normal ego speed holds only {100 * mass:.3g} % of its "
+                        f"probability mass in [min, max]; it needs at least {100 * MIN_NORMAL_MASS:g} % to be "
+                        "sampled by rejection (move mean, min or max, or widen sd)",
+                    )
     else:
         values = [(v, f"{ptr}/choice/values/{i}") for i, v in enumerate(dist.values)]
         if dist.weights is not None:
@@ -227,5 +264,8 @@ def _speed(dist: t.ValueDistribution, ptr: str, limit: float, r: Report) -> None
         return
     for v, p in values:
         if not v > limit:
-            r.error(p, f"ego speed {v:g} m/s must exceed a_const * t_response / 2 = {limit:g} m/s, else the "
-                    "vehicle stops within the braking ramp (outside the profile's closed forms)")
+            r.error(
+                p,
+                f"ego speed {v:g} m/s must exceed a_const * t_response / 2 = {limit:g} m/s, else the "
+                "vehicle stops within the braking ramp (outside the profile's closed forms)",
+            )

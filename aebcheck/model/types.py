@@ -39,6 +39,7 @@ def _tuples(obj: object, *names: str) -> None:
         if value is not None and not isinstance(value, tuple):
             object.__setattr__(obj, name, tuple(value))
 
+
 # --- ontology -----------------------------------------------------------------
 
 #: Requirement levels, from the paper's ontology (section III-B): legal language,
@@ -383,11 +384,21 @@ class Index:
         for chain in m.chains:
             for bb, wb in chain.realizes:
                 realizes.setdefault(bb, wb)
-        return cls(functions=_by_id(m.functions), components=_by_id(m.components), links=_by_id(m.links),
-                   links_between=FrozenMap(between), chains=_by_id(m.chains), steps=_by_id(steps),
-                   requirements=_by_id(m.requirements), regulations=_by_id(m.regulations),
-                   paragraphs=_by_id(paragraphs), realizes=FrozenMap(realizes), all_steps=steps,
-                   all_paragraphs=paragraphs, constrained=tuple(r for r in m.requirements if r.constraint is not None))
+        return cls(
+            functions=_by_id(m.functions),
+            components=_by_id(m.components),
+            links=_by_id(m.links),
+            links_between=FrozenMap(between),
+            chains=_by_id(m.chains),
+            steps=_by_id(steps),
+            requirements=_by_id(m.requirements),
+            regulations=_by_id(m.regulations),
+            paragraphs=_by_id(paragraphs),
+            realizes=FrozenMap(realizes),
+            all_steps=steps,
+            all_paragraphs=paragraphs,
+            constrained=tuple(r for r in m.requirements if r.constraint is not None),
+        )
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -19,12 +19,20 @@ from aebcheck.errors import AebcheckError
 #: dimension name -> {unit spelling: factor to the SI unit of that dimension}
 UNITS: dict[str, dict[str, Fraction]] = {
     "time": {
-        "ns": Fraction(1, 10**9), "us": Fraction(1, 10**6), "µs": Fraction(1, 10**6),
-        "ms": Fraction(1, 1000), "s": Fraction(1), "min": Fraction(60), "h": Fraction(3600),
+        "ns": Fraction(1, 10**9),
+        "us": Fraction(1, 10**6),
+        "µs": Fraction(1, 10**6),
+        "ms": Fraction(1, 1000),
+        "s": Fraction(1),
+        "min": Fraction(60),
+        "h": Fraction(3600),
     },
     "frequency": {"Hz": Fraction(1), "kHz": Fraction(1000)},
     "length": {
-        "mm": Fraction(1, 1000), "cm": Fraction(1, 100), "m": Fraction(1), "km": Fraction(1000),
+        "mm": Fraction(1, 1000),
+        "cm": Fraction(1, 100),
+        "m": Fraction(1),
+        "km": Fraction(1000),
     },
     "speed": {"m/s": Fraction(1), "km/h": Fraction(1000, 3600), "mph": Fraction(1609344, 3600000)},
     "acceleration": {"m/s^2": Fraction(1), "m/s²": Fraction(1), "g": Fraction(980665, 100000)},
@@ -32,9 +40,7 @@ UNITS: dict[str, dict[str, Fraction]] = {
 
 SI_UNIT = {"time": "s", "frequency": "Hz", "length": "m", "speed": "m/s", "acceleration": "m/s^2"}
 
-_QUANTITY = re.compile(
-    r"^\s*(?P<num>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(?P<unit>[^\s\d.+-][^\s]*)?\s*$"
-)
+_QUANTITY = re.compile(r"^\s*(?P<num>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(?P<unit>[^\s\d.+-][^\s]*)?\s*$")
 #: Refuse absurd magnitudes early: a huge exponent would make Fraction slow.
 _MAX_EXPONENT = 30
 
@@ -76,7 +82,9 @@ def parse_quantity(text: object, expected: str | tuple[str, ...]) -> ParsedQuant
     if isinstance(text, bool) or not isinstance(text, (str, int, float)):
         raise UnitError(f"expected a quantity with a unit, {article} {want}; got {type(text).__name__}")
     if isinstance(text, (int, float)):
-        raise UnitError(f"the number {text!r} needs a unit: expected {article} {want}, e.g. '{text} {SI_UNIT[expected_dims[0]]}'")
+        raise UnitError(
+            f"the number {text!r} needs a unit: expected {article} {want}, e.g. '{text} {SI_UNIT[expected_dims[0]]}'"
+        )
     match = _QUANTITY.match(text)
     if not match:
         raise UnitError(f"cannot read {text!r} as a quantity: write '<number> <unit>', e.g. '100 ms'")
@@ -88,7 +96,9 @@ def parse_quantity(text: object, expected: str | tuple[str, ...]) -> ParsedQuant
         raise UnitError(f"{text!r} has no unit: expected {article} {want}")
     dimension, factor = _lookup_unit(unit)
     if dimension not in expected_dims:
-        raise UnitError(f"{text!r} is {'an' if dimension[0] in 'aeiou' else 'a'} {dimension}, but {article} {want} is expected here")
+        raise UnitError(
+            f"{text!r} is {'an' if dimension[0] in 'aeiou' else 'a'} {dimension}, but {article} {want} is expected here"
+        )
     return ParsedQuantity(Fraction(num) * factor, dimension, text.strip())
 
 

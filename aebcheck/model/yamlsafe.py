@@ -92,9 +92,12 @@ class _BoundedLoader(yaml.SafeLoader):
         try:
             if self._depth > MAX_DEPTH or self._nodes > MAX_NODES:
                 m = self.peek_event().start_mark  # type: ignore[no-untyped-call]  # unannotated in types-PyYAML
-                raise _Fatal(Mark(self._path, m.line + 1, m.column + 1),
-                             f"nesting deeper than {MAX_DEPTH} levels" if self._depth > MAX_DEPTH else
-                             f"more than {MAX_NODES} nodes: too large for a model (a model has about 1000)")
+                raise _Fatal(
+                    Mark(self._path, m.line + 1, m.column + 1),
+                    f"nesting deeper than {MAX_DEPTH} levels"
+                    if self._depth > MAX_DEPTH
+                    else f"more than {MAX_NODES} nodes: too large for a model (a model has about 1000)",
+                )
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
@@ -107,6 +110,7 @@ def _position(text: str, index: int) -> tuple[int, int]:
 
 def read_text(path: str) -> str:
     """The UTF-8 text of a regular file of at most :data:`MAX_BYTES` bytes."""
+
     def fail(message: str, line: int = 0, col: int = 0) -> ModelError:
         return ModelError([Problem(path, line, col, "", message)])
 
@@ -131,8 +135,13 @@ def parse_text(text: str, path: str, base: str = "", require_mapping: bool = Tru
     bad = _CONTROL.search(text)
     if bad:
         line, col = _position(text, bad.start())
-        raise ModelError([Problem(path, line, col, "",
-                                  f"control character U+{ord(bad.group()):04X}: not a YAML text file (binary?)")])
+        raise ModelError(
+            [
+                Problem(
+                    path, line, col, "", f"control character U+{ord(bad.group()):04X}: not a YAML text file (binary?)"
+                )
+            ]
+        )
     loader = _BoundedLoader(text, path)
     try:
         node = loader.get_single_node()
@@ -147,13 +156,24 @@ def parse_text(text: str, path: str, base: str = "", require_mapping: bool = Tru
         loader.dispose()
     if node is None:
         if require_mapping:
-            raise ModelError([Problem(path, 1, 1, "", "the file is empty: a model is a mapping starting with 'aebcheck: 1'")])
+            raise ModelError(
+                [Problem(path, 1, 1, "", "the file is empty: a model is a mapping starting with 'aebcheck: 1'")]
+            )
         return Tree(None, {base: Mark(path, 1, 1)})
     if require_mapping and not isinstance(node, MappingNode):
         kind = "a list" if isinstance(node, SequenceNode) else "a single value"
         m = node.start_mark
-        raise ModelError([Problem(path, m.line + 1, m.column + 1, "",
-                                  f"the model must be a mapping of keys (aebcheck: 1, name: ...), not {kind}")])
+        raise ModelError(
+            [
+                Problem(
+                    path,
+                    m.line + 1,
+                    m.column + 1,
+                    "",
+                    f"the model must be a mapping of keys (aebcheck: 1, name: ...), not {kind}",
+                )
+            ]
+        )
     builder = _Builder(path)
     try:
         data = builder.build(node, base, 0, ())
@@ -207,8 +227,11 @@ class _Builder:
         self.count += 1
         if self.count > MAX_NODES:
             # the composer counted at most MAX_NODES as written: the excess comes from aliases
-            raise _Fatal(self._mark(node), f"the document expands to more than {MAX_NODES} nodes "
-                                          "through its aliases (anchors repeated exponentially?)")
+            raise _Fatal(
+                self._mark(node),
+                f"the document expands to more than {MAX_NODES} nodes "
+                "through its aliases (anchors repeated exponentially?)",
+            )
         if id(node) in stack:
             raise _Fatal(self._mark(node), "recursive alias: a node contains itself")
         if depth > MAX_DEPTH:

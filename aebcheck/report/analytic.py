@@ -74,22 +74,33 @@ def _simulated_range(c: ConstraintAnalysis, entry: RequirementResult | None) -> 
     return shown, "inside" if inside else "outside"
 
 
-def _probability_rows(an: AnalyticReport, entries: Mapping[str, RequirementResult],
-                      checks: Mapping[str, CrossCheck]) -> list[dict[str, Any]]:
+def _probability_rows(
+    an: AnalyticReport, entries: Mapping[str, RequirementResult], checks: Mapping[str, CrossCheck]
+) -> list[dict[str, Any]]:
     rows = []
     for c in an.constraints:
         p, rid = c.probability, c.requirement
         if p is None:
             continue
         e, x = entries.get(rid), checks.get(rid)
-        rows.append({"id": rid, "anchor": anchor("req", rid), "level": c.level,
-                     "formal": e.constraint.formal if e else f"{c.from_step} \u2192 {c.to_step}",
-                     "exact": p.value, "error_bound": p.error_bound, "method": p.method,
-                     "error_shown": f"{p.error_bound:.0e}" if p.error_bound else "0",
-                     "max_rate": c.max_violation_rate, "meets": c.meets_acceptance,
-                     "entry": e, "check": x,
-                     "status": ("none" if x is None else "pass" if x.agrees else "error"),
-                     "status_label": ("not simulated" if x is None else "agrees" if x.agrees else "DISAGREES")})
+        rows.append(
+            {
+                "id": rid,
+                "anchor": anchor("req", rid),
+                "level": c.level,
+                "formal": e.constraint.formal if e else f"{c.from_step} \u2192 {c.to_step}",
+                "exact": p.value,
+                "error_bound": p.error_bound,
+                "method": p.method,
+                "error_shown": f"{p.error_bound:.0e}" if p.error_bound else "0",
+                "max_rate": c.max_violation_rate,
+                "meets": c.meets_acceptance,
+                "entry": e,
+                "check": x,
+                "status": ("none" if x is None else "pass" if x.agrees else "error"),
+                "status_label": ("not simulated" if x is None else "agrees" if x.agrees else "DISAGREES"),
+            }
+        )
     return rows
 
 
@@ -98,15 +109,28 @@ def _bound_rows(an: AnalyticReport, entries: Mapping[str, RequirementResult]) ->
     for c in an.constraints:
         cls = c.classification
         simulated, within = _simulated_range(c, entries.get(c.requirement))
-        rows.append({"id": c.requirement, "anchor": anchor("req", c.requirement), "level": c.level,
-                     "steps": f"{c.from_step} \u2192 {c.to_step}", "limit": limit(c), "basis": c.basis,
-                     "best": ms(c.best_ns), "worst": ms(c.worst_ns, c.worst_is_supremum),
-                     "davare": ms(c.davare_ns), "duerr": ms(c.duerr_ns),
-                     "published": ("\u2013" if c.davare_ns is None and c.duerr_ns is None
-                                   else f"{ms(c.davare_ns)} / {ms(c.duerr_ns)}"), "simulated": simulated, "within": within,
-                     "classification": cls,
-                     "class_status": CLASS_STATUS.get(cls, "inconclusive" if c.best_ns is not None else "none"),
-                     "note": c.note})
+        rows.append(
+            {
+                "id": c.requirement,
+                "anchor": anchor("req", c.requirement),
+                "level": c.level,
+                "steps": f"{c.from_step} \u2192 {c.to_step}",
+                "limit": limit(c),
+                "basis": c.basis,
+                "best": ms(c.best_ns),
+                "worst": ms(c.worst_ns, c.worst_is_supremum),
+                "davare": ms(c.davare_ns),
+                "duerr": ms(c.duerr_ns),
+                "published": (
+                    "\u2013" if c.davare_ns is None and c.duerr_ns is None else f"{ms(c.davare_ns)} / {ms(c.duerr_ns)}"
+                ),
+                "simulated": simulated,
+                "within": within,
+                "classification": cls,
+                "class_status": CLASS_STATUS.get(cls, "inconclusive" if c.best_ns is not None else "none"),
+                "note": c.note,
+            }
+        )
     return rows
 
 
@@ -115,8 +139,11 @@ def analytic_section(results: Results) -> dict[str, Any]:
     that carry no analytic evaluation."""
     an = results.analytic
     if an is None:
-        return {"available": False, "why": "these results carry no analytic evaluation (written by an older "
-                "aebcheck, or the evaluation failed: see the warning of that run); run 'aebcheck analyze MODEL'."}
+        return {
+            "available": False,
+            "why": "these results carry no analytic evaluation (written by an older "
+            "aebcheck, or the evaluation failed: see the warning of that run); run 'aebcheck analyze MODEL'.",
+        }
     entries = entries_by_id(results)
     checks = {x.requirement: x for x in results.crosscheck}
     prob_rows = _probability_rows(an, entries, checks)
@@ -125,8 +152,11 @@ def analytic_section(results: Results) -> dict[str, Any]:
         for cond in c.probability.conditions if c.probability is not None else ():
             if cond not in conditions:
                 conditions.append(cond)
-    no_exact = [{"id": c.requirement, "anchor": anchor("req", c.requirement), "note": c.note}
-                for c in an.constraints if c.probability is None and c.requirement in entries]
+    no_exact = [
+        {"id": c.requirement, "anchor": anchor("req", c.requirement), "note": c.note}
+        for c in an.constraints
+        if c.probability is None and c.requirement in entries
+    ]
     confidence = next(iter(checks.values())).confidence if checks else None
     bad = [r for r in prob_rows if r["status"] == "error"]
     bounds = _bound_rows(an, entries)
@@ -134,12 +164,22 @@ def analytic_section(results: Results) -> dict[str, Any]:
     if not checks:
         headline = {"status": "none", "label": "no exact probability to compare"}
     elif bad or outside:
-        headline = {"status": "error", "label": f"{len(bad)} of {len(checks)} exact probabilities and "
-                    f"{len(outside)} simulated ranges DISAGREE"}
+        headline = {
+            "status": "error",
+            "label": f"{len(bad)} of {len(checks)} exact probabilities and {len(outside)} simulated ranges DISAGREE",
+        }
     else:
         headline = {"status": "pass", "label": f"{len(checks)} of {len(checks)} exact probabilities agree"}
-    return {"available": True, "headline": headline, "probabilities": prob_rows, "conditions": conditions,
-            "exact_note": an.exact_note, "no_exact": no_exact, "confidence": confidence,
-            "disagreements": bad,
-            "bounds": bounds, "outside": outside,
-            "quantities": [{**asdict(q), "shown": quantity_value(q)} for q in an.quantities]}
+    return {
+        "available": True,
+        "headline": headline,
+        "probabilities": prob_rows,
+        "conditions": conditions,
+        "exact_note": an.exact_note,
+        "no_exact": no_exact,
+        "confidence": confidence,
+        "disagreements": bad,
+        "bounds": bounds,
+        "outside": outside,
+        "quantities": [{**asdict(q), "shown": quantity_value(q)} for q in an.quantities],
+    }

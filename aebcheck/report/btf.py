@@ -105,10 +105,15 @@ def btf_lines(model: t.Model, timeline: Timeline) -> list[tuple[tuple[object, ..
 
 def btf_text(model: t.Model, timeline: Timeline, *, created: str) -> str:
     """The whole ``.btf`` file: header, then the body sorted by time."""
-    head = ["#version 2.1.3", f"#creator aebcheck {__version__}", f"#creationDate {created}",
-            f"#inputFile {model.source or model.name}", "#timeScale ns",
-            f"#- model {model.name}, sha256 {model.sha256}",
-            f"#- run {timeline.run_index} of seed {timeline.seed}, ego speed {timeline.v0!r} m/s"]
+    head = [
+        "#version 2.1.3",
+        f"#creator aebcheck {__version__}",
+        f"#creationDate {created}",
+        f"#inputFile {model.source or model.name}",
+        "#timeScale ns",
+        f"#- model {model.name}, sha256 {model.sha256}",
+        f"#- run {timeline.run_index} of seed {timeline.seed}, ego speed {timeline.v0!r} m/s",
+    ]
     body = sorted(btf_lines(model, timeline), key=lambda x: x[0])  # stable: steps keep their order
     return "\n".join(head + [line for _, line in body]) + "\n"
 

@@ -34,21 +34,43 @@ def reproduce(results: Results, out_dir: str = "DIR", formats: Iterable[str] | N
     directory and (when not the default) the formats, with SOURCE_DATE_EPOCH pinning
     the date. ``--jobs`` is left out: it changes the speed, never the numbers."""
     overrides = results.model.overrides
-    run = ["aebcheck", "run", results.model.path or "MODEL.yaml", "--runs", str(results.runs),
-           "--seed", str(results.seed), *_set_args(overrides), "--out", out_dir]
+    run = [
+        "aebcheck",
+        "run",
+        results.model.path or "MODEL.yaml",
+        "--runs",
+        str(results.runs),
+        "--seed",
+        str(results.seed),
+        *_set_args(overrides),
+        "--out",
+        out_dir,
+    ]
     if formats is not None:
         run += ["--format", ",".join(formats)]
     epoch = source_date_epoch(results.created)
     env = f"SOURCE_DATE_EPOCH={epoch} " if epoch is not None else ""
     results_json = out_dir.rstrip("/") + "/results.json"
-    return {"run": env + shlex.join(run), "epoch": epoch, "created": results.created,
-            "overrides": list(overrides.items()),
-            "report": env + shlex.join(["aebcheck", "report", results_json, "--out", out_dir])}
+    return {
+        "run": env + shlex.join(run),
+        "epoch": epoch,
+        "created": results.created,
+        "overrides": list(overrides.items()),
+        "report": env + shlex.join(["aebcheck", "report", results_json, "--out", out_dir]),
+    }
 
 
 def replay_command(model_path: str, run: int, seed: int, overrides: Mapping[str, str], btf: str | None = None) -> str:
     """The shell command that replays run ``run`` of ``seed`` (``aebcheck replay``),
     with the ``--set`` assignments the results were made with, in their order."""
-    command = ["aebcheck", "replay", model_path or "MODEL.yaml", "--run", str(run), "--seed", str(seed),
-               *_set_args(overrides)]
+    command = [
+        "aebcheck",
+        "replay",
+        model_path or "MODEL.yaml",
+        "--run",
+        str(run),
+        "--seed",
+        str(seed),
+        *_set_args(overrides),
+    ]
     return shlex.join(command + (["--btf", btf] if btf else []))

@@ -27,15 +27,22 @@ from aebcheck.report.source import Source
 
 #: section id -> heading, in dossier order
 SECTIONS = (
-    ("summary", "Summary"), ("traceability", "Traceability"), ("chains", "Event chains"),
-    ("budgets", "Budgets"), ("evidence", "Evidence per requirement"),
-    ("analytic", "Analytic vs simulated"), ("parameters", "Assumptions and parameters"), ("reproduce", "Reproduce"),
+    ("summary", "Summary"),
+    ("traceability", "Traceability"),
+    ("chains", "Event chains"),
+    ("budgets", "Budgets"),
+    ("evidence", "Evidence per requirement"),
+    ("analytic", "Analytic vs simulated"),
+    ("parameters", "Assumptions and parameters"),
+    ("reproduce", "Reproduce"),
 )
-COMPLIANCE_LABEL = {"complies": "complies", "does-not-comply": "does not comply",
-                    "not-demonstrated": "not demonstrated"}
+COMPLIANCE_LABEL = {
+    "complies": "complies",
+    "does-not-comply": "does not comply",
+    "not-demonstrated": "not demonstrated",
+}
 MARK = "\u25cf"  # a matrix cell that holds
-VERDICT_LABEL = {"pass": "pass", "fail": "fail", "inconclusive": "inconclusive",
-                 "not-evaluable": "not evaluable"}
+VERDICT_LABEL = {"pass": "pass", "fail": "fail", "inconclusive": "inconclusive", "not-evaluable": "not evaluable"}
 
 
 def _rollups(results: Results) -> dict[str, tuple[str, tuple[str, ...]]]:
@@ -57,9 +64,17 @@ class _Tree:
 
     def node(self, rid: str) -> dict[str, Any]:
         spec, entry = self.reqs[rid], self.entries.get(rid)
-        node: dict[str, Any] = {"kind": "requirement", "id": rid, "anchor": anchor("req", rid), "level": spec.level,
-                                "title": spec.title, "text": spec.text, "entry": entry,
-                                "formal": entry.constraint.formal if entry else "", "children": []}
+        node: dict[str, Any] = {
+            "kind": "requirement",
+            "id": rid,
+            "anchor": anchor("req", rid),
+            "level": spec.level,
+            "title": spec.title,
+            "text": spec.text,
+            "entry": entry,
+            "formal": entry.constraint.formal if entry else "",
+            "children": [],
+        }
         if entry:
             node["status"], node["status_label"] = entry.verdict, VERDICT_LABEL.get(entry.verdict, entry.verdict)
         elif rid in self.rollups:
@@ -80,12 +95,24 @@ def traceability(model: Model, results: Results) -> list[dict[str, Any]]:
     roots = []
     for para in model.paragraphs:
         c, decided_by = tree.rollups.get(para.id, ("not-demonstrated", ()))
-        roots.append({"kind": "paragraph", "level": "", "entry": None, "formal": "", "id": para.id,
-                      "anchor": anchor("para", para.id), "regulation": para.regulation,
-                      "title": para.title, "text": para.text, "confirmed": para.confirmed, "status": c,
-                      "status_label": COMPLIANCE_LABEL.get(c, c),
-                      "decided_by": [{"id": r, "anchor": anchor("req", r)} for r in decided_by],
-                      "children": [tree.node(r) for r in tree.children.get(para.id, [])]})
+        roots.append(
+            {
+                "kind": "paragraph",
+                "level": "",
+                "entry": None,
+                "formal": "",
+                "id": para.id,
+                "anchor": anchor("para", para.id),
+                "regulation": para.regulation,
+                "title": para.title,
+                "text": para.text,
+                "confirmed": para.confirmed,
+                "status": c,
+                "status_label": COMPLIANCE_LABEL.get(c, c),
+                "decided_by": [{"id": r, "anchor": anchor("req", r)} for r in decided_by],
+                "children": [tree.node(r) for r in tree.children.get(para.id, [])],
+            }
+        )
     return roots
 
 
@@ -118,8 +145,9 @@ def matrices(model: Model) -> dict[str, Any]:
     step that realizes them) and requirements x functions (the functions those
     steps observe)."""
     realizes = {b: w for chain in model.chains for b, w in chain.realizes}
-    observed = {s.id: s.observes.function for s in model.steps
-                if s.observes is not None and s.observes.function is not None}
+    observed = {
+        s.id: s.observes.function for s in model.steps if s.observes is not None and s.observes.function is not None
+    }
     wb_steps = [s.id for c in model.chains if c.view == "white-box" for s in c.steps]
     functions = [f.id for f in model.functions]
     rows = []
@@ -129,13 +157,24 @@ def matrices(model: Model) -> dict[str, Any]:
             continue
         resolved = {realizes.get(s, s) for s in named}
         fns = {observed[s] for s in resolved if s in observed}
-        rows.append({"id": req.id, "anchor": anchor("req", req.id), "level": req.level,
-                     "cells_steps": [MARK if s in resolved else "" for s in wb_steps],
-                     "cells_functions": [MARK if f in fns else "" for f in functions],
-                     "named": list(named)})
-    return {"steps": [{"id": s, "anchor": anchor("step", s)} for s in wb_steps],
-            "functions": [{"id": f.id, "anchor": anchor("function", f.id), "short": diagrams.short_function(f)}
-                          for f in model.functions], "rows": rows}
+        rows.append(
+            {
+                "id": req.id,
+                "anchor": anchor("req", req.id),
+                "level": req.level,
+                "cells_steps": [MARK if s in resolved else "" for s in wb_steps],
+                "cells_functions": [MARK if f in fns else "" for f in functions],
+                "named": list(named),
+            }
+        )
+    return {
+        "steps": [{"id": s, "anchor": anchor("step", s)} for s in wb_steps],
+        "functions": [
+            {"id": f.id, "anchor": anchor("function", f.id), "short": diagrams.short_function(f)}
+            for f in model.functions
+        ],
+        "rows": rows,
+    }
 
 
 def _observed_at(step: Step) -> str:
@@ -156,13 +195,31 @@ def chain_tables(model: Model) -> list[dict[str, Any]]:
         steps = []
         for step in chain.steps:
             obs = step.observes
-            steps.append({"id": step.id, "anchor": anchor("step", step.id), "description": step.description,
-                          "depends_on": [{"id": d, "anchor": anchor("step", d)} for d in step.depends_on],
-                          "observes": _observed_at(step), "function": obs.function if obs is not None else None,
-                          "realized_by": ({"id": realized_by[step.id], "anchor": anchor("step", realized_by[step.id])}
-                                          if step.id in realized_by else None)})
-        out.append({"id": chain.id, "anchor": anchor("chain", chain.id), "title": chain.title,
-                    "view": chain.view, "refines": chain.refines, "steps": steps})
+            steps.append(
+                {
+                    "id": step.id,
+                    "anchor": anchor("step", step.id),
+                    "description": step.description,
+                    "depends_on": [{"id": d, "anchor": anchor("step", d)} for d in step.depends_on],
+                    "observes": _observed_at(step),
+                    "function": obs.function if obs is not None else None,
+                    "realized_by": (
+                        {"id": realized_by[step.id], "anchor": anchor("step", realized_by[step.id])}
+                        if step.id in realized_by
+                        else None
+                    ),
+                }
+            )
+        out.append(
+            {
+                "id": chain.id,
+                "anchor": anchor("chain", chain.id),
+                "title": chain.title,
+                "view": chain.view,
+                "refines": chain.refines,
+                "steps": steps,
+            }
+        )
     return out
 
 
@@ -171,11 +228,19 @@ def function_table(model: Model) -> list[dict[str, Any]]:
     out = []
     for f in model.functions:
         as_written = diagrams.written(model, "functions", f.id)
-        out.append({"id": f.id, "anchor": anchor("function", f.id), "title": f.title,
-                    "component": f.component, "component_title": comps[f.component].title,
-                    "behavior": f.behavior, "activation": diagrams.describe_activation(f, as_written),
-                    "execution": diagrams.describe_time(as_written.get("execution", "0 ms")),
-                    "inputs": [{"id": i, "anchor": anchor("function", i)} for i in f.inputs]})
+        out.append(
+            {
+                "id": f.id,
+                "anchor": anchor("function", f.id),
+                "title": f.title,
+                "component": f.component,
+                "component_title": comps[f.component].title,
+                "behavior": f.behavior,
+                "activation": diagrams.describe_activation(f, as_written),
+                "execution": diagrams.describe_time(as_written.get("execution", "0 ms")),
+                "inputs": [{"id": i, "anchor": anchor("function", i)} for i in f.inputs],
+            }
+        )
     return out
 
 
@@ -192,17 +257,22 @@ def overall(paragraphs: list[dict[str, Any]]) -> dict[str, str]:
 
 
 #: the documents that define the semantics in force, relative to the docs folder
-DOCS = (("Semantics of steps, behaviors and constraints", "semantics.md"),
-        ("Model format", "model-format.md"))
+DOCS = (("Semantics of steps, behaviors and constraints", "semantics.md"), ("Model format", "model-format.md"))
 
 
 def _rate_row(e: RequirementResult) -> dict[str, Any]:
-    return {"id": e.id, "rate": e.violation_rate, "interval": e.interval, "max_rate": e.max_violation_rate,
-            "verdict": e.verdict}
+    return {
+        "id": e.id,
+        "rate": e.violation_rate,
+        "interval": e.interval,
+        "max_rate": e.max_violation_rate,
+        "verdict": e.verdict,
+    }
 
 
-def build_context(source: Source, docs_base: str = "docs/", out_dir: str = "DIR",
-                  formats: Iterable[str] | None = None) -> dict[str, Any]:
+def build_context(
+    source: Source, docs_base: str = "docs/", out_dir: str = "DIR", formats: Iterable[str] | None = None
+) -> dict[str, Any]:
     """Everything the templates show, from ``source``; ``docs_base`` is the link
     prefix of the project's documentation folder, ``out_dir`` and ``formats``
     (None: the default ones) what the Reproduce command writes."""
@@ -212,11 +282,19 @@ def build_context(source: Source, docs_base: str = "docs/", out_dir: str = "DIR"
     paragraphs = traceability(model, results)
     sections = [{"id": s, "anchor": anchor("sec", s), "title": t} for s, t in SECTIONS]
     return {
-        "sections": sections, "section": {s["id"]: s for s in sections},
-        "meta": {"name": results.model.name or model.name, "title": model.title,
-                 "description": model.description, "path": results.model.path,
-                 "sha256": results.model.sha256, "tool": results.tool,
-                 "seed": results.seed, "runs": results.runs, "created": results.created},
+        "sections": sections,
+        "section": {s["id"]: s for s in sections},
+        "meta": {
+            "name": results.model.name or model.name,
+            "title": model.title,
+            "description": model.description,
+            "path": results.model.path,
+            "sha256": results.model.sha256,
+            "tool": results.tool,
+            "seed": results.seed,
+            "runs": results.runs,
+            "created": results.created,
+        },
         "paragraphs": paragraphs,
         "trace_rows": flatten(paragraphs),
         "unconfirmed": [p for p in paragraphs if not p["confirmed"]],
@@ -229,9 +307,15 @@ def build_context(source: Source, docs_base: str = "docs/", out_dir: str = "DIR"
         "functions": function_table(model),
         "budgets": budget_section(source),
         "evidence": evidence,
-        "rates": (_figure("violation-rates", "Violation rate per requirement and budget",
-                          figures.rate_chart(rate_rows, "Violation rate per requirement and budget"))
-                  if rate_rows else None),
+        "rates": (
+            _figure(
+                "violation-rates",
+                "Violation rate per requirement and budget",
+                figures.rate_chart(rate_rows, "Violation rate per requirement and budget"),
+            )
+            if rate_rows
+            else None
+        ),
         "parameters": grouped(model),
         "analytic": analytic_section(results),
         "reproduce": reproduce(results, out_dir, formats),

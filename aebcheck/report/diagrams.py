@@ -78,15 +78,15 @@ def short_function(fn: Function) -> str:
     """``f_WA`` from a title like "Warning Assessment (f_WA)", else the id."""
     title = fn.title
     if title.endswith(")") and "(" in title:
-        return title[title.rindex("(") + 1:-1]
+        return title[title.rindex("(") + 1 : -1]
     return fn.id
 
 
 def _box(x: float, y: float, title: str, sub: str, fill: str, href: str | None = None) -> str:
     size = 12.0 if text_width(title, 12) * 1.08 <= BOX_W - 8 else max(8.0, (BOX_W - 8) / (len(title) * 0.63))
-    inner = (rect(x, y, BOX_W, BOX_H, rx="5", fill=fill, stroke=INK, stroke_width="1.1")
-             + text_el(x + BOX_W / 2, y + 19, title, text_anchor="middle", font_weight="bold",
-                       font_size=f"{size:.1f}", fill=INK))
+    inner = rect(x, y, BOX_W, BOX_H, rx="5", fill=fill, stroke=INK, stroke_width="1.1") + text_el(
+        x + BOX_W / 2, y + 19, title, text_anchor="middle", font_weight="bold", font_size=f"{size:.1f}", fill=INK
+    )
     if sub:
         sub_size = 10.0 if text_width(sub, 10) <= BOX_W - 6 else max(7.0, (BOX_W - 6) / (len(sub) * 0.58))
         inner += text_el(x + BOX_W / 2, y + 35, sub, text_anchor="middle", font_size=f"{sub_size:.1f}", fill=MUTED)
@@ -100,9 +100,13 @@ def _edge(a: tuple[float, float], b: tuple[float, float]) -> str:
     if abs(ay - by) < 1 and bx - ax > COL_W * 1.5:
         lift = ay - 8 - min((bx - ax) / COL_W, 6) * 2.5
         sx, ex = ax + BOX_W * 0.7, bx + BOX_W * 0.3
-        return (el("polyline", points=f"{num(sx)},{num(ay)} {num(sx)},{num(lift)} {num(ex)},{num(lift)} "
-                   f"{num(ex)},{num(ay - 7)}", fill="none", stroke=INK, stroke_width="1.2")
-                + arrow(ex, ay - 7.5, ex, ay))
+        return el(
+            "polyline",
+            points=f"{num(sx)},{num(ay)} {num(sx)},{num(lift)} {num(ex)},{num(lift)} {num(ex)},{num(ay - 7)}",
+            fill="none",
+            stroke=INK,
+            stroke_width="1.2",
+        ) + arrow(ex, ay - 7.5, ex, ay)
     if abs(ay - by) < 1 and bx > ax:
         return arrow(ax + BOX_W, ay + BOX_H / 2, bx, by + BOX_H / 2)
     if bx > ax:
@@ -114,8 +118,9 @@ def _steps(chain: EventChain) -> tuple[list[str], dict[str, list[str]]]:
     return [s.id for s in chain.steps], {s.id: list(s.depends_on) for s in chain.steps}
 
 
-def _chain_boxes(model: Model, chain: EventChain, y0: float, x_of: dict[str, float] | None = None
-                 ) -> tuple[str, dict[str, tuple[float, float]], float]:
+def _chain_boxes(
+    model: Model, chain: EventChain, y0: float, x_of: dict[str, float] | None = None
+) -> tuple[str, dict[str, tuple[float, float]], float]:
     nodes, parents = _steps(chain)
     col, row = _layers(nodes, parents)
     white = chain.view == "white-box"
@@ -173,11 +178,23 @@ def chain_figures(model: Model) -> list[dict[str, str]]:
             for b, w in chain.realizes:
                 if b in bpos and w in wpos:
                     (bx, by), (wx, wy) = bpos[b], wpos[w]
-                    maps.append(line(bx + BOX_W / 2, by + BOX_H, wx + BOX_W / 2, wy, stroke=ACCENT,
-                                     stroke_width="1.6", stroke_dasharray="4 3"))
-            top = (_label(20, 22, f"black-box chain {bb}: {chains[bb].title}")
-                   + _label(20, shift - 14, f"white-box chain {cid}: {chain.title}")
-                   + "".join(maps) + btxt)
+                    maps.append(
+                        line(
+                            bx + BOX_W / 2,
+                            by + BOX_H,
+                            wx + BOX_W / 2,
+                            wy,
+                            stroke=ACCENT,
+                            stroke_width="1.6",
+                            stroke_dasharray="4 3",
+                        )
+                    )
+            top = (
+                _label(20, 22, f"black-box chain {bb}: {chains[bb].title}")
+                + _label(20, shift - 14, f"white-box chain {cid}: {chain.title}")
+                + "".join(maps)
+                + btxt
+            )
             drawn.add(bb)
             total_h = shift + wh + 46
         else:
@@ -186,12 +203,14 @@ def chain_figures(model: Model) -> list[dict[str, str]]:
             total_h = 34.0 + wh + 46
         width = max((x for x, _ in wpos.values()), default=0) + BOX_W + 20
         legend_y = total_h - 14
-        legend = (arrow(20, legend_y - 4, 52, legend_y - 4) + text_el(58, legend_y, "causal dependency", font_size="11", fill=INK)
-                  + line(190, legend_y - 4, 222, legend_y - 4, stroke=ACCENT, stroke_width="1.6", stroke_dasharray="4 3")
-                  + text_el(228, legend_y, "realized by (refinement)", font_size="11", fill=INK))
+        legend = (
+            arrow(20, legend_y - 4, 52, legend_y - 4)
+            + text_el(58, legend_y, "causal dependency", font_size="11", fill=INK)
+            + line(190, legend_y - 4, 222, legend_y - 4, stroke=ACCENT, stroke_width="1.6", stroke_dasharray="4 3")
+            + text_el(228, legend_y, "realized by (refinement)", font_size="11", fill=INK)
+        )
         title = f"Event chain {cid} refining {bb}" if bb is not None else f"Event chain {cid}"
-        figures.append({"id": cid, "title": title,
-                        "svg": svg(max(width, 420.0), total_h, title, top + body + legend)})
+        figures.append({"id": cid, "title": title, "svg": svg(max(width, 420.0), total_h, title, top + body + legend)})
         drawn.add(cid)
     for chain in model.chains:
         if chain.id in drawn:
@@ -199,9 +218,18 @@ def chain_figures(model: Model) -> list[dict[str, str]]:
         body, pos, h = _chain_boxes(model, chain, 34.0)
         width = max((x for x, _ in pos.values()), default=0) + BOX_W + 20
         title = f"Event chain {chain.id}"
-        figures.append({"id": chain.id, "title": title, "svg": svg(
-            max(width, 420.0), 34.0 + h + 20, title,
-            _label(20, 22, f"{chain.view} chain {chain.id}: {chain.title}") + body)})
+        figures.append(
+            {
+                "id": chain.id,
+                "title": title,
+                "svg": svg(
+                    max(width, 420.0),
+                    34.0 + h + 20,
+                    title,
+                    _label(20, 22, f"{chain.view} chain {chain.id}: {chain.title}") + body,
+                ),
+            }
+        )
     return figures
 
 
@@ -274,8 +302,10 @@ def swimlanes(model: Model) -> str:
     for f in names:
         ly, _ = lane_y[functions[f].component]
         pos[f] = (LABEL_W + col[f] * CW, ly + PAD + slot[f] * (FH + PAD))
-    latency = {(link.source, link.target): describe_time(written(model, "links", link.id).get("latency", "0 ms"))
-               for link in model.links}
+    latency = {
+        (link.source, link.target): describe_time(written(model, "links", link.id).get("latency", "0 ms"))
+        for link in model.links
+    }
     for f in names:
         for src in functions[f].inputs:
             (ax, ay), (bx, by) = pos[src], pos[f]
@@ -293,10 +323,21 @@ def swimlanes(model: Model) -> str:
         fn = functions[f]
         as_written = written(model, "functions", f)
         size = 11.5 if text_width(fn.title, 11.5) <= FW - 10 else (FW - 10) / (len(fn.title) * 0.58)
-        out.append(el("a", rect(x, y0, FW, FH, rx="5", fill="#ffffff", stroke=INK, stroke_width="1.1")
-                      + text_el(x + 8, y0 + 17, fn.title, font_weight="bold", font_size=f"{size:.1f}", fill=INK)
-                      + text_el(x + 8, y0 + 34, describe_activation(fn, as_written), font_size="10.5", fill=INK)
-                      + text_el(x + 8, y0 + 50, f"execution {describe_time(as_written.get('execution', '0 ms'))}",
-                                font_size="10.5", fill=MUTED), href="#" + anchor("function", f)))
+        out.append(
+            el(
+                "a",
+                rect(x, y0, FW, FH, rx="5", fill="#ffffff", stroke=INK, stroke_width="1.1")
+                + text_el(x + 8, y0 + 17, fn.title, font_weight="bold", font_size=f"{size:.1f}", fill=INK)
+                + text_el(x + 8, y0 + 34, describe_activation(fn, as_written), font_size="10.5", fill=INK)
+                + text_el(
+                    x + 8,
+                    y0 + 50,
+                    f"execution {describe_time(as_written.get('execution', '0 ms'))}",
+                    font_size="10.5",
+                    fill=MUTED,
+                ),
+                href="#" + anchor("function", f),
+            )
+        )
     title = "Architecture: functions on components (swim lanes)"
     return svg(width, y + 4, title, "".join(out), "Functions per component with activation and execution time.")

@@ -24,8 +24,14 @@ from aebcheck.report.ids import anchor, figure_file
 from aebcheck.report.source import Source
 from aebcheck.report.timeline import chain_steps, counterexample_figure, time_origin
 
-SUMMARY_KEYS = (("min", "min"), ("p1", "1st percentile"), ("p50", "median"), ("p99", "99th percentile"),
-                ("max", "max"), ("mean", "mean"))
+SUMMARY_KEYS = (
+    ("min", "min"),
+    ("p1", "1st percentile"),
+    ("p50", "median"),
+    ("p99", "99th percentile"),
+    ("max", "max"),
+    ("mean", "mean"),
+)
 
 
 def limits(entry: RequirementResult) -> tuple[float | None, float | None]:
@@ -57,9 +63,19 @@ def histogram_figure(entry: RequirementResult) -> dict[str, str] | None:
     lower, upper = limits(entry)
     term = measured_term(entry)
     title = f"{entry.id}: {term} over {entry.runs} runs"
-    svg = figures.histogram(hist.edges, hist.counts, quantity=term, unit=entry.quantity.unit,
-                            title=title, lower=lower, upper=upper, median=entry.summary.p50,
-                            runs=entry.runs, violations=entry.violations, missing=entry.missing)
+    svg = figures.histogram(
+        hist.edges,
+        hist.counts,
+        quantity=term,
+        unit=entry.quantity.unit,
+        title=title,
+        lower=lower,
+        upper=upper,
+        median=entry.summary.p50,
+        runs=entry.runs,
+        violations=entry.violations,
+        missing=entry.missing,
+    )
     return _figure(anchor("req", entry.id) + "-histogram", title, svg)
 
 
@@ -76,24 +92,43 @@ def evidence_entry(entry: RequirementResult, source: Source) -> dict[str, Any]:
     shown = [c for c in causes if c["p_budget_given_violation"] is not None]
     if shown:
         title = f"{entry.id}: budgets violated together with it"
-        cause_fig = _figure(anchor("req", entry.id) + "-root-causes", title, figures.bar_chart(
-            [c["budget"] for c in shown], [c["p_budget_given_violation"] for c in shown], title=title,
-            axis=f"P(budget violated | {entry.id} violated) [%]",
-            reference=[c["p_budget_given_no_violation"] or 0.0 for c in shown],
-            reference_label="given it is not violated"))
+        cause_fig = _figure(
+            anchor("req", entry.id) + "-root-causes",
+            title,
+            figures.bar_chart(
+                [c["budget"] for c in shown],
+                [c["p_budget_given_violation"] for c in shown],
+                title=title,
+                axis=f"P(budget violated | {entry.id} violated) [%]",
+                reference=[c["p_budget_given_no_violation"] or 0.0 for c in shown],
+                reference_label="given it is not violated",
+            ),
+        )
     # the most explanatory budget (root causes come ordered) that goes with the violations
     top = next((c for c in causes if c["both"] and (c["lift"] or 0) > 1.0), None)
     check = next((x for x in results.crosscheck if x.requirement == entry.id), None)
     return {
         "counterexample": counterexample_entry(entry.id, source),
-        "id": entry.id, "anchor": anchor("req", entry.id), "entry": entry,
+        "id": entry.id,
+        "anchor": anchor("req", entry.id),
+        "entry": entry,
         "top_cause": {**top, "title": reqs[top["budget"]].title} if top else None,
-        "check": check, "analytic_anchor": anchor("sec", "analytic"),
-        "title": spec.title, "text": spec.text, "level": spec.level, "rationale": spec.rationale,
-        "term": measured_term(entry), "unit": entry.quantity.unit,
-        "summary": [{"label": label, "value": getattr(entry.summary, key)} for key, label in SUMMARY_KEYS
-                    if getattr(entry.summary, key) is not None],
-        "histogram": histogram_figure(entry), "root_causes": causes, "root_cause_figure": cause_fig,
+        "check": check,
+        "analytic_anchor": anchor("sec", "analytic"),
+        "title": spec.title,
+        "text": spec.text,
+        "level": spec.level,
+        "rationale": spec.rationale,
+        "term": measured_term(entry),
+        "unit": entry.quantity.unit,
+        "summary": [
+            {"label": label, "value": getattr(entry.summary, key)}
+            for key, label in SUMMARY_KEYS
+            if getattr(entry.summary, key) is not None
+        ],
+        "histogram": histogram_figure(entry),
+        "root_causes": causes,
+        "root_cause_figure": cause_fig,
         "parents": [{"id": p, "anchor": anchor("req" if p in reqs else "para", p)} for p in spec.derives_from],
     }
 
@@ -112,13 +147,21 @@ def counterexample_entry(rid: str, source: Source) -> dict[str, Any] | None:
     start, stop = cx.window
     first_id, first = time_origin(steps, black, ("the window start", start))  # as in the figure
     order = {sid: k for k, sid in enumerate(black)}
-    rows = [{"step": sid, "at": None if t < 0 else (t - first) / 1e6, "drawn": t >= 0 and start <= t <= stop}
-            for sid, t in sorted(steps.items(), key=lambda kv: (kv[1] < 0, kv[1], order.get(kv[0], len(order))))]
-    command = replay_command(results.model.path, cx.run, results.seed, results.model.overrides,
-                             btf=f"run-{cx.run}.btf")
-    return {"run": cx.run, "seed": results.seed, "value": cx.value, "unit": cx.unit,
-            "figure": figure, "steps": rows, "first": first_id,
-            "command": command}
+    rows = [
+        {"step": sid, "at": None if t < 0 else (t - first) / 1e6, "drawn": t >= 0 and start <= t <= stop}
+        for sid, t in sorted(steps.items(), key=lambda kv: (kv[1] < 0, kv[1], order.get(kv[0], len(order))))
+    ]
+    command = replay_command(results.model.path, cx.run, results.seed, results.model.overrides, btf=f"run-{cx.run}.btf")
+    return {
+        "run": cx.run,
+        "seed": results.seed,
+        "value": cx.value,
+        "unit": cx.unit,
+        "figure": figure,
+        "steps": rows,
+        "first": first_id,
+        "command": command,
+    }
 
 
 def budget_paths(model: Model) -> list[dict[str, Any]]:
@@ -126,14 +169,28 @@ def budget_paths(model: Model) -> list[dict[str, Any]]:
     the budgets along a path summed against the end-to-end limit)."""
     out = []
     for p in paths_of(model):
-        out.append({"requirement": p.requirement, "anchor": anchor("req", p.requirement),
-                    "steps": list(p.steps), "limit": format_ns(p.limit_ns), "sum": format_ns(p.sum_ns),
-                    "slack": format_ns(p.slack_ns), "exceeded": p.exceeded,
-                    "segments": [{"from": s.from_step, "to": s.to_step, "budget": s.budget,
-                                  "anchor": anchor("req", s.budget) if s.budget else None,
-                                  "max": format_ns(s.max_ns) if s.max_ns is not None else None}
-                                 for s in p.segments],
-                    "unbudgeted": [f"{s.from_step} \u2192 {s.to_step}" for s in p.unbudgeted]})
+        out.append(
+            {
+                "requirement": p.requirement,
+                "anchor": anchor("req", p.requirement),
+                "steps": list(p.steps),
+                "limit": format_ns(p.limit_ns),
+                "sum": format_ns(p.sum_ns),
+                "slack": format_ns(p.slack_ns),
+                "exceeded": p.exceeded,
+                "segments": [
+                    {
+                        "from": s.from_step,
+                        "to": s.to_step,
+                        "budget": s.budget,
+                        "anchor": anchor("req", s.budget) if s.budget else None,
+                        "max": format_ns(s.max_ns) if s.max_ns is not None else None,
+                    }
+                    for s in p.segments
+                ],
+                "unbudgeted": [f"{s.from_step} \u2192 {s.to_step}" for s in p.unbudgeted],
+            }
+        )
     return out
 
 
@@ -144,9 +201,18 @@ def budget_section(source: Source) -> dict[str, Any]:
     for entry in source.results.budgets:
         spec = reqs[entry.id]
         lower, upper = limits(entry)
-        rows.append({"id": entry.id, "anchor": anchor("req", entry.id), "title": spec.title,
-                     "entry": entry, "lower": lower, "upper": upper, "unit": entry.quantity.unit,
-                     "summary": entry.summary,
-                     "parents": [{"id": p, "anchor": anchor("req", p)} for p in spec.derives_from],
-                     "histogram": histogram_figure(entry)})
+        rows.append(
+            {
+                "id": entry.id,
+                "anchor": anchor("req", entry.id),
+                "title": spec.title,
+                "entry": entry,
+                "lower": lower,
+                "upper": upper,
+                "unit": entry.quantity.unit,
+                "summary": entry.summary,
+                "parents": [{"id": p, "anchor": anchor("req", p)} for p in spec.derives_from],
+                "histogram": histogram_figure(entry),
+            }
+        )
     return {"rows": rows, "paths": budget_paths(source.model)}

@@ -66,8 +66,17 @@ def legend(items: list[tuple[str, str]], x: float, y: float) -> str:
     for kind, label in items:
         if kind in ("ok", "bad", "zone"):
             fill = {"ok": OK_FILL, "bad": BAD_FILL, "zone": BAD_ZONE}[kind]
-            out.append(rect(cx, y - 9, 12, 12, fill=fill, stroke=BAD_FILL if kind == "zone" else None,
-                            stroke_width="0.8" if kind == "zone" else None))
+            out.append(
+                rect(
+                    cx,
+                    y - 9,
+                    12,
+                    12,
+                    fill=fill,
+                    stroke=BAD_FILL if kind == "zone" else None,
+                    stroke_width="0.8" if kind == "zone" else None,
+                )
+            )
         else:
             dash = "5 3" if kind == "limit" else "2 2"
             color = INK if kind == "limit" else ACCENT
@@ -77,10 +86,20 @@ def legend(items: list[tuple[str, str]], x: float, y: float) -> str:
     return "".join(out)
 
 
-def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, unit: str,
-              title: str, lower: float | None = None, upper: float | None = None,
-              median: float | None = None, runs: int | None = None,
-              violations: int | None = None, missing: int = 0) -> str:
+def histogram(
+    edges: Sequence[float],
+    counts: Sequence[int],
+    *,
+    quantity: str,
+    unit: str,
+    title: str,
+    lower: float | None = None,
+    upper: float | None = None,
+    median: float | None = None,
+    runs: int | None = None,
+    violations: int | None = None,
+    missing: int = 0,
+) -> str:
     """A histogram of ``counts`` over bins ``edges`` (values in ``unit``).
 
     ``lower``/``upper`` are the constraint's allowed bounds in the same unit:
@@ -100,6 +119,7 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
 
     W, H, L, R, T, B = 760.0, 346.0, 70.0, 20.0, 62.0, 58.0
     pw, ph = W - L - R, H - T - B
+
     def xs(v: float) -> float:
         return L + (v - lo_v) / (hi_v - lo_v) * pw
 
@@ -108,15 +128,18 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
     # a log axis when a linear one would flatten the tail (where violations usually sit)
     logy = ymax >= 100 and min(positive) * 50 < ymax
     if logy:
-        yt = [0.0] + [10.0 ** k for k in range(0, math.ceil(math.log10(ymax * 1.05)) + 1)]
+        yt = [0.0] + [10.0**k for k in range(0, math.ceil(math.log10(ymax * 1.05)) + 1)]
+
         def ys(c: float) -> float:
             return T + ph - math.log10(1 + c) / math.log10(1 + yt[-1]) * ph
     else:
         yt = nice_ticks(0, ymax * 1.08, 5)
         if yt[-1] < ymax * 1.02:  # the top tick must clear the highest bar
             yt.append(yt[-1] + (yt[1] - yt[0] if len(yt) > 1 else ymax))
+
         def ys(c: float) -> float:
             return T + ph - c / yt[-1] * ph
+
     xt = [v for v in nice_ticks(lo_v, hi_v, 8) if lo_v <= v <= hi_v]
 
     body = [rect(L, T, pw, ph, fill="#ffffff", stroke="none")]
@@ -150,8 +173,17 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
             body.append(line(x, T - 4, x, T + ph, stroke=INK, stroke_width="2", stroke_dasharray="5 3"))
             label = f"limit {op} {fmt_value(bound * f)} {shown_unit}"
             right = x + 5 + text_width(label, 11) * 1.1 > L + pw  # keep the label inside the plot
-            body.append(text_el(x - 5 if right else x + 5, T + 10, label, fill=INK, font_size="11",
-                                font_weight="bold", text_anchor="end" if right else None))
+            body.append(
+                text_el(
+                    x - 5 if right else x + 5,
+                    T + 10,
+                    label,
+                    fill=INK,
+                    font_size="11",
+                    font_weight="bold",
+                    text_anchor="end" if right else None,
+                )
+            )
     if limits:
         entries.append(("limit", "limit"))
     if median is not None:
@@ -166,9 +198,20 @@ def histogram(edges: Sequence[float], counts: Sequence[int], *, quantity: str, u
         note.append(f"{missing} runs without the step (not shown)")
     if note:
         body.append(text_el(L, 40, "; ".join(note), fill=MUTED, font_size="11"))
-    body.append(text_el(L + pw / 2, H - 12, f"{quantity} [{shown_unit}]", text_anchor="middle", fill=INK, font_size="12.5"))
-    body.append(text_el(18, T + ph / 2, "runs (log scale)" if logy else "runs", text_anchor="middle", fill=INK, font_size="12.5",
-                        transform=f"rotate(-90 18 {num(T + ph / 2)})"))
+    body.append(
+        text_el(L + pw / 2, H - 12, f"{quantity} [{shown_unit}]", text_anchor="middle", fill=INK, font_size="12.5")
+    )
+    body.append(
+        text_el(
+            18,
+            T + ph / 2,
+            "runs (log scale)" if logy else "runs",
+            text_anchor="middle",
+            fill=INK,
+            font_size="12.5",
+            transform=f"rotate(-90 18 {num(T + ph / 2)})",
+        )
+    )
     desc = f"Histogram of {quantity} in {shown_unit} over {sum(counts)} runs."
     return svg(W, H, title, "".join(body), desc)
 
@@ -188,6 +231,7 @@ def rate_chart(rows: Sequence[Mapping[str, Any]], title: str) -> str:
     xt = nice_ticks(0, top, 6)
     if xt[-1] < top:  # the last tick ends the axis: it must clear the longest bar and whisker
         xt.append(round(xt[-1] + (xt[1] - xt[0] if len(xt) > 1 else top), 12))
+
     def xs(p: float) -> float:
         return L + p / xt[-1] * pw
 
@@ -195,21 +239,24 @@ def rate_chart(rows: Sequence[Mapping[str, Any]], title: str) -> str:
     body = []
     for v in xt:
         body.append(line(xs(v), T - 6, xs(v), T + rowh * len(rows), stroke=GRID, stroke_width="1"))
-        body.append(text_el(xs(v), T + rowh * len(rows) + 16, tick_label(v, xt), text_anchor="middle",
-                            fill=INK, font_size="11"))
+        body.append(
+            text_el(xs(v), T + rowh * len(rows) + 16, tick_label(v, xt), text_anchor="middle", fill=INK, font_size="11")
+        )
     for i, r in enumerate(rows):
         y = T + i * rowh
         body.append(text_el(L - 10, y + rowh / 2 + 4, r["id"], text_anchor="end", fill=INK, font_size="11.5"))
-        body.append(rect(L, y + 6, xs(r["rate"] * 100) - L, rowh - 12,
-                         fill=colour.get(r["verdict"], "#9aa5b1")))
+        body.append(rect(L, y + 6, xs(r["rate"] * 100) - L, rowh - 12, fill=colour.get(r["verdict"], "#9aa5b1")))
         lo, hi = (xs(p * 100) for p in r["interval"])
         cy = y + rowh / 2
         body.append(line(lo, cy, hi, cy, stroke=INK, stroke_width="1.4"))
         body.append(line(lo, cy - 5, lo, cy + 5, stroke=INK, stroke_width="1.4"))
         body.append(line(hi, cy - 5, hi, cy + 5, stroke=INK, stroke_width="1.4"))
         mx = xs(r["max_rate"] * 100)
-        body.append(polygon([(mx, cy - 6), (mx + 5, cy), (mx, cy + 6), (mx - 5, cy)], fill=ACCENT,
-                            stroke=INK, stroke_width="0.8"))
+        body.append(
+            polygon(
+                [(mx, cy - 6), (mx + 5, cy), (mx, cy + 6), (mx - 5, cy)], fill=ACCENT, stroke=INK, stroke_width="0.8"
+            )
+        )
     body.append(line(L, T - 6, L, T + rowh * len(rows), stroke=INK, stroke_width="1.2"))
     body.append(text_el(L + pw / 2, H - 8, "violation rate [%]", text_anchor="middle", fill=INK, font_size="12.5"))
     legend_y = 18
@@ -222,14 +269,27 @@ def rate_chart(rows: Sequence[Mapping[str, Any]], title: str) -> str:
     body.append(line(cx, legend_y - 3, cx + 16, legend_y - 3, stroke=INK, stroke_width="1.4"))
     body.append(text_el(cx + 20, legend_y + 1, "confidence interval", fill=INK, font_size="11.5"))
     cx += 20 + text_width("confidence interval", 11.5) + 16
-    body.append(polygon([(cx + 6, legend_y - 9), (cx + 11, legend_y - 3), (cx + 6, legend_y + 3),
-                         (cx + 1, legend_y - 3)], fill=ACCENT, stroke=INK, stroke_width="0.8"))
+    body.append(
+        polygon(
+            [(cx + 6, legend_y - 9), (cx + 11, legend_y - 3), (cx + 6, legend_y + 3), (cx + 1, legend_y - 3)],
+            fill=ACCENT,
+            stroke=INK,
+            stroke_width="0.8",
+        )
+    )
     body.append(text_el(cx + 16, legend_y + 1, "accepted maximum", fill=INK, font_size="11.5"))
     return svg(W, H, title, "".join(body), "Violation rate per requirement with its confidence interval.")
 
 
-def bar_chart(labels: Sequence[str], values: Sequence[float], *, title: str, axis: str,
-              reference: Sequence[float] | None = None, reference_label: str = "") -> str:
+def bar_chart(
+    labels: Sequence[str],
+    values: Sequence[float],
+    *,
+    title: str,
+    axis: str,
+    reference: Sequence[float] | None = None,
+    reference_label: str = "",
+) -> str:
     """Horizontal bars of ``values`` (fractions, shown in %); optional lighter
     ``reference`` bars drawn beneath (e.g. the unconditional rate)."""
     if not labels or len(labels) != len(values):
@@ -240,22 +300,27 @@ def bar_chart(labels: Sequence[str], values: Sequence[float], *, title: str, axi
     H = T + rowh * len(labels) + 44
     pw = W - L - R
     xt = nice_ticks(0, 100, 5)
+
     def xs(p: float) -> float:
         return L + p / 100 * pw
 
     body = []
     for v in xt:
         body.append(line(xs(v), T - 4, xs(v), T + rowh * len(labels), stroke=GRID, stroke_width="1"))
-        body.append(text_el(xs(v), T + rowh * len(labels) + 16, tick_label(v, xt), text_anchor="middle",
-                            fill=INK, font_size="11"))
+        body.append(
+            text_el(
+                xs(v), T + rowh * len(labels) + 16, tick_label(v, xt), text_anchor="middle", fill=INK, font_size="11"
+            )
+        )
     for i, (label, value) in enumerate(zip(labels, values, strict=True)):
         y = T + i * rowh
         body.append(text_el(L - 10, y + rowh / 2 + 4, label, text_anchor="end", fill=INK, font_size="11.5"))
         if reference is not None:
             body.append(rect(L, y + 4, xs(reference[i] * 100) - L, rowh - 8, fill="#c5cdd6"))
         body.append(rect(L, y + 8, xs(value * 100) - L, rowh - 16, fill=BAD_FILL))
-        body.append(text_el(xs(value * 100) + 6, y + rowh / 2 + 4, f"{fmt_value(value * 100, 3)} %",
-                            fill=INK, font_size="11"))
+        body.append(
+            text_el(xs(value * 100) + 6, y + rowh / 2 + 4, f"{fmt_value(value * 100, 3)} %", fill=INK, font_size="11")
+        )
     body.append(line(L, T - 4, L, T + rowh * len(labels), stroke=INK, stroke_width="1.2"))
     body.append(text_el(L + pw / 2, H - 8, axis, text_anchor="middle", fill=INK, font_size="12.5"))
     body.append(rect(L, 9, 12, 12, fill=BAD_FILL))

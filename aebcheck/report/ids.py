@@ -39,5 +39,5 @@ def figure_file(name: str) -> str:
     safe = _UNSAFE.sub("-", str(name)).strip("-") or "x"
     if len(safe) > NAME_MAX:
         digest = hashlib.sha256(str(name).encode("utf-8", "surrogatepass")).hexdigest()[:12]
-        safe = f"{safe[:NAME_MAX - 13]}-{digest}"
+        safe = f"{safe[: NAME_MAX - 13]}-{digest}"
     return f"figures/{safe}.svg"

@@ -35,9 +35,11 @@ def _outcome(entry: RequirementResult) -> str:
 
 
 def _message(entry: RequirementResult) -> str:
-    return (f"{entry.constraint.formal}: {entry.violations} of {entry.runs} runs violate "
-            f"(rate {percent(entry.violation_rate)}, {percent(entry.confidence)} interval "
-            f"{interval(entry.interval)}; accepted at most {percent(entry.max_violation_rate)})")
+    return (
+        f"{entry.constraint.formal}: {entry.violations} of {entry.runs} runs violate "
+        f"(rate {percent(entry.violation_rate)}, {percent(entry.confidence)} interval "
+        f"{interval(entry.interval)}; accepted at most {percent(entry.max_violation_rate)})"
+    )
 
 
 def junit_xml(results: Results | Mapping[str, Any]) -> bytes:
@@ -58,25 +60,42 @@ def junit_xml(results: Results | Mapping[str, Any]) -> bytes:
     total = {**counts, "tests": counts["tests"] + len(checks), "errors": counts["errors"] + disagree}
     root = ET.Element("testsuites", {"name": f"aebcheck {name}", **_attrs(total), "time": "0"})
     timestamp = r.created.rstrip("Z") or "1970-01-01T00:00:00"
-    suite = ET.SubElement(root, "testsuite", {"name": name, **_attrs(counts), "time": "0", "timestamp": timestamp,
-                                              "hostname": "aebcheck", "id": "0", "package": name})
+    suite = ET.SubElement(
+        root,
+        "testsuite",
+        {
+            "name": name,
+            **_attrs(counts),
+            "time": "0",
+            "timestamp": timestamp,
+            "hostname": "aebcheck",
+            "id": "0",
+            "package": name,
+        },
+    )
     props = ET.SubElement(suite, "properties")
-    for key, value in (("seed", r.seed), ("runs", r.runs), ("model_sha256", r.model.sha256),
-                       ("model_path", r.model.path), ("tool", f"{r.tool.name} {r.tool.version}")):
+    for key, value in (
+        ("seed", r.seed),
+        ("runs", r.runs),
+        ("model_sha256", r.model.sha256),
+        ("model_path", r.model.path),
+        ("tool", f"{r.tool.name} {r.tool.version}"),
+    ):
         ET.SubElement(props, "property", {"name": key, "value": str(value)})
     for group, e in entries:
-        case = ET.SubElement(suite, "testcase", {"classname": name, "name": e.id, "time": "0",
-                                                 "file": r.model.path})
+        case = ET.SubElement(suite, "testcase", {"classname": name, "name": e.id, "time": "0", "file": r.model.path})
         outcome = _outcome(e)
         if outcome == "failure":
-            ET.SubElement(case, "failure", {"message": _message(e), "type": "RequirementViolated"}).text = \
-                f"{e.id} ({e.level}, {group}): {e.title}\n{_message(e)}"
+            ET.SubElement(
+                case, "failure", {"message": _message(e), "type": "RequirementViolated"}
+            ).text = f"{e.id} ({e.level}, {group}): {e.title}\n{_message(e)}"
         elif outcome == "skipped":
             more = f"; about {e.runs_to_decide} runs would decide" if e.runs_to_decide else ""
             ET.SubElement(case, "skipped", {"message": f"inconclusive: {_message(e)}{more}"})
         elif outcome == "error":
-            ET.SubElement(case, "error", {"message": f"not evaluable: {e.id} has no evaluated run",
-                                          "type": "NotEvaluable"})
+            ET.SubElement(
+                case, "error", {"message": f"not evaluable: {e.id} has no evaluated run", "type": "NotEvaluable"}
+            )
         ET.SubElement(case, "system-out").text = _message(e)
     if checks:
         _crosscheck_suite(root, name, timestamp, checks, disagree)
@@ -89,20 +108,31 @@ def _attrs(counts: Mapping[str, int]) -> dict[str, str]:
     return {k: str(counts[k]) for k in ("tests", "failures", "errors", "skipped")}
 
 
-def _crosscheck_suite(root: ET.Element, name: str, timestamp: str, checks: Sequence[CrossCheck],
-                      disagree: int) -> None:
+def _crosscheck_suite(root: ET.Element, name: str, timestamp: str, checks: Sequence[CrossCheck], disagree: int) -> None:
     """The ``<name> analytic cross-check`` suite: a testcase per exact probability."""
     counts = {"tests": len(checks), "failures": 0, "errors": disagree, "skipped": 0}
-    suite = ET.SubElement(root, "testsuite", {"name": f"{name} analytic cross-check", **_attrs(counts), "time": "0",
-                                              "timestamp": timestamp, "hostname": "aebcheck", "id": "1",
-                                              "package": name})
+    suite = ET.SubElement(
+        root,
+        "testsuite",
+        {
+            "name": f"{name} analytic cross-check",
+            **_attrs(counts),
+            "time": "0",
+            "timestamp": timestamp,
+            "hostname": "aebcheck",
+            "id": "1",
+            "package": name,
+        },
+    )
     for c in checks:
-        case = ET.SubElement(suite, "testcase", {"classname": f"{name}.crosscheck", "name": c.requirement,
-                                                 "time": "0"})
-        text = (f"exact {percent(c.exact)} (error bound {c.error_bound:.1e}) vs simulated "
-                f"{c.violations} of {c.runs} = {percent(c.violation_rate)}, "
-                f"{percent(c.confidence)} interval {interval(c.interval)}")
+        case = ET.SubElement(suite, "testcase", {"classname": f"{name}.crosscheck", "name": c.requirement, "time": "0"})
+        text = (
+            f"exact {percent(c.exact)} (error bound {c.error_bound:.1e}) vs simulated "
+            f"{c.violations} of {c.runs} = {percent(c.violation_rate)}, "
+            f"{percent(c.confidence)} interval {interval(c.interval)}"
+        )
         if not c.agrees:
-            ET.SubElement(case, "error", {"message": f"analytic and simulated disagree: {text}",
-                                          "type": "CrossCheckDisagreement"})
+            ET.SubElement(
+                case, "error", {"message": f"analytic and simulated disagree: {text}", "type": "CrossCheckDisagreement"}
+            )
         ET.SubElement(case, "system-out").text = text

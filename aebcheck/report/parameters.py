@@ -24,8 +24,12 @@ _DIMENSIONS = tuple(UNITS)
 _NOT_PARAMETERS = {"aebcheck", "title", "text", "description", "series", "name", "extends"}
 #: top-level sections in the order a reader expects them, with a heading each
 SECTIONS = {
-    "scenario": "Scenario", "vehicle": "Vehicle", "functions": "Functions", "links": "Links",
-    "requirements": "Requirements and acceptance", "simulation": "Simulation",
+    "scenario": "Scenario",
+    "vehicle": "Vehicle",
+    "functions": "Functions",
+    "links": "Links",
+    "requirements": "Requirements and acceptance",
+    "simulation": "Simulation",
 }
 
 
@@ -96,8 +100,20 @@ def parameters(model: Model) -> list[Parameter]:
             owner = path[1] if has_owner else ""
             name = "/".join(path[2:] if has_owner else path[1:])
             ptr = "/" + "/".join(_escape(p) for p in path)
-            found.append(Parameter(ptr, section, owner, name, str(value), kind[0], kind[1], kind[2],
-                                   description=_describe(model, path), written_at=origins.get(ptr, "")))
+            found.append(
+                Parameter(
+                    ptr,
+                    section,
+                    owner,
+                    name,
+                    str(value),
+                    kind[0],
+                    kind[1],
+                    kind[2],
+                    description=_describe(model, path),
+                    written_at=origins.get(ptr, ""),
+                )
+            )
         if section == "functions":
             found.extend(_defaults(model))
     return found
@@ -130,10 +146,20 @@ def _defaults(model: Model) -> list[Parameter]:
                 assert isinstance(value, (int, float))
                 si_value = value / 1e9 if param.dimension == "time" else float(value)
                 unit = "s" if param.dimension == "time" else SI_UNIT.get(param.dimension, "")
-                out.append(Parameter(f"/functions/{_escape(fn.id)}/params/{_escape(param.name)}{suffix}", "functions",
-                                     fn.id, f"params/{param.name}{suffix}", format_value(value, param.dimension),
-                                     param.dimension, si_value, unit, origin=f"default of {behavior.name}",
-                                     description=param.description))
+                out.append(
+                    Parameter(
+                        f"/functions/{_escape(fn.id)}/params/{_escape(param.name)}{suffix}",
+                        "functions",
+                        fn.id,
+                        f"params/{param.name}{suffix}",
+                        format_value(value, param.dimension),
+                        param.dimension,
+                        si_value,
+                        unit,
+                        origin=f"default of {behavior.name}",
+                        description=param.description,
+                    )
+                )
     return out
 
 

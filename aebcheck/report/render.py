@@ -50,7 +50,7 @@ def md_escape(value: Any) -> Markup:
     text = _MD_SPECIAL.sub(r"\\\1", text)  # the entities' '&', '#' and ';' are not special
     lead = _MD_LEADING.match(text)
     if lead:  # a digit cannot be escaped: an ordered list marker's '.' or ')' after it can
-        text = text[:lead.end()] + "\\" + text[lead.end():] if text[0].isdigit() else "\\" + text
+        text = text[: lead.end()] + "\\" + text[lead.end() :] if text[0].isdigit() else "\\" + text
     return Markup(text)
 
 
@@ -103,11 +103,21 @@ def environment(fmt: str) -> jinja2.Environment:
     ``format`` and ``anchor``. Shared by every template under ``templates/``."""
     env = jinja2.Environment(
         loader=jinja2.PackageLoader("aebcheck.report", "templates"),
-        autoescape=True, undefined=jinja2.StrictUndefined,
-        trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True,
+        autoescape=True,
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
     )
-    env.filters.update(md=md_escape, md_code_block=md_code_block, md_url=md_url, formal=pretty_formal,
-                       percent=percent, number=number, interval=interval)
+    env.filters.update(
+        md=md_escape,
+        md_code_block=md_code_block,
+        md_url=md_url,
+        formal=pretty_formal,
+        percent=percent,
+        number=number,
+        interval=interval,
+    )
     env.globals.update(format=fmt, anchor=anchor)
     return env
 

@@ -42,8 +42,9 @@ class Source:
         try:
             model = model_from_document(typed.model.document, source=typed.model.path, origins=typed.model.origins)
         except ModelError as exc:  # as the results check words the snapshot's problems
-            raise ResultsError(problems=[("/model/document" + p.pointer, f"the model snapshot: {p.message}")
-                                         for p in exc.problems]) from None
+            raise ResultsError(
+                problems=[("/model/document" + p.pointer, f"the model snapshot: {p.message}") for p in exc.problems]
+            ) from None
         return cls(results=typed, model=model)
 
 

@@ -22,8 +22,7 @@ FONT = "DejaVu Sans, Helvetica, Arial, sans-serif"
 
 def esc(text: object) -> str:
     """Escape text for XML character data and double-quoted attributes."""
-    return (str(text).replace("&", "&amp;").replace("<", "&lt;")
-            .replace(">", "&gt;").replace('"', "&quot;"))
+    return str(text).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;")
 
 
 def num(x: float) -> str:
@@ -71,8 +70,16 @@ def polygon(points: Iterable[tuple[float, float]], **attrs: object) -> str:
     return el("polygon", points=" ".join(f"{num(x)},{num(y)}" for x, y in points), **attrs)
 
 
-def arrow(x1: float, y1: float, x2: float, y2: float, color: str = INK, width: float = 1.2,
-          head: float = 7.0, dash: str | None = None) -> str:
+def arrow(
+    x1: float,
+    y1: float,
+    x2: float,
+    y2: float,
+    color: str = INK,
+    width: float = 1.2,
+    head: float = 7.0,
+    dash: str | None = None,
+) -> str:
     """A straight arrow from (x1, y1) to the tip (x2, y2), head drawn as a polygon."""
     length = math.hypot(x2 - x1, y2 - y1)
     if length == 0:
@@ -80,16 +87,29 @@ def arrow(x1: float, y1: float, x2: float, y2: float, color: str = INK, width: f
     ux, uy = (x2 - x1) / length, (y2 - y1) / length
     bx, by = x2 - ux * head, y2 - uy * head  # base of the head
     px, py = -uy * head * 0.45, ux * head * 0.45
-    return (line(x1, y1, bx, by, stroke=color, stroke_width=float(width), stroke_dasharray=dash)
-            + polygon([(x2, y2), (bx + px, by + py), (bx - px, by - py)], fill=color))
+    return line(x1, y1, bx, by, stroke=color, stroke_width=float(width), stroke_dasharray=dash) + polygon(
+        [(x2, y2), (bx + px, by + py), (bx - px, by - py)], fill=color
+    )
 
 
 def svg(width: float, height: float, title: str, body: str, desc: str = "") -> str:
     """The root element; scales to its container, with an accessible title."""
     head = el("title", esc(title)) + (el("desc", esc(desc)) if desc else "")
-    return el("svg", head + body, xmlns="http://www.w3.org/2000/svg",
-              viewBox=f"0 0 {num(width)} {num(height)}", width=num(width), height=num(height),
-              role="img", font_family=FONT, font_size="12", class_="figure") + "\n"
+    return (
+        el(
+            "svg",
+            head + body,
+            xmlns="http://www.w3.org/2000/svg",
+            viewBox=f"0 0 {num(width)} {num(height)}",
+            width=num(width),
+            height=num(height),
+            role="img",
+            font_family=FONT,
+            font_size="12",
+            class_="figure",
+        )
+        + "\n"
+    )
 
 
 def text_width(content: str, size: float) -> float:

@@ -42,13 +42,25 @@ from aebcheck.report.write import owned_by
 SERIES = (OK_FILL, ACCENT, "#009e73", "#cc79a7", MUTED, "#56b4e9")
 VERDICT_FILL = {"pass": OK_FILL, "fail": BAD_FILL, "inconclusive": "#9aa5b1"}
 #: the sweep dossier's sections, as the main dossier's (anchor, title)
-SECTIONS = tuple({"id": sid, "anchor": anchor("sec", sid), "title": title} for sid, title in (
-    ("sweep", "Sweep"), ("verdicts", "Verdicts per configuration"),
-    ("budgets", "Budgets per configuration (diagnostics)"), ("figures", "Violation rate against the lever")))
+SECTIONS = tuple(
+    {"id": sid, "anchor": anchor("sec", sid), "title": title}
+    for sid, title in (
+        ("sweep", "Sweep"),
+        ("verdicts", "Verdicts per configuration"),
+        ("budgets", "Budgets per configuration (diagnostics)"),
+        ("figures", "Violation rate against the lever"),
+    )
+)
 
 
-def lever_chart(series: Sequence[Mapping[str, Any]], *, title: str, axis: str, max_rate: float,
-                categories: Sequence[str] | None = None) -> str:
+def lever_chart(
+    series: Sequence[Mapping[str, Any]],
+    *,
+    title: str,
+    axis: str,
+    max_rate: float,
+    categories: Sequence[str] | None = None,
+) -> str:
     """Violation rate (fractions, shown in %) against a lever.
 
     ``series``: dicts with ``label`` and ``points``: dicts with ``x`` (lever
@@ -73,6 +85,7 @@ def lever_chart(series: Sequence[Mapping[str, Any]], *, title: str, axis: str, m
     yt = nice_ticks(0.0, max(top, 1e-3), 5)
     if yt[-1] < top:  # nice_ticks stops at the last tick inside the range: the axis must cover it
         yt.append(round(yt[-1] + (yt[1] - yt[0]), 12))
+
     def xs(x: float) -> float:
         return L + (float(x) - x_lo) / (x_hi - x_lo) * pw
 
@@ -91,22 +104,48 @@ def lever_chart(series: Sequence[Mapping[str, Any]], *, title: str, axis: str, m
         colour = SERIES[k % len(SERIES)]
         pts = sorted(s["points"], key=lambda p: float(p["x"]))
         if len(pts) > 1:
-            band = ([(xs(p["x"]), ys(p["interval"][1])) for p in pts]
-                    + [(xs(p["x"]), ys(p["interval"][0])) for p in reversed(pts)])
+            band = [(xs(p["x"]), ys(p["interval"][1])) for p in pts] + [
+                (xs(p["x"]), ys(p["interval"][0])) for p in reversed(pts)
+            ]
             body.append(polygon(band, fill=colour, fill_opacity="0.18", stroke="none"))
-            body.append(el("polyline", points=" ".join(f"{xs(p['x']):.2f},{ys(p['rate']):.2f}" for p in pts),
-                           fill="none", stroke=colour, stroke_width="1.8"))
+            body.append(
+                el(
+                    "polyline",
+                    points=" ".join(f"{xs(p['x']):.2f},{ys(p['rate']):.2f}" for p in pts),
+                    fill="none",
+                    stroke=colour,
+                    stroke_width="1.8",
+                )
+            )
         for p in pts:
             x = xs(p["x"])
             body.append(line(x, ys(p["interval"][0]), x, ys(p["interval"][1]), stroke=colour, stroke_width="1.2"))
-            body.append(el("circle", cx=x, cy=ys(p["rate"]), r=4.0, fill=VERDICT_FILL.get(p["verdict"], MUTED),
-                           stroke=INK, stroke_width="0.8"))
+            body.append(
+                el(
+                    "circle",
+                    cx=x,
+                    cy=ys(p["rate"]),
+                    r=4.0,
+                    fill=VERDICT_FILL.get(p["verdict"], MUTED),
+                    stroke=INK,
+                    stroke_width="0.8",
+                )
+            )
     body.append(line(L, ys(max_rate), L + pw, ys(max_rate), stroke=INK, stroke_width="1.6", stroke_dasharray="5 3"))
     body.append(line(L, T, L, T + ph, stroke=INK, stroke_width="1.2"))
     body.append(line(L, T + ph, L + pw, T + ph, stroke=INK, stroke_width="1.2"))
     body.append(text_el(L + pw / 2, H - 10, axis, text_anchor="middle", fill=INK, font_size="12.5"))
-    body.append(text_el(16, T + ph / 2, "violation rate [%]", text_anchor="middle", fill=INK, font_size="12.5",
-                        transform=f"rotate(-90 16 {T + ph / 2:.2f})"))
+    body.append(
+        text_el(
+            16,
+            T + ph / 2,
+            "violation rate [%]",
+            text_anchor="middle",
+            fill=INK,
+            font_size="12.5",
+            transform=f"rotate(-90 16 {T + ph / 2:.2f})",
+        )
+    )
     limit = f"accepted maximum {fmt_value(max_rate * 100)} %"
     body.append(legend([("limit", limit)], L, 18))
     cx = L + 20 + text_width(limit, 11.5) + 18
@@ -120,8 +159,13 @@ def lever_chart(series: Sequence[Mapping[str, Any]], *, title: str, axis: str, m
             body.append(line(cx, 31, cx + 16, 31, stroke=SERIES[k % len(SERIES)], stroke_width="2"))
             body.append(text_el(cx + 20, 35, s["label"], fill=INK, font_size="10.5"))
             cx += 20 + text_width(s["label"], 10.5) + 14
-    return svg(W, H, title, "".join(body), "Violation rate against the lever with its confidence band "
-               "and the accepted maximum.")
+    return svg(
+        W,
+        H,
+        title,
+        "".join(body),
+        "Violation rate against the lever with its confidence band and the accepted maximum.",
+    )
 
 
 def _x_lever(levers: Sequence[Mapping[str, Any]]) -> int:
@@ -151,15 +195,32 @@ def figures(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
             for c in doc["configurations"]:
                 if all(c["values"][p] == v for p, v in fixed.items()):
                     d = next(r for r in c["requirements"] if r["id"] == req["id"])
-                    pts.append({"x": position[c["values"][xl["path"]]], "rate": d["violation_rate"],
-                                "interval": d["interval"], "verdict": d["verdict"]})
-            series.append({"label": ", ".join(f"{p.rsplit('.', 1)[-1]}={v}" for p, v in fixed.items()),
-                           "points": pts})
+                    pts.append(
+                        {
+                            "x": position[c["values"][xl["path"]]],
+                            "rate": d["violation_rate"],
+                            "interval": d["interval"],
+                            "verdict": d["verdict"],
+                        }
+                    )
+            series.append({"label": ", ".join(f"{p.rsplit('.', 1)[-1]}={v}" for p, v in fixed.items()), "points": pts})
         title = f"{req['id']}: violation rate against {xl['path']}"
-        out.append({"id": req["id"], "level": req["level"], "title": title, "anchor": anchor("req", req["id"]),
-                    "file": figure_file(f"sweep-{anchor('req', req['id'])}"),
-                    "svg": lever_chart(series, title=title, axis=xl["path"] + unit, max_rate=req["max_violation_rate"],
-                                       categories=None if numeric else [v["text"] for v in xl["values"]])})
+        out.append(
+            {
+                "id": req["id"],
+                "level": req["level"],
+                "title": title,
+                "anchor": anchor("req", req["id"]),
+                "file": figure_file(f"sweep-{anchor('req', req['id'])}"),
+                "svg": lever_chart(
+                    series,
+                    title=title,
+                    axis=xl["path"] + unit,
+                    max_rate=req["max_violation_rate"],
+                    categories=None if numeric else [v["text"] for v in xl["values"]],
+                ),
+            }
+        )
     return out
 
 
@@ -169,16 +230,33 @@ def build_context(doc: Mapping[str, Any]) -> dict[str, Any]:
     rows = []
     for c in doc["configurations"]:
         by_id = {r["id"]: r for r in c["requirements"]}
-        rows.append({"values": [c["values"][lv["path"]] for lv in doc["levers"]], "verdict": c["verdict"],
-                     "cells": [by_id[r["id"]] for r in doc["requirements"]]})
-    return {"doc": doc, "sections": SECTIONS,
-            "meta": {"path": doc["model"]["path"], "name": Path(doc["model"]["path"]).stem, "sha256": doc["model"]["sha256"],
-                                 "tool": doc["tool"], "seed": doc["seed"], "runs": doc["runs"],
-                                 "created": doc["created"]},
-            "levers": doc["levers"], "lever_heads": [lv["path"] for lv in doc["levers"]],
-            "requirements": doc["requirements"], "deciding": deciding,
-            "rows": rows, "figures": figures(doc),
-            "passing": [r for r in rows if r["verdict"] == "pass"]}
+        rows.append(
+            {
+                "values": [c["values"][lv["path"]] for lv in doc["levers"]],
+                "verdict": c["verdict"],
+                "cells": [by_id[r["id"]] for r in doc["requirements"]],
+            }
+        )
+    return {
+        "doc": doc,
+        "sections": SECTIONS,
+        "meta": {
+            "path": doc["model"]["path"],
+            "name": Path(doc["model"]["path"]).stem,
+            "sha256": doc["model"]["sha256"],
+            "tool": doc["tool"],
+            "seed": doc["seed"],
+            "runs": doc["runs"],
+            "created": doc["created"],
+        },
+        "levers": doc["levers"],
+        "lever_heads": [lv["path"] for lv in doc["levers"]],
+        "requirements": doc["requirements"],
+        "deciding": deciding,
+        "rows": rows,
+        "figures": figures(doc),
+        "passing": [r for r in rows if r["verdict"] == "pass"],
+    }
 
 
 def render(fmt: str, doc: Mapping[str, Any]) -> str:

@@ -92,8 +92,9 @@ def counterexample_figure(cx: Counterexample, model: Model, title: str) -> str:
                     out.append(line(xa - 3, mid - 3, xa + 3, mid + 3, stroke=MUTED, stroke_width="1"))
                 continue
             w = min(max(x_of(done) - xa, 1.5), LEFT + plot_w - xa)  # a job running past the window ends at its edge
-            out.append(rect(xa, mid - 6, w, 12, fill=OK_FILL if published else "#ffffff",
-                            stroke=OK_FILL, stroke_width="1"))
+            out.append(
+                rect(xa, mid - 6, w, 12, fill=OK_FILL if published else "#ffffff", stroke=OK_FILL, stroke_width="1")
+            )
     # the axis and its grid
     base = TOP + LANE_H * len(lanes)
     for tick in ticks:
@@ -102,46 +103,78 @@ def counterexample_figure(cx: Counterexample, model: Model, title: str) -> str:
         out.append(line(x, base, x, base + 4, stroke=INK, stroke_width="1"))
         out.append(text_el(x, base + 16, tick_label(tick, ticks), fill=INK, font_size="11", text_anchor="middle"))
     out.append(line(LEFT, base, LEFT + plot_w, base, stroke=INK, stroke_width="1"))
-    out.append(text_el(LEFT + plot_w / 2, base + 32, f"time after {first} [ms]",
-                       fill=INK, font_size="11.5", text_anchor="middle"))
+    out.append(
+        text_el(
+            LEFT + plot_w / 2, base + 32, f"time after {first} [ms]", fill=INK, font_size="11.5", text_anchor="middle"
+        )
+    )
     # black-box steps: dashed lines labelled on top, alternating rows so that close ones stay legible
     for n, sid in enumerate(s for s in black if steps.get(s, NEVER) != NEVER and start <= steps[s] <= stop):
         x = x_of(steps[sid])
         out.append(line(x, TOP - 6, x, base, stroke=BAD_FILL, stroke_width="1.2", stroke_dasharray="5 3"))
-        out.append(text_el(x, TOP - 12 - 13 * (n % 2), sid, fill=BAD_FILL, font_size="11.5",
-                           text_anchor="middle", font_weight="bold"))
+        out.append(
+            text_el(
+                x,
+                TOP - 12 - 13 * (n % 2),
+                sid,
+                fill=BAD_FILL,
+                font_size="11.5",
+                text_anchor="middle",
+                font_weight="bold",
+            )
+        )
     # white-box steps: a diamond on the observed function's lane
     for sid, fid in observed.items():
         at = steps.get(sid, NEVER)
         if at == NEVER or not start <= at <= stop or fid not in row:
             continue
         x, y = x_of(at), TOP + row[fid] * LANE_H + LANE_H / 2
-        out.append(polygon([(x, y - 7), (x + 5, y), (x, y + 7), (x - 5, y)], fill=ACCENT, stroke=INK,
-                           stroke_width="0.6"))
+        out.append(
+            polygon([(x, y - 7), (x + 5, y), (x, y + 7), (x - 5, y)], fill=ACCENT, stroke=INK, stroke_width="0.6")
+        )
     shown = "never occurred" if cx.value is None else f"{fmt_value(float(cx.value))} {cx.unit}"
-    out.append(text_el(LEFT, 16, f"run {cx.run}: {cx.requirement} measured {shown}", fill=INK,
-                       font_size="12.5", font_weight="bold"))
+    out.append(
+        text_el(
+            LEFT, 16, f"run {cx.run}: {cx.requirement} measured {shown}", fill=INK, font_size="12.5", font_weight="bold"
+        )
+    )
     out.append(_legend(20, height - 10))
-    return svg(WIDTH, height, title, "".join(out),
-               desc=f"Jobs of every function in run {cx.run}, the worst violation of {cx.requirement}.")
+    return svg(
+        WIDTH,
+        height,
+        title,
+        "".join(out),
+        desc=f"Jobs of every function in run {cx.run}, the worst violation of {cx.requirement}.",
+    )
 
 
 def _legend(x: float, y: float) -> str:
-    items = [("pub", "job that published"), ("job", "job, nothing published"), ("tick", "no effect (x: missed sample)"),
-             ("step", "white-box step"), ("black", "black-box step")]
+    items = [
+        ("pub", "job that published"),
+        ("job", "job, nothing published"),
+        ("tick", "no effect (x: missed sample)"),
+        ("step", "white-box step"),
+        ("black", "black-box step"),
+    ]
     out, cx = [], x
     for kind, label in items:
         if kind == "pub" or kind == "job":
-            out.append(rect(cx, y - 9, 14, 10, fill=OK_FILL if kind == "pub" else "#ffffff", stroke=OK_FILL,
-                            stroke_width="1"))
+            out.append(
+                rect(cx, y - 9, 14, 10, fill=OK_FILL if kind == "pub" else "#ffffff", stroke=OK_FILL, stroke_width="1")
+            )
         elif kind == "tick":
             out.append(line(cx + 7, y - 10, cx + 7, y + 1, stroke=MUTED, stroke_width="1"))
         elif kind == "step":
-            out.append(polygon([(cx + 7, y - 11), (cx + 12, y - 4), (cx + 7, y + 3), (cx + 2, y - 4)], fill=ACCENT,
-                               stroke=INK, stroke_width="0.6"))
+            out.append(
+                polygon(
+                    [(cx + 7, y - 11), (cx + 12, y - 4), (cx + 7, y + 3), (cx + 2, y - 4)],
+                    fill=ACCENT,
+                    stroke=INK,
+                    stroke_width="0.6",
+                )
+            )
         else:
-            out.append(line(cx + 7, y - 11, cx + 7, y + 2, stroke=BAD_FILL, stroke_width="1.2",
-                            stroke_dasharray="5 3"))
+            out.append(line(cx + 7, y - 11, cx + 7, y + 2, stroke=BAD_FILL, stroke_width="1.2", stroke_dasharray="5 3"))
         out.append(text_el(cx + 18, y, label, fill=INK, font_size="10.5"))
         cx += 18 + text_width(label, 10.5) + 10
     return "".join(out)

@@ -23,8 +23,16 @@ from aebcheck.report.writers.base import ReportError, Request, Writer, WriterErr
 #: the formats of a dossier when none are chosen: the shipped writers, in dossier order
 FORMATS: tuple[str, ...] = writers.DEFAULT
 
-__all__ = ["FORMATS", "ReportError", "dossier_owned", "owned", "owned_by", "parse_formats", "render_dossier",
-           "write_dossier"]
+__all__ = [
+    "FORMATS",
+    "ReportError",
+    "dossier_owned",
+    "owned",
+    "owned_by",
+    "parse_formats",
+    "render_dossier",
+    "write_dossier",
+]
 
 
 def parse_formats(text: str) -> tuple[str, ...]:
@@ -50,8 +58,16 @@ def owned_by(names: Iterable[str]) -> Callable[[str], bool]:
     names = tuple(names)
     dirs = sorted({"figures"} | {"/".join(n.split("/")[:k]) for n in names for k in range(1, n.count("/") + 1)})
     inside = "|".join(re.escape(d) for d in dirs)
-    pattern = re.compile("|".join([files_pattern(names).pattern, r"figures/[^/]+\.svg",
-                                   *(re.escape(d) + "/" for d in dirs), rf"({inside}/)?\.[^/]+\.tmp"]))
+    pattern = re.compile(
+        "|".join(
+            [
+                files_pattern(names).pattern,
+                r"figures/[^/]+\.svg",
+                *(re.escape(d) + "/" for d in dirs),
+                rf"({inside}/)?\.[^/]+\.tmp",
+            ]
+        )
+    )
     return lambda rel: pattern.fullmatch(rel) is not None
 
 
@@ -81,8 +97,9 @@ def _docs_base(out_dir: Path) -> str:
     return "docs/"
 
 
-def render_dossier(results: Any, out_dir: Path, formats: Iterable[str] = FORMATS,
-                   shown_out: str | None = None) -> dict[str, bytes]:
+def render_dossier(
+    results: Any, out_dir: Path, formats: Iterable[str] = FORMATS, shown_out: str | None = None
+) -> dict[str, bytes]:
     """All outputs as ``{relative path: bytes}``, nothing written. ``results`` is a
     :class:`~aebcheck.analysis.results.Results` (or its ``to_dict()`` data, or a
     :class:`~aebcheck.report.source.Source` already built); the model snapshot
@@ -101,8 +118,12 @@ def render_dossier(results: Any, out_dir: Path, formats: Iterable[str] = FORMATS
     for name in chosen:
         writers.writer(name)  # an unknown format fails before anything is rendered
     shown = str(out_dir) if shown_out is None else str(shown_out)
-    request = Request(source=source, shown_out=shown, docs_base=_docs_base(Path(shown)),
-                      reproduce_formats=None if set(chosen) == set(writers.DEFAULT) else chosen)
+    request = Request(
+        source=source,
+        shown_out=shown,
+        docs_base=_docs_base(Path(shown)),
+        reproduce_formats=None if set(chosen) == set(writers.DEFAULT) else chosen,
+    )
     out: dict[str, bytes] = {}
     for w in writers.writers():
         if w.name in chosen:
@@ -129,15 +150,17 @@ def _rendered(w: Writer, request: Request) -> Mapping[str, bytes]:
         raise WriterError(f"output format {w.name!r} rendered a {type(files).__name__}, not {{path: bytes}}")
     for rel, data in files.items():
         if not isinstance(rel, str) or not w.produces(rel):
-            raise WriterError(f"output format {w.name!r} renders {rel!r}, which is none of its files "
-                              f"({', '.join(w.files)})")
+            raise WriterError(
+                f"output format {w.name!r} renders {rel!r}, which is none of its files ({', '.join(w.files)})"
+            )
         if not isinstance(data, bytes):
             raise WriterError(f"output format {w.name!r} renders {rel} as a {type(data).__name__}, not bytes")
     return files
 
 
-def write_dossier(results: Any, out_dir: str | os.PathLike[str], formats: Iterable[str] = FORMATS,
-                  shown_out: str | None = None) -> list[Path]:
+def write_dossier(
+    results: Any, out_dir: str | os.PathLike[str], formats: Iterable[str] = FORMATS, shown_out: str | None = None
+) -> list[Path]:
     """Render the chosen outputs and write them as the directory ``out_dir``, which
     then holds exactly these files (a previous dossier there is replaced whole);
     returns the paths written. ReportError for an unusable directory (not a

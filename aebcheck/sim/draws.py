@@ -61,8 +61,9 @@ def key(seed: int) -> tuple[int, int]:
 def bits(seed: int, run_index: int, purpose: int, index: int = 0, block: int = 0) -> np.random.Philox:
     """The bit generator of stream ``(purpose, index)`` of run ``run_index``, positioned
     at word ``4 block``."""
-    return np.random.Philox(key=np.array(key(seed), dtype=_U64),
-                            counter=np.array([block, run_index, purpose, index], dtype=_U64))
+    return np.random.Philox(
+        key=np.array(key(seed), dtype=_U64), counter=np.array([block, run_index, purpose, index], dtype=_U64)
+    )
 
 
 def stream(seed: int, run_index: int, purpose: int, index: int = 0) -> np.random.Generator:
@@ -88,8 +89,12 @@ def philox_blocks(seed: int, c0: npt.ArrayLike, c1: npt.ArrayLike, c2: npt.Array
         for r in range(10):
             hi0, lo0 = _mulhilo(x[0], _M0)
             hi1, lo1 = _mulhilo(x[2], _M1)
-            x = [hi1 ^ x[1] ^ _U64((k0 + r * _W0) & 0xFFFFFFFFFFFFFFFF), lo1,
-                 hi0 ^ x[3] ^ _U64((k1 + r * _W1) & 0xFFFFFFFFFFFFFFFF), lo0]
+            x = [
+                hi1 ^ x[1] ^ _U64((k0 + r * _W0) & 0xFFFFFFFFFFFFFFFF),
+                lo1,
+                hi0 ^ x[3] ^ _U64((k1 + r * _W1) & 0xFFFFFFFFFFFFFFFF),
+                lo0,
+            ]
     return np.stack(x, axis=-1)
 
 
@@ -113,8 +118,10 @@ def prefetch(seed: int, start: int, stop: int, n_phases: int, uniform_streams: d
     uniforms of behavior ``f`` (a list of floats; the count a multiple of 4)."""
     runs = np.arange(start, stop, dtype=_U64)
     phases = words(seed, runs, PHASES, 0, -(-n_phases // 4) * 4)[:, :n_phases].tolist() if n_phases else None
-    heads = {f: ((words(seed, runs, BEHAVIOR, f, n) >> _U64(11)).astype(np.float64) * _DOUBLE).tolist()
-             for f, n in uniform_streams.items()}
+    heads = {
+        f: ((words(seed, runs, BEHAVIOR, f, n) >> _U64(11)).astype(np.float64) * _DOUBLE).tolist()
+        for f, n in uniform_streams.items()
+    }
     return phases, heads
 
 

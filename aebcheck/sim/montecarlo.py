@@ -48,8 +48,17 @@ def simulate_chunk(model: t.Model, seed: int, start: int, stop: int) -> Batch:
     """Runs ``start`` .. ``stop - 1`` as a :class:`Batch` (picklable, for any executor)."""
     plan = plan_for(model)
     phases, heads = draws.prefetch(seed, start, stop, len(plan.random_phases), dict(plan.uniform_heads))
-    rows = [run_row(plan, seed, i, True, (None if phases is None else phases[k], {f: h[k] for f, h in heads.items()}),
-                    expand=False) for k, i in enumerate(range(start, stop))]
+    rows = [
+        run_row(
+            plan,
+            seed,
+            i,
+            True,
+            (None if phases is None else phases[k], {f: h[k] for f, h in heads.items()}),
+            expand=False,
+        )
+        for k, i in enumerate(range(start, stop))
+    ]
     n, c = len(rows), plan.columns
     # white-box columns, plus one that never occurs for steps without a realization (source -1)
     src = np.array(plan.step_source, dtype=np.intp)
@@ -60,10 +69,15 @@ def simulate_chunk(model: t.Model, seed: int, start: int, stop: int) -> Batch:
         white[:, c] = missing
         return white[:, src]
 
-    return Batch(plan.step_ids, np.arange(start, stop, dtype=np.int64),
-                 np.array([r[0] for r in rows], dtype=np.float64), column(1, np.int64, NEVER),
-                 column(2, np.float64, np.nan), column(3, np.float64, np.nan),
-                 np.array([r[4] for r in rows], dtype=np.int64))
+    return Batch(
+        plan.step_ids,
+        np.arange(start, stop, dtype=np.int64),
+        np.array([r[0] for r in rows], dtype=np.float64),
+        column(1, np.int64, NEVER),
+        column(2, np.float64, np.nan),
+        column(3, np.float64, np.nan),
+        np.array([r[4] for r in rows], dtype=np.int64),
+    )
 
 
 def empty_batch(model: t.Model) -> Batch:
@@ -110,8 +124,13 @@ class PendingBatch:
     waits for them. Its first window is queued at once, which lets a caller keep
     the workers busy with the next batch while it judges this one."""
 
-    def __init__(self, model: t.Model, submit: Callable[[int, int], cf.Future[Batch]],
-                 bounds: Iterator[tuple[int, int]], window: int):
+    def __init__(
+        self,
+        model: t.Model,
+        submit: Callable[[int, int], cf.Future[Batch]],
+        bounds: Iterator[tuple[int, int]],
+        window: int,
+    ):
         self.model = model
         self._submit = submit  # (start, stop) -> the chunk's future
         self._bounds = bounds
@@ -161,8 +180,17 @@ class PendingBatch:
             fut.cancel()
 
 
-def submit_batch(model: t.Model, runs: int, seed: int, executor: cf.Executor, *, start: int = 0,
-                 jobs: int | None = None, chunk_size: int | None = None, window: int | None = None) -> PendingBatch:
+def submit_batch(
+    model: t.Model,
+    runs: int,
+    seed: int,
+    executor: cf.Executor,
+    *,
+    start: int = 0,
+    jobs: int | None = None,
+    chunk_size: int | None = None,
+    window: int | None = None,
+) -> PendingBatch:
     """Hand runs ``start .. start + runs - 1`` to ``executor`` in chunks, without waiting:
     the first ``window`` chunks now (default :data:`WINDOW_PER_WORKER` per worker, see
     :func:`workers`), the others as :meth:`PendingBatch.collect` takes results in."""
@@ -204,8 +232,17 @@ class _Gathered:
         return Interrupted(self.batch(), self.runs)
 
 
-def simulate(model: t.Model, runs: int, seed: int, *, start: int = 0, executor: cf.Executor | None = None,
-             jobs: int | None = None, chunk_size: int | None = None, progress: Progress | None = None) -> Batch:
+def simulate(
+    model: t.Model,
+    runs: int,
+    seed: int,
+    *,
+    start: int = 0,
+    executor: cf.Executor | None = None,
+    jobs: int | None = None,
+    chunk_size: int | None = None,
+    progress: Progress | None = None,
+) -> Batch:
     """Simulate runs ``start .. start + runs - 1`` (each as in any other batch, so
     batches of adjacent ranges concatenate to the batch of their union).
 

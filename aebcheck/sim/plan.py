@@ -95,8 +95,9 @@ def compile_plan(model: t.Model) -> Plan:
             raise SimulationError(f"function {f.id!r}: {exc}") from None
         arity = len(decl.inputs)
         if len(f.inputs) != arity:
-            raise SimulationError(f"function {f.id!r}: behavior {f.behavior!r} takes {arity} input(s), "
-                                  f"got {len(f.inputs)}")
+            raise SimulationError(
+                f"function {f.id!r}: behavior {f.behavior!r} takes {arity} input(s), got {len(f.inputs)}"
+            )
         if isinstance(f.activation, t.Triggered) and not any(i.triggers for i in decl.inputs):
             raise SimulationError(f"function {f.id!r} is triggered but has no input that triggers it")
         decls.append(decl)
@@ -112,16 +113,19 @@ def compile_plan(model: t.Model) -> Plan:
             a, b = functions[s].component, f.component
             if a != b:
                 if (a, b) not in links:
-                    raise SimulationError(f"function {f.id!r} reads {src!r} across components {a!r} -> {b!r} "
-                                          "but no link connects them")
+                    raise SimulationError(
+                        f"function {f.id!r} reads {src!r} across components {a!r} -> {b!r} but no link connects them"
+                    )
                 lk = links[(a, b)]
                 lat = model.links[lk].latency
                 link = None if isinstance(lat, t.Fixed) and lat.value_ns == 0 else lk
                 random_link = isinstance(lat, t.UniformTime)
             quiet = isinstance(f.activation, t.Triggered) and not decls[r].inputs[slot].triggers
             if quiet and link is not None:  # the engine activates every reader at the end of a link
-                raise SimulationError(f"function {f.id!r}: its input {src!r} does not trigger it, which the engine "
-                                      "supports only on one component or over a link without latency")
+                raise SimulationError(
+                    f"function {f.id!r}: its input {src!r} does not trigger it, which the engine "
+                    "supports only on one component or over a link without latency"
+                )
             readers[s].append((r, slot, link, random_link, quiet))
     observers: dict[tuple[int, str], list[tuple[int, bool]]] = {}
     scenario_columns, columns, white = [], 0, {}
@@ -135,9 +139,18 @@ def compile_plan(model: t.Model) -> Plan:
         else:
             observers.setdefault((index[obs.function], obs.event), []).append((col, obs.at == "activation"))
     periodic = [f.activation for f in functions if isinstance(f.activation, t.Periodic)]
-    t_pre = max((max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
-                 for p in periodic), default=0)
-    ranges = [d.role.profile(f.params).max_range for f, d in zip(functions, decls, strict=True) if isinstance(d.role, RangeSource)]
+    t_pre = max(
+        (
+            max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
+            for p in periodic
+        ),
+        default=0,
+    )
+    ranges = [
+        d.role.profile(f.params).max_range
+        for f, d in zip(functions, decls, strict=True)
+        if isinstance(d.role, RangeSource)
+    ]
     if scenario_columns and not ranges:
         raise SimulationError("the scenario event object_in_range needs a range-source function (its maximum range)")
     step_ids = tuple(s.id for s in model.steps)
@@ -145,26 +158,47 @@ def compile_plan(model: t.Model) -> Plan:
     period = tuple(f.activation.period_ns if isinstance(f.activation, t.Periodic) else 0 for f in functions)
     wakes = tuple(c.wake is not Behavior.wake for c in types)  # overridden: may skip activations
     return Plan(
-        model=model, functions=functions, behavior_types=tuple(types),
+        model=model,
+        functions=functions,
+        behavior_types=tuple(types),
         params=tuple(MappingProxyType(dict(f.params)) for f in functions),
         period=period,
-        fixed_phase=tuple(f.activation.phase.value_ns if isinstance(f.activation, t.Periodic)
-                          and isinstance(f.activation.phase, t.Fixed) else None for f in functions),
-        random_phases=tuple((k, f.activation.phase.min_ns, f.activation.phase.max_ns) for k, f in enumerate(functions)
-                            if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.UniformTime)),
+        fixed_phase=tuple(
+            f.activation.phase.value_ns
+            if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.Fixed)
+            else None
+            for f in functions
+        ),
+        random_phases=tuple(
+            (k, f.activation.phase.min_ns, f.activation.phase.max_ns)
+            for k, f in enumerate(functions)
+            if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.UniformTime)
+        ),
         latent_links=any(r[2] is not None for rs in readers for r in rs),
         fixed_exec=tuple(f.execution.value_ns if isinstance(f.execution, t.Fixed) else None for f in functions),
-        rank=rank, prio=tuple(1 + r for r in rank),
-        fanout=tuple(tuple((r, slot, link, rl, period[r] > 0 or quiet, 1 + rank[r]) for r, slot, link, rl, quiet in rs)
-                     for rs in readers),
-        stays_awake=tuple(c.stays_awake for c in types), random=tuple(c.random for c in types),
+        rank=rank,
+        prio=tuple(1 + r for r in rank),
+        fanout=tuple(
+            tuple((r, slot, link, rl, period[r] > 0 or quiet, 1 + rank[r]) for r, slot, link, rl, quiet in rs)
+            for rs in readers
+        ),
+        stays_awake=tuple(c.stays_awake for c in types),
+        random=tuple(c.random for c in types),
         consult=wakes,
         uniform_heads=tuple((k, c.uniforms_ahead) for k, c in enumerate(types) if c.uniforms_ahead),
-        observers={k: tuple(v) for k, v in observers.items()}, columns=columns,
-        obs_activation=tuple(tuple(observers[(k, "activation")]) if (k, "activation") in observers else None
-                             for k in range(len(functions))),
-        obs_output=tuple(tuple(observers[(k, "output")]) if (k, "output") in observers else None
-                         for k in range(len(functions))),
-        observed_count=columns - len(scenario_columns), scenario_columns=tuple(scenario_columns),
-        step_ids=step_ids, step_source=tuple(white.get(model.realization(s), -1) for s in step_ids),
-        t_pre_ns=t_pre, d0=max(ranges, default=0.0))
+        observers={k: tuple(v) for k, v in observers.items()},
+        columns=columns,
+        obs_activation=tuple(
+            tuple(observers[(k, "activation")]) if (k, "activation") in observers else None
+            for k in range(len(functions))
+        ),
+        obs_output=tuple(
+            tuple(observers[(k, "output")]) if (k, "output") in observers else None for k in range(len(functions))
+        ),
+        observed_count=columns - len(scenario_columns),
+        scenario_columns=tuple(scenario_columns),
+        step_ids=step_ids,
+        step_source=tuple(white.get(model.realization(s), -1) for s in step_ids),
+        t_pre_ns=t_pre,
+        d0=max(ranges, default=0.0),
+    )

@@ -59,8 +59,15 @@ def _latency_sampler(plan: Plan, seed: int, run_index: int) -> Callable[[int], i
     return latency
 
 
-def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn: Drawn | None = None,
-            expand: bool = True, log: list[JobRecord] | None = None) -> Row:
+def run_row(
+    plan: Plan,
+    seed: int,
+    run_index: int,
+    shortcuts: bool = True,
+    drawn: Drawn | None = None,
+    expand: bool = True,
+    log: list[JobRecord] | None = None,
+) -> Row:
     """Simulate run ``run_index``; returns ``(v0, times, speed, gap, events)`` with one
     entry per ``plan.step_ids`` (NEVER / NaN for steps that did not occur), or with
     ``expand=False`` one per white-box column (``plan.step_source`` maps steps to them).
@@ -73,13 +80,18 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     v0 = draws.draw_value(scen, draws.stream(seed, run_index, draws.SCENARIO) if draws.is_random(scen) else None)
     braking = model.vehicle.braking
     if not v0 > physics.min_braking_speed(braking.a_const, braking.t_response_ns / 1e9):
-        raise SimulationError(f"run {run_index}: ego speed {v0:g} m/s is too low for the two-phase braking "
-                              f"profile (the vehicle would stop within t_response; needs v0 > a_const t_response / 2)")
+        raise SimulationError(
+            f"run {run_index}: ego speed {v0:g} m/s is too low for the two-phase braking "
+            f"profile (the vehicle would stop within t_response; needs v0 > a_const t_response / 2)"
+        )
     world = World(plan.t_pre_ns, plan.d0, v0, braking.a_const, braking.t_response_ns)
     phases: list[int | None] = list(plan.fixed_phase)
     if drawn is None:
-        words = draws.bits(seed, run_index, draws.PHASES).random_raw(len(plan.random_phases)).tolist() \
-            if plan.random_phases else None
+        words = (
+            draws.bits(seed, run_index, draws.PHASES).random_raw(len(plan.random_phases)).tolist()
+            if plan.random_phases
+            else None
+        )
         heads: dict[int, list[float]] = {}
     else:
         words, heads = drawn
@@ -87,8 +99,10 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
         for (f, lo, hi), word in zip(plan.random_phases, words, strict=True):
             phases[f] = lo + ((word * (hi - lo + 1)) >> 64)  # draws.phase_from_word, inline
     Stream = draws.Stream  # looked up once, not once per function
-    behaviors = [cls(params, world, Stream(seed, run_index, draws.BEHAVIOR, k, heads.get(k)) if random else None)
-                 for k, (params, cls, random) in enumerate(zip(plan.params, plan.behavior_types, plan.random, strict=True))]
+    behaviors = [
+        cls(params, world, Stream(seed, run_index, draws.BEHAVIOR, k, heads.get(k)) if random else None)
+        for k, (params, cls, random) in enumerate(zip(plan.params, plan.behavior_types, plan.random, strict=True))
+    ]
     # samplers only where something is random (fixed times never reach them)
     exec_time = _exec_sampler(plan, seed, run_index) if None in plan.fixed_exec else _not_drawn
     latency = _latency_sampler(plan, seed, run_index) if plan.latent_links else _not_drawn
@@ -131,8 +145,12 @@ def simulate_run(model: t.Model, run_index: int, seed: int, *, shortcuts: bool =
     per step (black-box steps carry their realization's values)."""
     plan = plan_for(model)
     v0, times, speed, gap, events = run_row(plan, seed, run_index, shortcuts)
-    return Trace(run_index, v0, {sid: StepRecord(tm, v, d) for sid, tm, v, d in
-                                 zip(plan.step_ids, times, speed, gap, strict=True)}, events)
+    return Trace(
+        run_index,
+        v0,
+        {sid: StepRecord(tm, v, d) for sid, tm, v, d in zip(plan.step_ids, times, speed, gap, strict=True)},
+        events,
+    )
 
 
 __all__ = ["SimulationError", "plan_for", "run_row", "simulate_run"]

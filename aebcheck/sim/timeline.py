@@ -42,8 +42,9 @@ class Timeline:
 
     def window(self, start_ns: int, stop_ns: int) -> Timeline:
         """The same timeline with only the jobs activated in ``[start_ns, stop_ns]``."""
-        kept = {fid: tuple(j for j in jobs if start_ns <= j.activation_ns <= stop_ns)
-                for fid, jobs in self.jobs.items()}
+        kept = {
+            fid: tuple(j for j in jobs if start_ns <= j.activation_ns <= stop_ns) for fid, jobs in self.jobs.items()
+        }
         return Timeline(self.run_index, self.seed, self.v0, self.steps, kept)
 
 

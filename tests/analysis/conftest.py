@@ -15,8 +15,9 @@ from aebcheck.sim.trace import NEVER, Batch
 MODELS = Path(__file__).resolve().parents[2] / "models"
 
 
-def make_batch(times: dict[str, list[int]], speed: dict[str, list[float]] | None = None,
-               gap: dict[str, list[float]] | None = None) -> Batch:
+def make_batch(
+    times: dict[str, list[int]], speed: dict[str, list[float]] | None = None, gap: dict[str, list[float]] | None = None
+) -> Batch:
     """A batch with one column per step of ``times`` (NEVER allowed); speed and
     gap default to NaN where a step never occurred and 0 otherwise."""
     ids = tuple(times)
@@ -32,8 +33,9 @@ def make_batch(times: dict[str, list[int]], speed: dict[str, list[float]] | None
         out[never] = np.nan
         return out
 
-    return Batch(ids, np.arange(n, dtype=np.int64), np.full(n, 30.0), tm, cols(speed), cols(gap),
-                 np.ones(n, dtype=np.int64))
+    return Batch(
+        ids, np.arange(n, dtype=np.int64), np.full(n, 30.0), tm, cols(speed), cols(gap), np.ones(n, dtype=np.int64)
+    )
 
 
 def baseline_model() -> t.Model:
@@ -55,9 +57,19 @@ def baseline_batch(model: t.Model, n: int = 2000, seed: int = 7) -> Batch:
     warned = np.maximum(acq + 70 * MS, 500 * MS)
     onset = np.full(n, 1300 * MS)
     full, stop = onset + 600 * MS, onset + 7800 * MS
-    times = {"in_range": np.zeros(n), "acquired": acq, "detected": acq + 10 * MS, "tracking": acq + 20 * MS,
-             "predicted": acq + 50 * MS, "warned": warned, "assessing": onset - 20 * MS,
-             "brake_requested": onset - 10 * MS, "brake_onset": onset, "full_deceleration": full, "standstill": stop}
+    times = {
+        "in_range": np.zeros(n),
+        "acquired": acq,
+        "detected": acq + 10 * MS,
+        "tracking": acq + 20 * MS,
+        "predicted": acq + 50 * MS,
+        "warned": warned,
+        "assessing": onset - 20 * MS,
+        "brake_requested": onset - 10 * MS,
+        "brake_onset": onset,
+        "full_deceleration": full,
+        "standstill": stop,
+    }
     speed = {"brake_onset": np.full(n, 30.0), "full_deceleration": np.full(n, 28.8), "standstill": np.zeros(n)}
     gap = {"standstill": rng.uniform(0.0, 2.7, n)}
     realizes = dict(model.chain("ec_white_box").realizes)

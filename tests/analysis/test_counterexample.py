@@ -19,8 +19,9 @@ LATENCY = MeasuredQuantity("latency", "ms")
 
 def ev(values, violated, missing=None, lower=None, upper=None) -> Evaluation:
     values = np.array(values, dtype=float)
-    return Evaluation(LATENCY, values, np.array(violated), np.array(missing or [False] * len(values)),
-                      lower, upper, True)
+    return Evaluation(
+        LATENCY, values, np.array(violated), np.array(missing or [False] * len(values)), lower, upper, True
+    )
 
 
 def test_worst_row_is_the_widest_margin_missing_first_lowest_index_on_ties():

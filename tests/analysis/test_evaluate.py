@@ -42,8 +42,10 @@ def test_deceleration_tolerance_both_edges(batch_of):
     dt = 7_200_000_000
     inside = 28.8 * (1 - 0.5 * TOLERANCE)  # a hair under 4 m/s^2, within the tolerance
     outside = 28.8 * (1 - 2 * TOLERANCE)
-    b = batch_of({"t3": [0, 0, 0, 0, 0], "t4": [dt, dt, dt, NEVER, 0]},
-                 speed={"t3": [28.8, inside, outside, 28.8, 28.8], "t4": [0, 0, 0, 0, 0]})
+    b = batch_of(
+        {"t3": [0, 0, 0, 0, 0], "t4": [dt, dt, dt, NEVER, 0]},
+        speed={"t3": [28.8, inside, outside, 28.8, 28.8], "t4": [0, 0, 0, 0, 0]},
+    )
     ev = evaluate(DecelerationConstraint("t3", "t4", 4.0), b)
     assert ev.values[0] == pytest.approx(4.0, rel=1e-15)
     assert ev.violated.tolist() == [False, False, True, True, True]

@@ -107,8 +107,11 @@ def test_from_json_rejects_other_documents(results):
 def test_from_json_rejects_a_constraint_kind_it_cannot_show(results):
     data = json.loads(results.to_json())
     data["requirements"][0]["constraint"]["kind"] = "latncy"
-    with pytest.raises(ResultsError, match=r"^/requirements/0/constraint/kind: unknown constraint kind 'latncy'; "
-                                           r"did you mean 'latency'\?"):
+    with pytest.raises(
+        ResultsError,
+        match=r"^/requirements/0/constraint/kind: unknown constraint kind 'latncy'; "
+        r"did you mean 'latency'\?",
+    ):
         Results.from_dict(data)
 
 

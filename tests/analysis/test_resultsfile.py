@@ -62,11 +62,14 @@ def test_not_json_huge_integers_and_unreadable_files_are_results_errors(tmp_path
             rf.read_results_json(path)
 
 
-@pytest.mark.parametrize("text, message", [
-    (nested(rf.MAX_DEPTH + 1), f"nested deeper than {rf.MAX_DEPTH} levels"),
-    (nested(100_000), "nested too deeply"),
-    ("[" + ",".join(["1"] * (rf.MAX_NODES + 5)) + "]", "values: too large"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (nested(rf.MAX_DEPTH + 1), f"nested deeper than {rf.MAX_DEPTH} levels"),
+        (nested(100_000), "nested too deeply"),
+        ("[" + ",".join(["1"] * (rf.MAX_NODES + 5)) + "]", "values: too large"),
+    ],
+)
 def test_report_refuses_an_oversized_results_json_with_exit_2(tmp_path, text, message):
     src = tmp_path / "results.json"
     src.write_text(text)

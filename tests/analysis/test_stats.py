@@ -18,16 +18,29 @@ from aebcheck.analysis.stats import (
     verdict,
 )
 
-PARAMS = [(1, 1), (0.5, 0.5), (2, 3), (10, 10), (12, 400), (1, 9999), (5, 100_000), (2000, 98_001),
-          (648, 9353), (98_001, 2000), (50_000, 50_001)]
+PARAMS = [
+    (1, 1),
+    (0.5, 0.5),
+    (2, 3),
+    (10, 10),
+    (12, 400),
+    (1, 9999),
+    (5, 100_000),
+    (2000, 98_001),
+    (648, 9353),
+    (98_001, 2000),
+    (50_000, 50_001),
+]
 
 
 @pytest.mark.parametrize("a,b", PARAMS)
 def test_log_beta_matches_exact_factorials_or_scipy(a, b):
     if float(a).is_integer() and float(b).is_integer() and a + b < 3000:
         from fractions import Fraction
-        exact = math.log(Fraction(math.factorial(int(a) - 1) * math.factorial(int(b) - 1),
-                                  math.factorial(int(a + b) - 1)))
+
+        exact = math.log(
+            Fraction(math.factorial(int(a) - 1) * math.factorial(int(b) - 1), math.factorial(int(a + b) - 1))
+        )
         assert log_beta(a, b) == pytest.approx(exact, rel=1e-14, abs=1e-14)
     else:
         assert log_beta(a, b) == pytest.approx(special.betaln(a, b), rel=1e-11)
@@ -66,8 +79,23 @@ def _scipy_cp(k, n, conf):
     return lo, hi
 
 
-@pytest.mark.parametrize("k,n", [(0, 1), (1, 1), (0, 10), (1, 10), (5, 10), (10, 10), (0, 10_000), (34, 10_000),
-                                 (648, 10_000), (9_999, 10_000), (2_000, 100_000), (100, 100_000)])
+@pytest.mark.parametrize(
+    "k,n",
+    [
+        (0, 1),
+        (1, 1),
+        (0, 10),
+        (1, 10),
+        (5, 10),
+        (10, 10),
+        (0, 10_000),
+        (34, 10_000),
+        (648, 10_000),
+        (9_999, 10_000),
+        (2_000, 100_000),
+        (100, 100_000),
+    ],
+)
 @pytest.mark.parametrize("confidence", [0.9, 0.95, 0.99])
 def test_clopper_pearson_matches_scipy(k, n, confidence):
     lo, hi = clopper_pearson(k, n, confidence)

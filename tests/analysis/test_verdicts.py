@@ -14,8 +14,10 @@ MS = 1_000_000
 
 def _ev(batch_of, violating: int, fine: int, missing: int = 0):
     leads = [700 * MS] * violating + [900 * MS] * fine + [NEVER] * missing
-    return evaluate(LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS),
-                    batch_of({"t1": [0] * len(leads), "t2": leads}))
+    return evaluate(
+        LatencyConstraint(from_step="t1", to_step="t2", min_ns=800 * MS),
+        batch_of({"t1": [0] * len(leads), "t2": leads}),
+    )
 
 
 def test_decide_counts_missing_as_violations(batch_of):
@@ -42,8 +44,15 @@ def test_combine():
 
 
 def test_roll_up_through_the_tree():
-    parents = {"LREQ-1": ("P1",), "TREQ-1": ("LREQ-1",), "E1": ("TREQ-1",), "E2": ("TREQ-1",),
-               "LREQ-2": ("P2",), "E3": ("LREQ-2",), "BUDGET": ("E1",)}
+    parents = {
+        "LREQ-1": ("P1",),
+        "TREQ-1": ("LREQ-1",),
+        "E1": ("TREQ-1",),
+        "E2": ("TREQ-1",),
+        "LREQ-2": ("P2",),
+        "E3": ("LREQ-2",),
+        "BUDGET": ("E1",),
+    }
     deciding = {"E1": "pass", "E2": "pass", "E3": "fail"}
     assert roll_up("P1", parents, deciding) == ("complies", ("E1", "E2"))
     assert roll_up("P2", parents, deciding) == ("does-not-comply", ("E3",))

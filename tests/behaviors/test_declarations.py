@@ -46,22 +46,37 @@ def test_built_in_declarations_are_consistent(decl):
 
 
 def _decl(**changes):
-    base = dict(name="test.thing", description="", params=(), inputs=(), publishes="detection",
-                events=(Event("done", "", Timing.DATA),), role=Forward(), simulation=type("T", (Behavior,), {}))
+    base = dict(
+        name="test.thing",
+        description="",
+        params=(),
+        inputs=(),
+        publishes="detection",
+        events=(Event("done", "", Timing.DATA),),
+        role=Forward(),
+        simulation=type("T", (Behavior,), {}),
+    )
     return Declaration(**{**base, **changes})
 
 
-@pytest.mark.parametrize("changes, message", [
-    (dict(name="nodot"), "the name must be 'kind.variant'"),
-    (dict(params=(Param("x", "volume", "v"),)), "parameter 'x': unknown dimension 'volume'"),
-    (dict(params=(Param("x", "length", "v", -1.0, range=NON_NEGATIVE),)),
-     "parameter 'x': the default lies outside its range [0, inf)"),
-    (dict(params=(Param("x", "length", "a"), Param("x", "time", "b"))), "parameter names repeat"),
-    (dict(events=(Event("output", "", Timing.DATA),)), "event 'output' is generic"),
-    (dict(role=RangeSource(profile=truncated_exponential.profile, detection_event="hit")),
-     "its role names event 'hit', which it does not declare"),
-    (dict(simulation=int), "simulation must be a subclass of aebcheck.behaviors.Behavior"),
-])
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        (dict(name="nodot"), "the name must be 'kind.variant'"),
+        (dict(params=(Param("x", "volume", "v"),)), "parameter 'x': unknown dimension 'volume'"),
+        (
+            dict(params=(Param("x", "length", "v", -1.0, range=NON_NEGATIVE),)),
+            "parameter 'x': the default lies outside its range [0, inf)",
+        ),
+        (dict(params=(Param("x", "length", "a"), Param("x", "time", "b"))), "parameter names repeat"),
+        (dict(events=(Event("output", "", Timing.DATA),)), "event 'output' is generic"),
+        (
+            dict(role=RangeSource(profile=truncated_exponential.profile, detection_event="hit")),
+            "its role names event 'hit', which it does not declare",
+        ),
+        (dict(simulation=int), "simulation must be a subclass of aebcheck.behaviors.Behavior"),
+    ],
+)
 def test_a_contradictory_declaration_is_refused(changes, message):
     with pytest.raises(DeclarationError) as info:
         _decl(**changes)
@@ -85,13 +100,20 @@ def test_range_notation_and_membership():
 def test_truncated_exponential_profile_is_the_papers_sensor_model():
     params = {"r_g": 136.44, "r_max": 160.44, "p_at_max": 0.2}
     prof = truncated_exponential.profile(params)
-    assert (prof.max_range, prof.certain_range, prof.kinks, prof.labels) == (160.44, 136.44, (136.44,), ("r_g", "r_max"))
+    assert (prof.max_range, prof.certain_range, prof.kinks, prof.labels) == (
+        160.44,
+        136.44,
+        (136.44,),
+        ("r_g", "r_max"),
+    )
     d = np.linspace(120.0, 170.0, 51)
     lam = -math.log(0.2)
-    assert prof.probability(d).tolist() == pytest.approx([physics.detection_probability(x, 136.44, 160.44, lam) for x in d],
-                                                         rel=1e-14)  # numpy exp vs math.exp: last bit
+    assert prof.probability(d).tolist() == pytest.approx(
+        [physics.detection_probability(x, 136.44, 160.44, lam) for x in d], rel=1e-14
+    )  # numpy exp vs math.exp: last bit
     assert list(truncated_exponential.check({**params, "r_g": 160.44})) == [
-        ("r_g", "r_g (160.44 m) must be less than r_max (160.44 m)")]
+        ("r_g", "r_g (160.44 m) must be less than r_max (160.44 m)")
+    ]
 
 
 def test_camera_plugin_draws_with_the_probability_it_declares(camera_plugin):

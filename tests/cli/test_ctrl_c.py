@@ -55,26 +55,49 @@ CHILD = textwrap.dedent("""
 
 def ctrl_c_at(where: str, *argv: str, cwd: Path) -> subprocess.CompletedProcess:
     env = {**os.environ, "SOURCE_DATE_EPOCH": "1759276800", "PYTHONPATH": str(ROOT)}
-    return subprocess.run([sys.executable, "-c", CHILD, where, *argv], capture_output=True, text=True, cwd=cwd,
-                          env=env, timeout=120, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    return subprocess.run(
+        [sys.executable, "-c", CHILD, where, *argv],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env,
+        timeout=120,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
 
 
 RUN = ["run", BASELINE, "--runs", "50", "-q", "--out", "d"]
 FREQ = "functions.data_acquisition.activation.periodic.frequency"
 
 
-@pytest.mark.parametrize("where, argv, message", [
-    ("import", RUN, "interrupted while starting up; no file written"),
-    ("aebcheck.model:load_model", RUN, "interrupted while loading the model; no file written"),
-    ("aebcheck.analysis.assemble:analytic_data", RUN, "interrupted during the analytic evaluation; no file written"),
-    ("aebcheck.analysis:judge", RUN, "interrupted while judging the runs; no file written"),
-    ("aebcheck.analysis.analytic:evaluate_analytically", ["analyze", BASELINE, "--json", "a.json"],
-     "interrupted during the analytic evaluation; no file written"),
-    ("aebcheck.model:load_model", ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--json", "o.json"],
-     "interrupted while loading the model; no file written"),
-    ("aebcheck.model:load_model", ["sweep", BASELINE, "--vary", f"{FREQ}=10Hz,20Hz", "--out", "s"],
-     "interrupted while loading the model and its configurations; no file written"),
-])
+@pytest.mark.parametrize(
+    "where, argv, message",
+    [
+        ("import", RUN, "interrupted while starting up; no file written"),
+        ("aebcheck.model:load_model", RUN, "interrupted while loading the model; no file written"),
+        (
+            "aebcheck.analysis.assemble:analytic_data",
+            RUN,
+            "interrupted during the analytic evaluation; no file written",
+        ),
+        ("aebcheck.analysis:judge", RUN, "interrupted while judging the runs; no file written"),
+        (
+            "aebcheck.analysis.analytic:evaluate_analytically",
+            ["analyze", BASELINE, "--json", "a.json"],
+            "interrupted during the analytic evaluation; no file written",
+        ),
+        (
+            "aebcheck.model:load_model",
+            ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--json", "o.json"],
+            "interrupted while loading the model; no file written",
+        ),
+        (
+            "aebcheck.model:load_model",
+            ["sweep", BASELINE, "--vary", f"{FREQ}=10Hz,20Hz", "--out", "s"],
+            "interrupted while loading the model and its configurations; no file written",
+        ),
+    ],
+)
 def test_ctrl_c_outside_the_simulation_says_what_it_interrupted(tmp_path, where, argv, message):
     proc = ctrl_c_at(where, *argv, cwd=tmp_path)
     assert proc.returncode == 130, proc.stderr

@@ -32,8 +32,12 @@ def cli(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
 
     def invoke(*args: str, env: dict | None = None):
-        return CliRunner().invoke(app, list(args), env={"SOURCE_DATE_EPOCH": "1759276800",
-                                                        "XDG_CACHE_HOME": str(tmp_path / "cache"), **(env or {})})
+        return CliRunner().invoke(
+            app,
+            list(args),
+            env={"SOURCE_DATE_EPOCH": "1759276800", "XDG_CACHE_HOME": str(tmp_path / "cache"), **(env or {})},
+        )
+
     return invoke
 
 
@@ -50,45 +54,92 @@ BAD = "bad.json"  # '{' in the test's directory
 MISSING_DIR = "/nonexistent-aebcheck-dir"
 
 
-@pytest.mark.parametrize("args, env, line", [
-    # CreatedError
-    (["run", BASELINE], {"SOURCE_DATE_EPOCH": "x"}, "error: SOURCE_DATE_EPOCH must be an integer number of seconds "
-     "from 0 to 253402300799 (9999-12-31T23:59:59Z), got 'x'"),
-    # ModelError: one line per problem
-    (["run", "missing.yaml"], {}, "missing.yaml: error: no such file"),
-    (["analyze", "missing.yaml"], {}, "missing.yaml: error: no such file"),
-    (["sweep", "missing.yaml", "--vary", f"{FREQ}=10Hz,20Hz"], {}, "missing.yaml: error: no such file"),
-    # LeverError
-    (["sweep", BASELINE, "--vary", "a.b"], {}, "error: cannot read --vary 'a.b': write PATH=V1,V2,... or PATH=LO..HI:STEP"),
-    (["optimize", BASELINE, "--lever", FREQ, "--range", "20Hz"], {}, None),
-    # OutDirError, with the option it came from
-    (["run", BASELINE, "--out", "."], {}, "error: --out: the output directory '.' names no directory of its own (it "
-     "must not be empty, '.', '..' or '/', since the dossier replaces it whole); give one such as reports/NAME"),
-    # ReportError
-    (["run", BASELINE, "--format", "pdf", "--out", "d"], {}, "error: unknown format(s) pdf; choose from html,md,json,junit"),
-    (["report", BAD, "--out", "d", "--format", "pdf"], {}, "error: unknown format(s) pdf; choose from html,md,json,junit"),
-    # UsageError
-    (["run", BASELINE, "--format", "html"], {}, "error: --format needs --out DIR"),
-    (["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--goal", "mid"], {},
-     "error: --goal must be min or max, got 'mid'"),
-    (["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", "10", "--max-runs", "5"], {},
-     "error: --max-runs (5) must be at least --runs (10)"),
-    # ExecutorError
-    (["sweep", BASELINE, "--vary", f"{FREQ}=10Hz,20Hz", "--executor", "nope"], {},
-     "error: unknown executor 'nope': use local or dask"),
-    (["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--scheduler", "tcp://x:1"], {},
-     "error: --scheduler needs --executor dask"),
-    # ResultsError, with the file it is in; FileError
-    (["report", BAD, "--out", "d"], {}, "error: bad.json: not JSON: Expecting property name enclosed in double "
-     "quotes: line 2 column 1 (char 2)"),
-    (["report", "missing.json", "--out", "d"], {}, "error: cannot read missing.json: [Errno 2] No such file or "
-     "directory: 'missing.json'"),
-    (["analyze", BASELINE, "--json", f"{MISSING_DIR}/a.json"], {},
-     f"error: cannot write {MISSING_DIR}/a.json: No such file or directory"),
-    # UnknownBehavior
-    (["behaviors", "sensor.truncated_exponentail"], {},
-     "error: unknown behavior 'sensor.truncated_exponentail'; did you mean 'sensor.truncated_exponential'?"),
-])
+@pytest.mark.parametrize(
+    "args, env, line",
+    [
+        # CreatedError
+        (
+            ["run", BASELINE],
+            {"SOURCE_DATE_EPOCH": "x"},
+            "error: SOURCE_DATE_EPOCH must be an integer number of seconds "
+            "from 0 to 253402300799 (9999-12-31T23:59:59Z), got 'x'",
+        ),
+        # ModelError: one line per problem
+        (["run", "missing.yaml"], {}, "missing.yaml: error: no such file"),
+        (["analyze", "missing.yaml"], {}, "missing.yaml: error: no such file"),
+        (["sweep", "missing.yaml", "--vary", f"{FREQ}=10Hz,20Hz"], {}, "missing.yaml: error: no such file"),
+        # LeverError
+        (
+            ["sweep", BASELINE, "--vary", "a.b"],
+            {},
+            "error: cannot read --vary 'a.b': write PATH=V1,V2,... or PATH=LO..HI:STEP",
+        ),
+        (["optimize", BASELINE, "--lever", FREQ, "--range", "20Hz"], {}, None),
+        # OutDirError, with the option it came from
+        (
+            ["run", BASELINE, "--out", "."],
+            {},
+            "error: --out: the output directory '.' names no directory of its own (it "
+            "must not be empty, '.', '..' or '/', since the dossier replaces it whole); give one such as reports/NAME",
+        ),
+        # ReportError
+        (
+            ["run", BASELINE, "--format", "pdf", "--out", "d"],
+            {},
+            "error: unknown format(s) pdf; choose from html,md,json,junit",
+        ),
+        (
+            ["report", BAD, "--out", "d", "--format", "pdf"],
+            {},
+            "error: unknown format(s) pdf; choose from html,md,json,junit",
+        ),
+        # UsageError
+        (["run", BASELINE, "--format", "html"], {}, "error: --format needs --out DIR"),
+        (
+            ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--goal", "mid"],
+            {},
+            "error: --goal must be min or max, got 'mid'",
+        ),
+        (
+            ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", "10", "--max-runs", "5"],
+            {},
+            "error: --max-runs (5) must be at least --runs (10)",
+        ),
+        # ExecutorError
+        (
+            ["sweep", BASELINE, "--vary", f"{FREQ}=10Hz,20Hz", "--executor", "nope"],
+            {},
+            "error: unknown executor 'nope': use local or dask",
+        ),
+        (
+            ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--scheduler", "tcp://x:1"],
+            {},
+            "error: --scheduler needs --executor dask",
+        ),
+        # ResultsError, with the file it is in; FileError
+        (
+            ["report", BAD, "--out", "d"],
+            {},
+            "error: bad.json: not JSON: Expecting property name enclosed in double quotes: line 2 column 1 (char 2)",
+        ),
+        (
+            ["report", "missing.json", "--out", "d"],
+            {},
+            "error: cannot read missing.json: [Errno 2] No such file or directory: 'missing.json'",
+        ),
+        (
+            ["analyze", BASELINE, "--json", f"{MISSING_DIR}/a.json"],
+            {},
+            f"error: cannot write {MISSING_DIR}/a.json: No such file or directory",
+        ),
+        # UnknownBehavior
+        (
+            ["behaviors", "sensor.truncated_exponentail"],
+            {},
+            "error: unknown behavior 'sensor.truncated_exponentail'; did you mean 'sensor.truncated_exponential'?",
+        ),
+    ],
+)
 def test_each_error_gives_its_message_and_exit_2(cli, tmp_path, args, env, line):
     (tmp_path / BAD).write_text("{\n", encoding="utf-8")
     res = cli(*args, env=env)
@@ -111,8 +162,11 @@ def test_a_btf_error_and_a_plugin_error_exit_2(cli, monkeypatch):
 
     monkeypatch.setattr(btf, "btf_text", clash)
     res = cli("replay", BASELINE, "--run", "0", "--btf", "-")
-    assert res.exit_code == 2 and res.stderr.splitlines()[-1] == \
-        "error: function ids 'a b' and 'a_b' both become the BTF name 'a_b'; rename one"
+    assert (
+        res.exit_code == 2
+        and res.stderr.splitlines()[-1]
+        == "error: function ids 'a b' and 'a_b' both become the BTF name 'a_b'; rename one"
+    )
 
     def clashing_plugins():
         raise PluginError("behavior 'x' of plugin p is already registered")
@@ -152,6 +206,7 @@ def test_an_interruption_that_reaches_the_command_line_exits_130(cli, monkeypatc
 
 
 # --- a defect: one line, a report, exit 70 -------------------------------------------------
+
 
 def _boom(*args, **kwargs):
     raise RuntimeError("boom: a defect")
@@ -268,8 +323,14 @@ def test_a_defect_while_the_command_line_is_imported(tmp_path):
         main()
     """)
     env = {**os.environ, "PYTHONPATH": str(ROOT), "XDG_CACHE_HOME": str(tmp_path / "cache")}
-    proc = subprocess.run([sys.executable, "-c", child], capture_output=True, text=True, env=env, timeout=60,
-                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.run(
+        [sys.executable, "-c", child],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     assert proc.returncode == 70 and proc.stdout == ""
     (line,) = proc.stderr.splitlines()
     _report(line, tmp_path, "ImportError", "a broken installation")

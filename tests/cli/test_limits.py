@@ -29,6 +29,7 @@ def invoke(*args: str):
 @pytest.fixture
 def no_simulation(monkeypatch):
     """Any simulation fails the test at once (instead of running 10^8 runs)."""
+
     def refuse(*a, **k):
         raise AssertionError("simulated although the command line is refused")
 
@@ -36,12 +37,16 @@ def no_simulation(monkeypatch):
         monkeypatch.setattr(module, name, refuse)
 
 
-@pytest.mark.parametrize("args", [
-    ["run", BASELINE, "--runs", TOO_MANY],
-    ["sweep", BASELINE, "--vary", f"{FREQ}=10Hz", "--runs", TOO_MANY],
-    ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", TOO_MANY],
-    ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", "10", "--max-runs", TOO_MANY],
-], ids=["run", "sweep", "optimize", "optimize-max-runs"])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["run", BASELINE, "--runs", TOO_MANY],
+        ["sweep", BASELINE, "--vary", f"{FREQ}=10Hz", "--runs", TOO_MANY],
+        ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", TOO_MANY],
+        ["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", "10", "--max-runs", TOO_MANY],
+    ],
+    ids=["run", "sweep", "optimize", "optimize-max-runs"],
+)
 def test_runs_beyond_the_maximum_exit_2_before_simulating(args, no_simulation, tmp_path):
     res = invoke(*args, "--json", str(tmp_path / "out.json"))
     assert res.exit_code == 2, res.output

@@ -44,6 +44,7 @@ def results_with(tmp_path, edit) -> Path:
 
 # --- --json FILE and --btf FILE -------------------------------------------------------------
 
+
 def test_json_into_dev_null_leaves_a_character_device(dev_null):
     res = cli("run", HZ20, "--runs", "20", "-q", "--json", dev_null)
     assert res.exit_code in (0, 1), res.output
@@ -52,8 +53,10 @@ def test_json_into_dev_null_leaves_a_character_device(dev_null):
 
 def test_json_and_btf_into_a_fifo_are_streamed(tmp_path):
     fifo = tmp_path / "pipe"
-    for args in (("run", HZ20, "--runs", "20", "-q", "--json", str(fifo)),
-                 ("replay", HZ20, "--run", "3", "--btf", str(fifo))):
+    for args in (
+        ("run", HZ20, "--runs", "20", "-q", "--json", str(fifo)),
+        ("replay", HZ20, "--run", "3", "--btf", str(fifo)),
+    ):
         os.mkfifo(fifo)
         got = []
         reader = threading.Thread(target=lambda got=got: got.append(fifo.read_bytes()), daemon=True)
@@ -85,13 +88,19 @@ def test_json_to_proc_self_fd_1_reaches_stdout(tmp_path):
     if not Path("/proc/self/fd/1").exists():
         pytest.skip("no /proc")
     env = {**EPOCH, "PATH": "", "PYTHONPATH": str(ROOT)}
-    proc = subprocess.run([sys.executable, "-m", "aebcheck", "run", HZ20, "--runs", "20", "-q", "--json",
-                           "/proc/self/fd/1"], capture_output=True, env=env, cwd=tmp_path, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "aebcheck", "run", HZ20, "--runs", "20", "-q", "--json", "/proc/self/fd/1"],
+        capture_output=True,
+        env=env,
+        cwd=tmp_path,
+        timeout=120,
+    )
     assert proc.returncode in (0, 1), proc.stderr
     assert json.loads(proc.stdout)["runs"] == 20 and list(tmp_path.iterdir()) == []
 
 
 # --- where the dossier goes -----------------------------------------------------------------
+
 
 def test_a_chain_id_with_a_path_writes_nothing_outside_out(tmp_path):
     def evil(data):
@@ -102,7 +111,10 @@ def test_a_chain_id_with_a_path_writes_nothing_outside_out(tmp_path):
     out = tmp_path / "o" / "deeper"
     before = set(Path("/tmp").iterdir())
     res = cli("report", str(src), "--out", str(out))  # refused: the snapshot is not a valid model
-    assert res.exit_code == 2 and "/model/document/chains/x~1..~1..~1..~1..~1tmp~1PWNED: the model snapshot: invalid id" in res.stderr
+    assert (
+        res.exit_code == 2
+        and "/model/document/chains/x~1..~1..~1..~1..~1tmp~1PWNED: the model snapshot: invalid id" in res.stderr
+    )
     assert sorted(p.name for p in tmp_path.iterdir()) == ["edited.json"]
     # and should a caller hand such data to the report layer itself, its file names stay inside --out
     write_dossier(json.loads(src.read_text(encoding="utf-8")), out)
@@ -131,8 +143,10 @@ def test_a_chain_id_too_long_for_a_file_name_gives_a_cut_unique_name(tmp_path):
 def test_an_out_that_names_no_directory_of_its_own_exits_2(tmp_path, monkeypatch, out):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "results.json").write_text("precious", encoding="utf-8")
-    for args in (("run", HZ20, "--runs", "20", "-q", "--out", out),
-                 ("report", str(COMMITTED / "aeb_highway_20hz" / "results.json"), "--out", out)):
+    for args in (
+        ("run", HZ20, "--runs", "20", "-q", "--out", out),
+        ("report", str(COMMITTED / "aeb_highway_20hz" / "results.json"), "--out", out),
+    ):
         res = cli(*args)
         assert res.exit_code == 2 and "names no directory of its own" in res.stderr, res.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["results.json"]
@@ -157,8 +171,16 @@ def test_a_directory_of_other_files_is_refused_before_simulating(tmp_path):
 
 def test_a_sweep_into_a_directory_of_other_files_is_refused_before_sweeping(tmp_path):
     (tmp_path / "notes.txt").write_text("mine", encoding="utf-8")
-    res = cli("sweep", HZ20, "--vary", "functions.data_acquisition.activation.periodic.frequency=10Hz",
-              "--runs", "10", "--out", str(tmp_path))
+    res = cli(
+        "sweep",
+        HZ20,
+        "--vary",
+        "functions.data_acquisition.activation.periodic.frequency=10Hz",
+        "--runs",
+        "10",
+        "--out",
+        str(tmp_path),
+    )
     assert res.exit_code == 2 and "holds files that aebcheck did not write (notes.txt)" in res.stderr
     assert "[1/1]" not in res.stderr and sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
 
@@ -196,8 +218,10 @@ def test_ctrl_c_while_writing_the_dossier_says_what_was_kept(tmp_path, monkeypat
     assert cli("report", str(COMMITTED / "aeb_highway_baseline" / "results.json"), "--out", str(out)).exit_code == 0
     old = files(out)
     if during == "writing":
+
         def stop(top, written):
             raise KeyboardInterrupt
+
         monkeypatch.setattr(outdir, "_write_tree", stop)
     else:
         real = outdir._swap
@@ -205,6 +229,7 @@ def test_ctrl_c_while_writing_the_dossier_says_what_was_kept(tmp_path, monkeypat
         def stop(new, target):
             os.kill(os.getpid(), signal.SIGINT)
             return real(new, target)
+
         monkeypatch.setattr(outdir, "_swap", stop)
     res = cli("report", str(COMMITTED / "aeb_highway_20hz" / "results.json"), "--out", str(out))
     assert res.exit_code == 130 and "interrupted while writing the dossier" in res.stderr
@@ -235,8 +260,14 @@ def test_two_reports_at_once_never_mix(tmp_path):
 
     def report(src: Path, cwd: Path) -> subprocess.Popen:
         cwd.mkdir(exist_ok=True)
-        return subprocess.Popen([sys.executable, "-m", "aebcheck", "report", str(src), "--out", "d"], cwd=cwd,
-                                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        return subprocess.Popen(
+            [sys.executable, "-m", "aebcheck", "report", str(src), "--out", "d"],
+            cwd=cwd,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
 
     refs = [report(src, tmp_path / f"ref{k}") for k, src in enumerate(sources)]
     assert [p.wait(timeout=120) for p in refs] == [0, 0]
@@ -248,6 +279,8 @@ def test_two_reports_at_once_never_mix(tmp_path):
         for p in both:
             p.stderr.close()
         assert sorted(codes) in ([0, 0], [0, 2]), errors
-        assert all(c == 0 or "in use by another aebcheck process" in e for c, e in zip(codes, errors, strict=True)), errors
+        assert all(c == 0 or "in use by another aebcheck process" in e for c, e in zip(codes, errors, strict=True)), (
+            errors
+        )
         assert files(tmp_path / "race" / "d") in expected
         assert sorted(p.name for p in (tmp_path / "race").iterdir()) == ["d"]

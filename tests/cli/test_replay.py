@@ -43,12 +43,19 @@ def test_replay_btf_to_stdout_keeps_stdout_pure(tmp_path):
 
 def test_replay_with_set_replays_that_configuration():
     freq = "functions.data_acquisition.activation.periodic.frequency"
-    at10, at20 = invoke("replay", BASELINE, "--run", "4815"), invoke("replay", BASELINE, "--run", "4815", "--set", f"{freq}=20 Hz")
+    at10, at20 = (
+        invoke("replay", BASELINE, "--run", "4815"),
+        invoke("replay", BASELINE, "--run", "4815", "--set", f"{freq}=20 Hz"),
+    )
     assert at10.exit_code == at20.exit_code == 0 and at10.stdout != at20.stdout
 
 
 def test_replay_bad_input_exits_2_without_traceback(tmp_path):
-    for args in (["--run", "-1"], ["--run", "1", "--set", "nope.x=1"], ["--run", "1", "--btf", str(tmp_path / "no" / "dir.btf")]):
+    for args in (
+        ["--run", "-1"],
+        ["--run", "1", "--set", "nope.x=1"],
+        ["--run", "1", "--btf", str(tmp_path / "no" / "dir.btf")],
+    ):
         res = invoke("replay", BASELINE, *args)
         assert res.exit_code == 2, (args, res.output)
         assert "Traceback" not in res.output
@@ -58,13 +65,16 @@ FREQ = "functions.data_acquisition.activation.periodic.frequency"
 TOO_BIG = str(2**63)  # one past the largest int64
 
 
-@pytest.mark.parametrize("args, option", [
-    (["replay", BASELINE, "--run", TOO_BIG], "--run"),
-    (["replay", BASELINE, "--run", "0", "--seed", TOO_BIG], "--seed"),
-    (["run", BASELINE, "--runs", "10", "--seed", str(2**64), "--json", "-"], "--seed"),
-    (["sweep", BASELINE, "--vary", f"{FREQ}=10Hz", "--runs", "10", "--seed", TOO_BIG, "--json", "-"], "--seed"),
-    (["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--seed", TOO_BIG], "--seed"),
-])
+@pytest.mark.parametrize(
+    "args, option",
+    [
+        (["replay", BASELINE, "--run", TOO_BIG], "--run"),
+        (["replay", BASELINE, "--run", "0", "--seed", TOO_BIG], "--seed"),
+        (["run", BASELINE, "--runs", "10", "--seed", str(2**64), "--json", "-"], "--seed"),
+        (["sweep", BASELINE, "--vary", f"{FREQ}=10Hz", "--runs", "10", "--seed", TOO_BIG, "--json", "-"], "--seed"),
+        (["optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--seed", TOO_BIG], "--seed"),
+    ],
+)
 def test_a_number_beyond_64_bits_is_a_usage_error(args, option):
     """``replay --run 9223372036854775808`` raised OverflowError; a seed of 2^64 ran and wrote a
     results.json that JSON readers (and ``aebcheck report``) cannot hold as an integer."""
@@ -76,13 +86,18 @@ def test_a_number_beyond_64_bits_is_a_usage_error(args, option):
 @pytest.mark.parametrize("epoch", ["253402300800", "99999999999999999999999", "1" + "0" * 5000, "\u00b2", "-1"])
 def test_source_date_epoch_beyond_year_9999_is_a_usage_error(epoch):
     """``SOURCE_DATE_EPOCH=253402300800`` raised ValueError (year 10000); '²' passed isdigit()."""
-    res = CliRunner().invoke(app, ["replay", BASELINE, "--run", "0", "--btf", "-"], env={**EPOCH, "SOURCE_DATE_EPOCH": epoch})
+    res = CliRunner().invoke(
+        app, ["replay", BASELINE, "--run", "0", "--btf", "-"], env={**EPOCH, "SOURCE_DATE_EPOCH": epoch}
+    )
     assert res.stderr.startswith("error: SOURCE_DATE_EPOCH must be an integer number of seconds from 0 to 253402300799")
     assert res.stdout == ""
 
 
 def test_the_largest_run_index_and_epoch_still_work():
-    res = CliRunner().invoke(app, ["replay", BASELINE, "--run", str(2**63 - 1), "--seed", str(2**63 - 1), "--btf", "-"],
-                             env={**EPOCH, "SOURCE_DATE_EPOCH": "253402300799"})
+    res = CliRunner().invoke(
+        app,
+        ["replay", BASELINE, "--run", str(2**63 - 1), "--seed", str(2**63 - 1), "--btf", "-"],
+        env={**EPOCH, "SOURCE_DATE_EPOCH": "253402300799"},
+    )
     assert res.exit_code == 0, res.output
     assert "#creationDate 9999-12-31T23:59:59Z" in res.stdout

@@ -51,8 +51,10 @@ def test_baseline_fails_on_the_warning_lead_time(baseline_json):
     # and the counterexample, with the command that replays it
     (cx,) = data["counterexamples"]
     assert cx["requirement"] == "ECREQ-2" and cx["value"] < 800
-    assert (f"Counterexample: ECREQ-2 is violated worst in run {cx['run']} "
-            f"({cx['value']:.6g} ms); aebcheck replay {BASELINE} --run {cx['run']} --seed 20251001") in stdout
+    assert (
+        f"Counterexample: ECREQ-2 is violated worst in run {cx['run']} "
+        f"({cx['value']:.6g} ms); aebcheck replay {BASELINE} --run {cx['run']} --seed 20251001"
+    ) in stdout
 
 
 def test_same_seed_gives_byte_identical_json_for_any_jobs(tmp_path, baseline_json):
@@ -74,8 +76,16 @@ def test_20hz_passes(tmp_path):
 
 def test_set_override_reaches_the_model(tmp_path):
     out = tmp_path / "r.json"
-    res = run(BASELINE, "--runs", "3000", "--json", str(out), "-q",
-              "--set", "functions.data_acquisition.activation.periodic.frequency=20 Hz")
+    res = run(
+        BASELINE,
+        "--runs",
+        "3000",
+        "--json",
+        str(out),
+        "-q",
+        "--set",
+        "functions.data_acquisition.activation.periodic.frequency=20 Hz",
+    )
     assert res.exit_code == 0
     doc = json.loads(out.read_text(encoding="utf-8"))["model"]["document"]
     assert doc["functions"]["data_acquisition"]["activation"]["periodic"]["frequency"] == "20 Hz"
@@ -125,8 +135,14 @@ def test_atomic_write_leaves_no_temporary_file(tmp_path):
 
 
 def test_json_to_stdout_is_pure_json(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "aebcheck", "run", BASELINE, "--runs", "30", "--json", "-"],
-                          capture_output=True, text=True, env={**EPOCH, "PATH": ""}, cwd=tmp_path, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, "-m", "aebcheck", "run", BASELINE, "--runs", "30", "--json", "-"],
+        capture_output=True,
+        text=True,
+        env={**EPOCH, "PATH": ""},
+        cwd=tmp_path,
+        timeout=60,
+    )
     assert proc.returncode == 1
     data = json.loads(proc.stdout)
     assert data["runs"] == 30 and "Requirements" in proc.stderr  # the table went to stderr
@@ -161,17 +177,33 @@ def test_interrupt_prints_partial_statistics_and_writes_nothing(tmp_path, interr
 
 # --- --out: the dossier straight after the run -------------------------------------------
 
+
 def test_out_writes_the_dossier_with_analytic_and_reproduce(tmp_path, monkeypatch):
     import jsonschema
 
     from aebcheck.analysis import Results
 
     monkeypatch.chdir(tmp_path)
-    res = run(BASELINE, "--runs", "600", "-q", "--out", "d", "--set", "simulation.runs=600",
-              "--set", "scenario.description=a b")
+    res = run(
+        BASELINE,
+        "--runs",
+        "600",
+        "-q",
+        "--out",
+        "d",
+        "--set",
+        "simulation.runs=600",
+        "--set",
+        "scenario.description=a b",
+    )
     assert res.exit_code == 1, res.output
-    assert sorted(p.name for p in (tmp_path / "d").iterdir()) == ["dossier.html", "dossier.md", "figures",
-                                                                 "junit.xml", "results.json"]
+    assert sorted(p.name for p in (tmp_path / "d").iterdir()) == [
+        "dossier.html",
+        "dossier.md",
+        "figures",
+        "junit.xml",
+        "results.json",
+    ]
     assert not (tmp_path / "results.json").exists()  # --out alone writes no ./results.json
     text = (tmp_path / "d" / "results.json").read_text(encoding="utf-8")
     data = json.loads(text)
@@ -182,14 +214,18 @@ def test_out_writes_the_dossier_with_analytic_and_reproduce(tmp_path, monkeypatc
     assert data["analytic"]["format"] == 1 and len(data["crosscheck"]) == 4
     assert all(c["agrees"] and c["confidence"] == 0.999 for c in data["crosscheck"])
     md = (tmp_path / "d" / "dossier.md").read_text(encoding="utf-8")
-    assert (f"SOURCE_DATE_EPOCH=1759276800 aebcheck run {BASELINE} --runs 600 --seed 20251001 "
-            "--set simulation.runs=600 --set 'scenario.description=a b' --out d\n") in md
+    assert (
+        f"SOURCE_DATE_EPOCH=1759276800 aebcheck run {BASELINE} --runs 600 --seed 20251001 "
+        "--set simulation.runs=600 --set 'scenario.description=a b' --out d\n"
+    ) in md
     assert "never a number" in md and "## Analytic vs simulated" in md
 
 
 def test_format_subset_and_json_beside_out(tmp_path):
     out = tmp_path / "d"
-    res = run(BASELINE, "--runs", "50", "-q", "--out", str(out), "--format", "junit,md", "--json", str(tmp_path / "r.json"))
+    res = run(
+        BASELINE, "--runs", "50", "-q", "--out", str(out), "--format", "junit,md", "--json", str(tmp_path / "r.json")
+    )
     assert res.exit_code == 1, res.output
     assert sorted(p.name for p in out.iterdir()) == ["dossier.md", "figures", "junit.xml"]
     assert "--format md,junit" in (out / "dossier.md").read_text(encoding="utf-8")
@@ -215,9 +251,14 @@ def test_interrupted_run_with_out_writes_nothing(tmp_path, interrupt_after):
 def test_errors_are_one_line_each_whatever_the_terminal_width(tmp_path):
     """Editors and CI parse ``path: error: ...``; rich must not wrap it at the width."""
     bad = "functions.data_acquisition.activation.periodic.frequncy=20Hz"
-    proc = subprocess.run([sys.executable, "-m", "aebcheck", "run", BASELINE, "-q", "--set", bad],
-                          capture_output=True, text=True, env={**EPOCH, "PATH": "", "COLUMNS": "60"},
-                          cwd=tmp_path, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, "-m", "aebcheck", "run", BASELINE, "-q", "--set", bad],
+        capture_output=True,
+        text=True,
+        env={**EPOCH, "PATH": "", "COLUMNS": "60"},
+        cwd=tmp_path,
+        timeout=60,
+    )
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "did you mean 'frequency'?" in lines[0]
@@ -246,8 +287,11 @@ def test_a_run_that_floods_the_event_queue_exits_2_with_one_line(command, tmp_pa
 
 
 def test_a_period_too_small_for_the_horizon_is_refused_at_its_line(tmp_path):
-    text = Path(BASELINE).read_text(encoding="utf-8").replace(
-        "activation: {periodic: {frequency: 10 Hz, phase: random}}", "activation: {periodic: {period: 1 ns}}")
+    text = (
+        Path(BASELINE)
+        .read_text(encoding="utf-8")
+        .replace("activation: {periodic: {frequency: 10 Hz, phase: random}}", "activation: {periodic: {period: 1 ns}}")
+    )
     path = tmp_path / "one_ns.yaml"
     path.write_text(text, encoding="utf-8")
     res = CliRunner().invoke(app, ["validate", str(path)])  # run loads it through the same checks

@@ -26,8 +26,9 @@ def invoke(*args: str, env: dict | None = None):
 @pytest.fixture(scope="module")
 def swept(tmp_path_factory):
     out = tmp_path_factory.mktemp("sweep")
-    res = invoke("sweep", BASELINE, "--vary", f"{FREQ}=10Hz..20Hz:5Hz", "--runs", "400", "--jobs", "1",
-                 "--out", str(out))
+    res = invoke(
+        "sweep", BASELINE, "--vary", f"{FREQ}=10Hz..20Hz:5Hz", "--runs", "400", "--jobs", "1", "--out", str(out)
+    )
     return res, out
 
 
@@ -47,20 +48,36 @@ def test_sweep_prints_the_table_and_writes_json_and_dossier(swept):
 
 def test_sweep_json_to_stdout_is_pure_and_identical(swept, tmp_path):
     _, out = swept
-    res = invoke("sweep", BASELINE, "--vary", f"{FREQ}=10Hz..20Hz:5Hz", "--runs", "400", "--jobs", "2",
-                 "--out", str(tmp_path), "--json", "-", "--quiet")
+    res = invoke(
+        "sweep",
+        BASELINE,
+        "--vary",
+        f"{FREQ}=10Hz..20Hz:5Hz",
+        "--runs",
+        "400",
+        "--jobs",
+        "2",
+        "--out",
+        str(tmp_path),
+        "--json",
+        "-",
+        "--quiet",
+    )
     assert res.exit_code == 0
     assert res.stdout == (out / "sweep.json").read_text()  # byte-identical across --jobs
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--vary", f"{FREQ}=10Hz..20Hz"], "LO..HI:STEP"),
-    (["--vary", f"{FREQ}=10Hz", "--vary", f"{FREQ}=20Hz"], "more than once"),
-    (["--vary", f"{FREQ}=fast"], "frequency"),
-    (["--vary", "functions.nothing.params.x=1"], ""),
-    (["--vary", f"{FREQ}=10Hz", "--executor", "ray"], "unknown executor"),
-    (["--vary", f"{FREQ}=10Hz", "--scheduler", "tcp://127.0.0.1:1"], "needs --executor dask"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--vary", f"{FREQ}=10Hz..20Hz"], "LO..HI:STEP"),
+        (["--vary", f"{FREQ}=10Hz", "--vary", f"{FREQ}=20Hz"], "more than once"),
+        (["--vary", f"{FREQ}=fast"], "frequency"),
+        (["--vary", "functions.nothing.params.x=1"], ""),
+        (["--vary", f"{FREQ}=10Hz", "--executor", "ray"], "unknown executor"),
+        (["--vary", f"{FREQ}=10Hz", "--scheduler", "tcp://127.0.0.1:1"], "needs --executor dask"),
+    ],
+)
 def test_sweep_bad_input_exits_2_without_traceback(args, message, tmp_path):
     res = invoke("sweep", BASELINE, *args, "--runs", "10", "--out", str(tmp_path))
     assert res.exit_code == 2, res.output
@@ -69,15 +86,32 @@ def test_sweep_bad_input_exits_2_without_traceback(args, message, tmp_path):
 
 
 def test_sweep_bad_source_date_epoch_is_a_usage_error(tmp_path):
-    res = invoke("sweep", BASELINE, "--vary", f"{FREQ}=10Hz", "--out", str(tmp_path),
-                 env={"SOURCE_DATE_EPOCH": "yesterday"})
+    res = invoke(
+        "sweep", BASELINE, "--vary", f"{FREQ}=10Hz", "--out", str(tmp_path), env={"SOURCE_DATE_EPOCH": "yesterday"}
+    )
     assert res.exit_code == 2 and "SOURCE_DATE_EPOCH" in res.output
 
 
 def test_optimize_finds_the_least_compliant_frequency(tmp_path):
     out = tmp_path / "opt.json"
-    res = invoke("optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz", "--tolerance", "5Hz",
-                 "--runs", "1000", "--max-runs", "2000", "--jobs", "1", "--json", str(out))
+    res = invoke(
+        "optimize",
+        BASELINE,
+        "--lever",
+        FREQ,
+        "--range",
+        "10Hz..20Hz",
+        "--tolerance",
+        "5Hz",
+        "--runs",
+        "1000",
+        "--max-runs",
+        "2000",
+        "--jobs",
+        "1",
+        "--json",
+        str(out),
+    )
     assert res.exit_code == 0, res.output
     doc = json.loads(out.read_text())
     jsonschema.validate(doc, SCHEMA)
@@ -86,13 +120,19 @@ def test_optimize_finds_the_least_compliant_frequency(tmp_path):
     assert found in res.stdout and "monotonicity" in res.stdout and "at neighbour" in res.stdout
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--range", "20Hz..10Hz"], "greater than LO"),
-    (["--range", "10Hz..20Hz", "--goal", "best"], "min or max"),
-    (["--range", "10Hz..20Hz", "--runs", "100", "--max-runs", "50"], "at least --runs"),
-    (["--range", "10m..20m"], "is a length"),
-    (["--range", "10 ms..20 ms"], "'10 ms' is a time, but a frequency"),  # a period is not a frequency lever's value
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--range", "20Hz..10Hz"], "greater than LO"),
+        (["--range", "10Hz..20Hz", "--goal", "best"], "min or max"),
+        (["--range", "10Hz..20Hz", "--runs", "100", "--max-runs", "50"], "at least --runs"),
+        (["--range", "10m..20m"], "is a length"),
+        (
+            ["--range", "10 ms..20 ms"],
+            "'10 ms' is a time, but a frequency",
+        ),  # a period is not a frequency lever's value
+    ],
+)
 def test_optimize_bad_input_exits_2(args, message):
     res = invoke("optimize", BASELINE, "--lever", FREQ, *args)
     assert res.exit_code == 2, res.output
@@ -109,9 +149,15 @@ def ctrl_c_once_under_way(*args: str) -> tuple[int, str, str, str]:
 
     # -X faulthandler: SIGABRT on a hang prints every thread's stack; SIGINT is reset
     # to its default in the child, since a shell's background job inherits it ignored
-    proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "aebcheck", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env={**os.environ, **EPOCH}, cwd=ROOT,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        [sys.executable, "-X", "faulthandler", "-m", "aebcheck", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, **EPOCH},
+        cwd=ROOT,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     first = proc.stderr.readline()
     proc.send_signal(signal.SIGINT)
     try:
@@ -124,8 +170,9 @@ def ctrl_c_once_under_way(*args: str) -> tuple[int, str, str, str]:
 
 
 def test_ctrl_c_mid_sweep_exits_130_prints_partial_and_writes_nothing(tmp_path):
-    code, first, out, err = ctrl_c_once_under_way("sweep", BASELINE, "--vary", f"{FREQ}=10Hz..30Hz:1Hz", "--runs",
-                                                  "4000", "--jobs", "2", "--out", str(tmp_path))
+    code, first, out, err = ctrl_c_once_under_way(
+        "sweep", BASELINE, "--vary", f"{FREQ}=10Hz..30Hz:1Hz", "--runs", "4000", "--jobs", "2", "--out", str(tmp_path)
+    )
     assert first.startswith("[1/21]"), first  # the sweep was under way
     assert code == 130, err
     assert "PARTIAL" in out and "PARTIAL sweep" in err and "Traceback" not in err
@@ -134,9 +181,24 @@ def test_ctrl_c_mid_sweep_exits_130_prints_partial_and_writes_nothing(tmp_path):
 
 def test_ctrl_c_mid_optimize_exits_130_and_writes_nothing(tmp_path):
     out_json = tmp_path / "opt.json"
-    code, first, _, err = ctrl_c_once_under_way("optimize", BASELINE, "--lever", FREQ, "--range", "10Hz..20Hz",
-                                                "--tolerance", "0.5Hz", "--runs", "2000", "--max-runs", "32000",
-                                                "--jobs", "2", "--json", str(out_json))
+    code, first, _, err = ctrl_c_once_under_way(
+        "optimize",
+        BASELINE,
+        "--lever",
+        FREQ,
+        "--range",
+        "10Hz..20Hz",
+        "--tolerance",
+        "0.5Hz",
+        "--runs",
+        "2000",
+        "--max-runs",
+        "32000",
+        "--jobs",
+        "2",
+        "--json",
+        str(out_json),
+    )
     assert f"{FREQ}=" in first, first  # the first evaluated point: the search was under way
     assert code == 130, err
     assert "the search did not finish; no file written" in err and "Traceback" not in err

@@ -33,24 +33,27 @@ def test_shipped_models_validate():
     assert "sum 490 ms of 800 ms (slack 310 ms)" in result.stdout
 
 
-@pytest.mark.parametrize("name, line, col, message", [
-    ("empty.yaml", 1, 1, "the file is empty"),
-    ("comments_only.yaml", 1, 1, "the file is empty"),
-    ("garbage.yaml", 1, 1, "not UTF-8 text (binary file?)"),
-    ("nul.yaml", 2, 11, "control character U+0000"),
-    ("list.yaml", 1, 1, "must be a mapping of keys (aebcheck: 1, name: ...), not a list"),
-    ("scalar.yaml", 1, 1, "not a single value"),
-    ("tabs.yaml", 4, 1, "tab character: indent YAML with spaces, not tabs"),
-    ("duplicate.yaml", 4, 1, "duplicate key 'name' (first at line 2)"),
-    ("laughs.yaml", 2, 15, "the document expands to more than 100000 nodes"),
-    ("recursive_alias.yaml", 3, 4, "recursive alias"),
-    ("deep.yaml", 3, 67, "nesting deeper than 64 levels"),
-    ("huge_float.yaml", 4, 9, "number 1.0e+400 is too large"),
-    ("huge_int.yaml", 5, 9, "is too large"),
-    ("nan.yaml", 4, 15, ".nan is not allowed: numbers must be finite"),
-    ("inf.yaml", 4, 9, ".inf is not allowed: numbers must be finite"),
-    ("missing_base.yaml", 2, 10, "extends 'no_such_base.yaml': no such file"),
-])
+@pytest.mark.parametrize(
+    "name, line, col, message",
+    [
+        ("empty.yaml", 1, 1, "the file is empty"),
+        ("comments_only.yaml", 1, 1, "the file is empty"),
+        ("garbage.yaml", 1, 1, "not UTF-8 text (binary file?)"),
+        ("nul.yaml", 2, 11, "control character U+0000"),
+        ("list.yaml", 1, 1, "must be a mapping of keys (aebcheck: 1, name: ...), not a list"),
+        ("scalar.yaml", 1, 1, "not a single value"),
+        ("tabs.yaml", 4, 1, "tab character: indent YAML with spaces, not tabs"),
+        ("duplicate.yaml", 4, 1, "duplicate key 'name' (first at line 2)"),
+        ("laughs.yaml", 2, 15, "the document expands to more than 100000 nodes"),
+        ("recursive_alias.yaml", 3, 4, "recursive alias"),
+        ("deep.yaml", 3, 67, "nesting deeper than 64 levels"),
+        ("huge_float.yaml", 4, 9, "number 1.0e+400 is too large"),
+        ("huge_int.yaml", 5, 9, "is too large"),
+        ("nan.yaml", 4, 15, ".nan is not allowed: numbers must be finite"),
+        ("inf.yaml", 4, 9, ".inf is not allowed: numbers must be finite"),
+        ("missing_base.yaml", 2, 10, "extends 'no_such_base.yaml': no such file"),
+    ],
+)
 def test_hostile_input_is_one_line_at_its_position(name, line, col, message):
     path = str(BAD / name)
     start = time.monotonic()
@@ -83,8 +86,10 @@ def test_big_file_refused_by_size_without_reading(tmp_path):
 def test_missing_file_and_directory(tmp_path):
     result = run("validate", str(tmp_path / "nope.yaml"), str(tmp_path))
     assert result.exit_code == 2
-    assert result.stderr.splitlines() == [f"{tmp_path / 'nope.yaml'}: error: no such file",
-                                          f"{tmp_path}: error: is a directory, not a model file"]
+    assert result.stderr.splitlines() == [
+        f"{tmp_path / 'nope.yaml'}: error: no such file",
+        f"{tmp_path}: error: is a directory, not a model file",
+    ]
 
 
 def test_one_bad_model_fails_the_lot_but_all_are_reported():
@@ -130,15 +135,19 @@ def test_schema_command_prints_the_packaged_schema():
     assert result.stdout == (ROOT / "schemas" / "model.schema.json").read_text(encoding="utf-8")
 
 
-@pytest.mark.parametrize("args, code, needle", [
-    (["validate", "models/aeb_highway_20hz.yaml"], 0, "OK models/aeb_highway_20hz.yaml"),
-    (["validate", "tests/data/bad/laughs.yaml"], 2, "laughs.yaml:2:15: error:"),
-    (["schema"], 0, '"$id"'),
-])
+@pytest.mark.parametrize(
+    "args, code, needle",
+    [
+        (["validate", "models/aeb_highway_20hz.yaml"], 0, "OK models/aeb_highway_20hz.yaml"),
+        (["validate", "tests/data/bad/laughs.yaml"], 2, "laughs.yaml:2:15: error:"),
+        (["schema"], 0, '"$id"'),
+    ],
+)
 def test_end_to_end_python_m(args, code, needle):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.run([sys.executable, "-m", "aebcheck", *args], cwd=ROOT, capture_output=True, text=True,
-                          timeout=30, env=env)
+    proc = subprocess.run(
+        [sys.executable, "-m", "aebcheck", *args], cwd=ROOT, capture_output=True, text=True, timeout=30, env=env
+    )
     assert proc.returncode == code
     assert needle in proc.stdout + proc.stderr
     assert "Traceback" not in proc.stderr
@@ -147,15 +156,24 @@ def test_end_to_end_python_m(args, code, needle):
 FREQ = "functions.data_acquisition.activation.periodic.frequency"
 
 
-@pytest.mark.parametrize("title, message", [
-    (r'"\ud800"', "lone surrogate U+D800 at character 1"),
-    (r'"warn\0lead\x0b\x1b[2J"', "control character U+0000 (NUL) at character 5"),
-])
-@pytest.mark.parametrize("command", [
-    ["validate"], ["run", "--runs", "10", "--jobs", "1", "--json", "-"], ["analyze"], ["replay", "--run", "0"],
-    ["sweep", "--vary", f"{FREQ}=10Hz,20Hz", "--runs", "10", "--jobs", "1", "--json", "-"],
-    ["optimize", "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", "10", "--jobs", "1"],
-])
+@pytest.mark.parametrize(
+    "title, message",
+    [
+        (r'"\ud800"', "lone surrogate U+D800 at character 1"),
+        (r'"warn\0lead\x0b\x1b[2J"', "control character U+0000 (NUL) at character 5"),
+    ],
+)
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["validate"],
+        ["run", "--runs", "10", "--jobs", "1", "--json", "-"],
+        ["analyze"],
+        ["replay", "--run", "0"],
+        ["sweep", "--vary", f"{FREQ}=10Hz,20Hz", "--runs", "10", "--jobs", "1", "--json", "-"],
+        ["optimize", "--lever", FREQ, "--range", "10Hz..20Hz", "--runs", "10", "--jobs", "1"],
+    ],
+)
 def test_a_string_that_no_output_can_hold_is_refused_at_its_line_by_every_command(tmp_path, command, title, message):
     """A lone surrogate crashed run/analyze/replay/sweep/optimize with UnicodeEncodeError and made
     validate say "internal error"; NUL and ESC reached junit.xml, HTML and Markdown."""
@@ -164,7 +182,7 @@ def test_a_string_that_no_output_can_hold_is_refused_at_its_line_by_every_comman
     line = text[: text.index("\ntitle: ")].count("\n") + 2
     head, _, tail = text.partition("\ntitle: ")
     path = tmp_path / "hostile.yaml"
-    path.write_text(head + "\ntitle: " + title + tail[tail.index("\n"):], encoding="utf-8")
+    path.write_text(head + "\ntitle: " + title + tail[tail.index("\n") :], encoding="utf-8")
     result = runner.invoke(app, [command[0], str(path), *command[1:]], env={"SOURCE_DATE_EPOCH": "0"})
     assert result.exit_code == 2, result.output
     (shown,) = result.stderr.strip().splitlines()

@@ -55,9 +55,11 @@ def test_a_chunk_that_keeps_failing_reports_its_error(dask_ex):
 
 def test_lost_worker_is_rescheduled_without_double_counting(dask_ex, tmp_path):
     marker = str(tmp_path / "kill")
-    futures = [dask_ex.submit(np.arange, 0, 10),
-               dask_ex.submit(dask_faults.die_once, marker, np.arange, 10, 20),
-               dask_ex.submit(np.arange, 20, 30)]
+    futures = [
+        dask_ex.submit(np.arange, 0, 10),
+        dask_ex.submit(dask_faults.die_once, marker, np.arange, 10, 20),
+        dask_ex.submit(np.arange, 20, 30),
+    ]
     got = np.concatenate([f.result(timeout=60) for f in futures])
     assert np.array_equal(got, np.arange(30))
     assert os.path.exists(marker)  # the first attempt ran, and took its worker down

@@ -24,8 +24,7 @@ def texts(values):
 
 def test_range_with_units_is_exact_and_inclusive():
     values = parse_range("10Hz..30Hz:2.5Hz")
-    assert texts(values) == ["10 Hz", "12.5 Hz", "15 Hz", "17.5 Hz", "20 Hz", "22.5 Hz",
-                             "25 Hz", "27.5 Hz", "30 Hz"]
+    assert texts(values) == ["10 Hz", "12.5 Hz", "15 Hz", "17.5 Hz", "20 Hz", "22.5 Hz", "25 Hz", "27.5 Hz", "30 Hz"]
     assert [v.si for v in values] == [Fraction(10) + Fraction(5, 2) * k for k in range(9)]
     assert {v.dimension for v in values} == {"frequency"}
 
@@ -52,15 +51,18 @@ def test_range_of_plain_numbers():
     assert texts(parse_range("0.1..0.3:0.1")) == ["0.1", "0.2", "0.3"]
 
 
-@pytest.mark.parametrize("text, message", [
-    ("10Hz..30Hz", "LO..HI:STEP"),
-    ("10Hz..30Hz:0Hz", "must not be zero"),
-    ("10Hz..30Hz:-1Hz", "never reaches"),
-    ("10Hz..30Hz:1ms", "same dimension"),
-    ("10Hz..30m:1Hz", "same dimension"),
-    ("0Hz..1000Hz:0.5Hz", "at most"),
-    ("foo..bar:1", "not a number"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("10Hz..30Hz", "LO..HI:STEP"),
+        ("10Hz..30Hz:0Hz", "must not be zero"),
+        ("10Hz..30Hz:-1Hz", "never reaches"),
+        ("10Hz..30Hz:1ms", "same dimension"),
+        ("10Hz..30m:1Hz", "same dimension"),
+        ("0Hz..1000Hz:0.5Hz", "at most"),
+        ("foo..bar:1", "not a number"),
+    ],
+)
 def test_bad_ranges(text, message):
     with pytest.raises(LeverError, match=message):
         parse_range(text)
@@ -89,14 +91,17 @@ def test_parse_lever_list_and_ranges():
     assert not parse_lever("a.b=random,0 ms").numeric
 
 
-@pytest.mark.parametrize("spec, message", [
-    ("nofrequency", "PATH=V1"),
-    ("=10Hz", "PATH=V1"),
-    ("a..b=1", "dotted model path"),
-    (f"{FREQ}=10Hz,,20Hz", "empty value"),
-    (f"{FREQ}=10Hz,10 Hz", "repeats"),
-    (f"{FREQ}=10Hz,5Hz..15Hz:5Hz", "repeats"),
-])
+@pytest.mark.parametrize(
+    "spec, message",
+    [
+        ("nofrequency", "PATH=V1"),
+        ("=10Hz", "PATH=V1"),
+        ("a..b=1", "dotted model path"),
+        (f"{FREQ}=10Hz,,20Hz", "empty value"),
+        (f"{FREQ}=10Hz,10 Hz", "repeats"),
+        (f"{FREQ}=10Hz,5Hz..15Hz:5Hz", "repeats"),
+    ],
+)
 def test_bad_levers(spec, message):
     with pytest.raises(LeverError, match=message):
         parse_lever(spec)

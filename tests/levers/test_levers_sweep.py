@@ -100,8 +100,15 @@ def test_bad_values_fail_before_any_simulation(monkeypatch):
 
 def _batch(index):
     n = len(index)
-    return Batch(("a",), np.array(index, dtype=np.int64), np.zeros(n), np.zeros((n, 1), dtype=np.int64),
-                 np.zeros((n, 1)), np.zeros((n, 1)), np.zeros(n, dtype=np.int64))
+    return Batch(
+        ("a",),
+        np.array(index, dtype=np.int64),
+        np.zeros(n),
+        np.zeros((n, 1), dtype=np.int64),
+        np.zeros((n, 1)),
+        np.zeros((n, 1)),
+        np.zeros(n, dtype=np.int64),
+    )
 
 
 def test_check_runs_refuses_lost_or_double_counted_runs():
@@ -127,6 +134,7 @@ def test_with_an_executor_the_next_configuration_is_queued_before_this_one_is_ju
 
     class Counting(cf.ThreadPoolExecutor):
         """Counts the chunks it was handed; each chunk names its model by sha256."""
+
         def __init__(self):
             super().__init__(2)
             self.models: list[str] = []
@@ -138,8 +146,14 @@ def test_with_an_executor_the_next_configuration_is_queued_before_this_one_is_ju
     plan = prepare_sweep(BASELINE, [parse_lever(f"{FREQ}=10Hz,15Hz,20Hz")])
     seen_when_judged = []
     with Counting() as pool:
-        done = execute_sweep(plan, runs=120, seed=3, executor=pool, chunk_size=40,
-                             on_result=lambda r, total: seen_when_judged.append(list(dict.fromkeys(pool.models))))
+        done = execute_sweep(
+            plan,
+            runs=120,
+            seed=3,
+            executor=pool,
+            chunk_size=40,
+            on_result=lambda r, total: seen_when_judged.append(list(dict.fromkeys(pool.models))),
+        )
     shas = [m.sha256 for m in plan.models]
     # when configuration k is reported, configuration k + 1 has been handed out already
     assert seen_when_judged == [shas[:2], shas[:3], shas[:3]]

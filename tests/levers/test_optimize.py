@@ -28,14 +28,17 @@ def test_candidates():
     assert default[1].text == "10.15625 Hz"
 
 
-@pytest.mark.parametrize("text, tol, message", [
-    ("10Hz", None, "LO..HI"),
-    ("20Hz..10Hz", None, "greater than LO"),
-    ("10Hz..20ms", None, "one dimension"),
-    ("10Hz..20Hz:1Hz", "1Hz", "not both"),
-    ("10Hz..20Hz", "-1Hz", "never reaches"),
-    ("10Hz..20Hz", "0Hz", "zero"),
-])
+@pytest.mark.parametrize(
+    "text, tol, message",
+    [
+        ("10Hz", None, "LO..HI"),
+        ("20Hz..10Hz", None, "greater than LO"),
+        ("10Hz..20ms", None, "one dimension"),
+        ("10Hz..20Hz:1Hz", "1Hz", "not both"),
+        ("10Hz..20Hz", "-1Hz", "never reaches"),
+        ("10Hz..20Hz", "0Hz", "zero"),
+    ],
+)
 def test_bad_candidates(text, tol, message):
     with pytest.raises(LeverError, match=message):
         candidates(text, tol)
@@ -51,8 +54,9 @@ def test_candidate_values_must_be_ascending_numbers():
 
 @pytest.fixture(scope="module")
 def baseline_optimum():
-    return optimize(BASELINE, FREQ, candidates("10Hz..20Hz", "2.5Hz"), goal="min", runs=1000,
-                    max_runs=4000, seed=20251001, jobs=1)
+    return optimize(
+        BASELINE, FREQ, candidates("10Hz..20Hz", "2.5Hz"), goal="min", runs=1000, max_runs=4000, seed=20251001, jobs=1
+    )
 
 
 def test_least_compliant_sensor_frequency_lies_between_10_and_20_hz(baseline_optimum):
@@ -79,14 +83,23 @@ def test_optimize_document_is_valid(baseline_optimum, monkeypatch):
 def test_goal_max_on_a_lever_that_hurts_as_it_grows():
     # object detection's execution time delays the warning: with a 25 Hz sensor the
     # largest tolerable value is searched from the small end
-    opt = optimize(BASELINE, "functions.object_detection.execution", candidates("0ms..300ms", "100ms"),
-                   goal="max", runs=1000, max_runs=2000, jobs=1, base_overrides={FREQ: "25Hz"})
+    opt = optimize(
+        BASELINE,
+        "functions.object_detection.execution",
+        candidates("0ms..300ms", "100ms"),
+        goal="max",
+        runs=1000,
+        max_runs=2000,
+        jobs=1,
+        base_overrides={FREQ: "25Hz"},
+    )
     assert opt.boundary.points[0].index == 0  # the end that should pass is judged first
     assert opt.evidence[3].verdict == "fail"  # 300 ms
     assert (opt.found.text, opt.neighbour.text, opt.last_fail.text) == ("0 ms", "100 ms", "200 ms")
     assert not opt.boundary.narrowed  # 100 ms stays inconclusive at the cap
-    assert opt.statement().endswith("between 0 ms (passes) and 200 ms (fails); "
-                                    "0 ms is the largest value proven to pass")
+    assert opt.statement().endswith(
+        "between 0 ms (passes) and 200 ms (fails); 0 ms is the largest value proven to pass"
+    )
 
 
 def test_nothing_proven_to_pass_says_so():

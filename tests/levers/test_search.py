@@ -11,6 +11,7 @@ from aebcheck.levers.search import Point, find_boundary, is_monotone, next_runs
 def threshold_evaluator(boundary: int, calls: list, *, grey: int = 0, decide_at: int | None = None):
     """Fail below ``boundary - grey``, pass at or above ``boundary``, inconclusive in
     between unless ``runs >= decide_at`` (then the grey zone resolves to fail)."""
+
     def evaluate(idx, runs):
         calls.append((idx, runs))
         if idx >= boundary:
@@ -20,6 +21,7 @@ def threshold_evaluator(boundary: int, calls: list, *, grey: int = 0, decide_at:
         else:
             verdict = "fail"
         return Point(idx, verdict, runs, runs_to_decide=None)
+
     return evaluate
 
 
@@ -36,9 +38,11 @@ def test_finds_the_smallest_passing_value_in_log_steps(boundary):
 def test_goal_max_searches_from_the_other_end():
     # passes at small values: largest passing index is 40
     calls = []
+
     def evaluate(idx, runs):
         calls.append(idx)
         return Point(idx, "pass" if idx <= 40 else "fail", runs)
+
     b = find_boundary(64, evaluate, goal="max", runs=10, max_runs=10)
     assert (b.found, b.neighbour, b.last_fail, b.narrowed) == (40, 41, 41, True)
 
@@ -53,8 +57,7 @@ def test_whole_range_passes_or_nothing_passes():
 def test_adaptive_runs_resolve_an_inconclusive_point():
     calls = []
     # index 19..20 are inconclusive below 800 runs; the boundary is 21
-    b = find_boundary(32, threshold_evaluator(21, calls, grey=2, decide_at=800),
-                      runs=100, max_runs=1000)
+    b = find_boundary(32, threshold_evaluator(21, calls, grey=2, decide_at=800), runs=100, max_runs=1000)
     assert b.found == 21 and b.last_fail == 20 and b.narrowed
     runs_at_20 = [r for i, r in calls if i == 20]
     assert runs_at_20 == [100, 200, 400, 800]  # doubled until decided

@@ -11,29 +11,58 @@ LEVER = "functions.data_acquisition.activation.periodic.frequency"
 
 
 def decision(rid, level, rate, lo, hi, verdict):
-    return {"id": rid, "level": level, "verdict": verdict, "runs": 1000, "violations": int(rate * 1000),
-            "missing": 0, "violation_rate": rate, "interval": [lo, hi], "confidence": 0.95,
-            "max_violation_rate": 0.01, "runs_to_decide": None}
+    return {
+        "id": rid,
+        "level": level,
+        "verdict": verdict,
+        "runs": 1000,
+        "violations": int(rate * 1000),
+        "missing": 0,
+        "violation_rate": rate,
+        "interval": [lo, hi],
+        "confidence": 0.95,
+        "max_violation_rate": 0.01,
+        "runs_to_decide": None,
+    }
 
 
 def document(values=("10 Hz", "20 Hz"), si=(10.0, 20.0)):
     rates = [(0.06, 0.05, 0.07, "fail"), (0.004, 0.002, 0.008, "pass")]
     configs = []
     for k, (text, (rate, lo, hi, verdict)) in enumerate(zip(values, rates, strict=True)):
-        configs.append({"index": k, "values": {LEVER: text}, "model_sha256": f"{k}" * 64, "runs": 1000,
-                        "verdict": verdict, "requirements": [decision("ECREQ-2", "ECREQ", rate, lo, hi, verdict),
-                                                             decision("ACQ-BUDGET", "budget", rate, lo, hi, verdict)]})
-    vals = [{"text": t, "si": x, "dimension": "frequency"} if x is not None else {"text": t}
-            for t, x in zip(values, si, strict=True)]
-    return {"format": 1, "kind": "sweep", "tool": {"name": "aebcheck", "version": "0.1.0"},
-            "created": "1970-01-01T00:00:00Z", "model": {"path": "models/m.yaml", "sha256": "ab" * 32},
-            "seed": 1, "common_random_numbers": True, "runs": 1000,
-            "levers": [{"path": LEVER, "unit": "Hz" if si[0] is not None else "", "values": vals}],
-            "requirements": [{"id": "ECREQ-2", "level": "ECREQ", "title": "Warning", "max_violation_rate": 0.01,
-                              "confidence": 0.95},
-                             {"id": "ACQ-BUDGET", "level": "budget", "title": "Acq", "max_violation_rate": 0.01,
-                              "confidence": 0.95}],
-            "configurations": configs}
+        configs.append(
+            {
+                "index": k,
+                "values": {LEVER: text},
+                "model_sha256": f"{k}" * 64,
+                "runs": 1000,
+                "verdict": verdict,
+                "requirements": [
+                    decision("ECREQ-2", "ECREQ", rate, lo, hi, verdict),
+                    decision("ACQ-BUDGET", "budget", rate, lo, hi, verdict),
+                ],
+            }
+        )
+    vals = [
+        {"text": t, "si": x, "dimension": "frequency"} if x is not None else {"text": t}
+        for t, x in zip(values, si, strict=True)
+    ]
+    return {
+        "format": 1,
+        "kind": "sweep",
+        "tool": {"name": "aebcheck", "version": "0.1.0"},
+        "created": "1970-01-01T00:00:00Z",
+        "model": {"path": "models/m.yaml", "sha256": "ab" * 32},
+        "seed": 1,
+        "common_random_numbers": True,
+        "runs": 1000,
+        "levers": [{"path": LEVER, "unit": "Hz" if si[0] is not None else "", "values": vals}],
+        "requirements": [
+            {"id": "ECREQ-2", "level": "ECREQ", "title": "Warning", "max_violation_rate": 0.01, "confidence": 0.95},
+            {"id": "ACQ-BUDGET", "level": "budget", "title": "Acq", "max_violation_rate": 0.01, "confidence": 0.95},
+        ],
+        "configurations": configs,
+    }
 
 
 def test_lever_chart_draws_band_rates_threshold_and_verdicts():
@@ -51,9 +80,12 @@ def test_lever_chart_draws_band_rates_threshold_and_verdicts():
 
 
 def test_threshold_line_sits_at_the_accepted_maximum():
-    svg = dossier.lever_chart([{"label": "", "points": [{"x": 0.0, "rate": 0.0, "interval": [0, 0.02],
-                                                          "verdict": "inconclusive"}]}],
-                              title="t", axis="x", max_rate=0.01)
+    svg = dossier.lever_chart(
+        [{"label": "", "points": [{"x": 0.0, "rate": 0.0, "interval": [0, 0.02], "verdict": "inconclusive"}]}],
+        title="t",
+        axis="x",
+        max_rate=0.01,
+    )
     # interval up to 2 % -> axis 0 .. 2.5 % (covering 2.2 %): the dashed line at 1 % is 40 % up the plot
     T, ph = 44.0, 330.0 - 44.0 - 52.0
     dashed = re.search(r'<line x1="[^"]+" y1="([^"]+)" x2="[^"]+" y2="([^"]+)"[^>]*stroke-dasharray="5 3"', svg)
@@ -93,7 +125,11 @@ def test_write_replaces_the_directory_whole_and_keeps_other_files(tmp_path):
     (out / "figures" / "sweep-req-gone.svg").write_text("<svg/>")  # of an earlier sweep
     dossier.write(document(), out)
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*.*")) == [
-        "figures/sweep-req-acq-budget.svg", "figures/sweep-req-ecreq-2.svg", "sweep.html", "sweep.md"]
+        "figures/sweep-req-acq-budget.svg",
+        "figures/sweep-req-ecreq-2.svg",
+        "sweep.html",
+        "sweep.md",
+    ]
     (out / "notes.txt").write_text("mine")
     with pytest.raises(OutDirError, match=r"holds files that aebcheck did not write \(notes.txt\)"):
         dossier.write(document(), out)

@@ -20,6 +20,7 @@ def line_of(text: str, needle: str) -> int:
 @pytest.fixture
 def variant(tmp_path):
     """``variant(old, new, ...)`` -> (path, text, model, problems) of the baseline with replacements."""
+
     def make(*pairs: str, overrides=None):
         text = BASELINE.read_text(encoding="utf-8")
         for old, new in zip(pairs[::2], pairs[1::2], strict=True):
@@ -29,4 +30,5 @@ def variant(tmp_path):
         path.write_text(text, encoding="utf-8")
         model, problems = check_model(path, overrides)
         return str(path), text, model, [p for p in problems if p.severity == "error"]
+
     return make

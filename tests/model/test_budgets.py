@@ -16,15 +16,18 @@ def test_baseline_warning_budget_sum():
     assert [s.budget for s in path.segments] == ["ACQ-BUDGET", "DET-BUDGET", None, "TRJ-BUDGET", None]
     assert (path.sum_ns, path.limit_ns, path.slack_ns) == (490_000_000, 800_000_000, 310_000_000)  # 450+10+30
     assert not path.exceeded
-    assert path.describe() == ("budgets along in_range -> acquired -> detected -> tracking -> predicted -> warned: "
-                               "sum 490 ms of 800 ms (slack 310 ms); unbudgeted segments: detected -> tracking, "
-                               "predicted -> warned")
+    assert path.describe() == (
+        "budgets along in_range -> acquired -> detected -> tracking -> predicted -> warned: "
+        "sum 490 ms of 800 ms (slack 310 ms); unbudgeted segments: detected -> tracking, "
+        "predicted -> warned"
+    )
 
 
 def test_black_box_endpoints_resolve_to_their_realization(variant):
     # ECREQ-2 gets a max from t0 (in_range) to t1 (warned); WRN-BUDGET now derives from ECREQ-2 only
-    _, _, model, problems = variant("{kind: latency, from: t1, to: t2, min: 800 ms}",
-                                    "{kind: latency, from: t0, to: t1, max: 2 s}")
+    _, _, model, problems = variant(
+        "{kind: latency, from: t1, to: t2, min: 800 ms}", "{kind: latency, from: t0, to: t1, max: 2 s}"
+    )
     assert model is not None, [str(p) for p in problems]
     (ecreq,) = [p for p in budget_paths(model) if p.requirement == "ECREQ-2"]
     assert ecreq.steps == ("in_range", "warned") and ecreq.sum_ns == 800_000_000

@@ -64,18 +64,23 @@ def test_extends_must_be_a_file_name(tmp_path):
     (tmp_path / "m.yaml").write_text("aebcheck: 1\nextends: [a, b]\n")
     with pytest.raises(ModelError) as exc:
         compose_file(str(tmp_path / "m.yaml"))
-    assert str(exc.value) == f"{tmp_path / 'm.yaml'}:2:10: error: 'extends' must name a model file, " \
-                             "e.g. 'extends: base.yaml' (at /extends)"
+    assert (
+        str(exc.value) == f"{tmp_path / 'm.yaml'}:2:10: error: 'extends' must name a model file, "
+        "e.g. 'extends: base.yaml' (at /extends)"
+    )
 
 
-@pytest.mark.parametrize("secret", [
-    "root:$6$SECRETHASH:19000:0:99999:7:::\nalice:$6$ALICEHASH:19000:0:99999:7:::\n",  # /etc/shadow
-    "db_password: SECRET-hunter2\napi:\n  token: SECRET-TOKEN\n",  # another program's configuration
-    "SECRET-KEY: 1\nSECRET-KEY: 2\n",  # a duplicate key, which the YAML loader would quote
-    "key: !SECRET-TAG x\n",  # a tag, likewise
-    "- SECRET-1\n- SECRET-2\n",
-    "SECRET-TEXT without a colon\n",
-])
+@pytest.mark.parametrize(
+    "secret",
+    [
+        "root:$6$SECRETHASH:19000:0:99999:7:::\nalice:$6$ALICEHASH:19000:0:99999:7:::\n",  # /etc/shadow
+        "db_password: SECRET-hunter2\napi:\n  token: SECRET-TOKEN\n",  # another program's configuration
+        "SECRET-KEY: 1\nSECRET-KEY: 2\n",  # a duplicate key, which the YAML loader would quote
+        "key: !SECRET-TAG x\n",  # a tag, likewise
+        "- SECRET-1\n- SECRET-2\n",
+        "SECRET-TEXT without a colon\n",
+    ],
+)
 def test_extends_never_shows_the_content_of_a_file_that_is_not_a_model(tmp_path, secret):
     from typer.testing import CliRunner
 
@@ -109,19 +114,26 @@ def _tree():
 
 def test_override_dotted_keys_lists_and_new_keys():
     tree = _tree()
-    assert apply_overrides(tree, {"a.ECREQ-1.1.min": "2 ms", "a.list.1": "z", "b": "[1, 2]",
-                                  "a.ECREQ-1.1.max": "9 ms"}, "m.yaml") == []
+    assert (
+        apply_overrides(
+            tree, {"a.ECREQ-1.1.min": "2 ms", "a.list.1": "z", "b": "[1, 2]", "a.ECREQ-1.1.max": "9 ms"}, "m.yaml"
+        )
+        == []
+    )
     assert tree.data == {"a": {"ECREQ-1.1": {"min": "2 ms", "max": "9 ms"}, "list": ["x", "z"]}, "b": [1, 2]}
     assert tree.marks["/b/1"].note == "--set b=[1, 2]" and tree.marks["/b/1"].line == 0
 
 
-@pytest.mark.parametrize("path, fragment", [
-    ("a.ECREQ-1.1.mni", "no key 'mni' in a.ECREQ-1.1; did you mean 'min'?"),
-    ("c.d", "no key 'c' in the top level"),
-    ("a.list.5", "a.list is a list of 2, '5' is not an index"),
-    ("b.x", "b is a value, not a mapping or list"),
-    ("a..b", "is not a dotted path"),
-])
+@pytest.mark.parametrize(
+    "path, fragment",
+    [
+        ("a.ECREQ-1.1.mni", "no key 'mni' in a.ECREQ-1.1; did you mean 'min'?"),
+        ("c.d", "no key 'c' in the top level"),
+        ("a.list.5", "a.list is a list of 2, '5' is not an index"),
+        ("b.x", "b is a value, not a mapping or list"),
+        ("a..b", "is not a dotted path"),
+    ],
+)
 def test_override_unknown_path(path, fragment):
     (p,) = apply_overrides(_tree(), {path: "1"}, "m.yaml")
     assert str(p).startswith(f"m.yaml: error: --set {path}=1: ") and fragment in p.message
@@ -177,21 +189,25 @@ def test_model_origins_name_the_file_and_line_or_the_override_of_each_value():
     freq = origins["/functions/data_acquisition/activation/periodic/frequency"]
     assert freq.endswith(f"aeb_highway_20hz.yaml:{line_of(child, 'frequency: 20 Hz')}")
     assert origins["/functions/data_acquisition/params/r_g"].endswith(
-        f"aeb_highway_baseline.yaml:{line_of(base, 'r_g: 136.44 m')}")
+        f"aeb_highway_baseline.yaml:{line_of(base, 'r_g: 136.44 m')}"
+    )
     assert origins["/simulation/runs"] == "--set simulation.runs=500"
     # one entry per scalar of the document, none for mappings or lists
     assert "/functions" not in origins and "/functions/data_acquisition" not in origins
     assert all(ptr.startswith("/") for ptr in origins)
 
 
-@pytest.mark.parametrize("path, raw, fragment", [
-    ("b", "\x1b[2J", "--set b=\\x1b[2J: control character U+001B (ESC) at character 1 of the value"),
-    ("b", "\udcff", "--set b=\\udcff: lone surrogate U+DCFF at character 1"),  # argv bytes not in UTF-8
-    ("b", '"a\\x1bb"', "cannot read the value: control character U+001B (ESC) at character 2"),
-    ("b", '"\\ud800"', "cannot read the value: lone surrogate U+D800"),
-    ("b", '"a\\nb"', "cannot read the value: line break at character 2 in a one-line value"),
-    ("a.x\x1b", "1", "--set a.x\\x1b=1: control character U+001B (ESC) at character 4 of the path"),
-])
+@pytest.mark.parametrize(
+    "path, raw, fragment",
+    [
+        ("b", "\x1b[2J", "--set b=\\x1b[2J: control character U+001B (ESC) at character 1 of the value"),
+        ("b", "\udcff", "--set b=\\udcff: lone surrogate U+DCFF at character 1"),  # argv bytes not in UTF-8
+        ("b", '"a\\x1bb"', "cannot read the value: control character U+001B (ESC) at character 2"),
+        ("b", '"\\ud800"', "cannot read the value: lone surrogate U+D800"),
+        ("b", '"a\\nb"', "cannot read the value: line break at character 2 in a one-line value"),
+        ("a.x\x1b", "1", "--set a.x\\x1b=1: control character U+001B (ESC) at character 4 of the path"),
+    ],
+)
 def test_override_with_a_control_character_or_surrogate_is_refused_without_echoing_it(path, raw, fragment):
     (p,) = apply_overrides(_tree(), {path: raw}, "m.yaml")
     assert fragment in str(p)

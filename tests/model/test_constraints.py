@@ -76,8 +76,14 @@ class SpeedDrop(base.ConstraintKind[SpeedDropConstraint]):
     fields = (
         base.FROM,
         base.TO,
-        base.Field(name="min", role="bound", phrase="lower bound",
-                   value=base.Value("least speed drop", "speed", "5 m/s"), required=True, detail="a speed"),
+        base.Field(
+            name="min",
+            role="bound",
+            phrase="lower bound",
+            value=base.Value("least speed drop", "speed", "5 m/s"),
+            required=True,
+            detail="a speed",
+        ),
     )
 
     def build(self, fields: base.Reader) -> SpeedDropConstraint:
@@ -132,16 +138,18 @@ def speed_drop():
 
 def _model_text(min_: str = "18 km/h", to: str = "t4") -> str:
     text = BASELINE.read_text(encoding="utf-8")
-    return text.replace("requirements:\n", "requirements:\n" + REQUIREMENT.replace("MIN", min_)
-                        .replace("to: t4", f"to: {to}"), 1)
+    return text.replace(
+        "requirements:\n", "requirements:\n" + REQUIREMENT.replace("MIN", min_).replace("to: t4", f"to: {to}"), 1
+    )
 
 
 def test_a_registered_kind_runs_from_schema_to_dossier(speed_drop, tmp_path):
     text = _model_text()
     tree = parse_text(text, "extra.yaml")
     schema = model_schema()
-    kind_enum = schema["definitions"]["complete"]["properties"]["requirements"]["additionalProperties"][
-        "properties"]["constraint"]["properties"]["kind"]["enum"]
+    kind_enum = schema["definitions"]["complete"]["properties"]["requirements"]["additionalProperties"]["properties"][
+        "constraint"
+    ]["properties"]["kind"]["enum"]
     assert kind_enum[-1] == "speed_drop"  # the schema is generated from the registry
     assert not list(Draft7Validator(schema).iter_errors(tree.data))
     model = build_model(tree.data, source="extra.yaml")
@@ -169,13 +177,15 @@ def test_a_registered_kind_brings_its_own_semantic_checks(speed_drop):
     text = _model_text(min_="0 m/s", to="t9")
     tree = parse_text(text, "extra.yaml")
     problems = [p for p in semantics.check(build_model(tree.data), tree) if p.severity == "error"]
-    line = text[:text.index("kind: speed_drop")].count("\n") + 1
+    line = text[: text.index("kind: speed_drop")].count("\n") + 1
     assert [(p.line, p.message) for p in problems] == [
         (line, "ECREQ-9 constrains unknown step 't9'"),
         (line, "ECREQ-9: a speed drop needs a positive min"),
     ]
-    assert [p.pointer for p in problems] == ["/requirements/ECREQ-9/constraint/to",
-                                             "/requirements/ECREQ-9/constraint/min"]
+    assert [p.pointer for p in problems] == [
+        "/requirements/ECREQ-9/constraint/to",
+        "/requirements/ECREQ-9/constraint/min",
+    ]
 
 
 def test_a_registered_kind_is_gone_after_unregister(speed_drop):

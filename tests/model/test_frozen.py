@@ -82,8 +82,16 @@ def test_every_mapping_and_sequence_of_the_model_is_immutable(baseline):
 
 
 def test_lists_and_dicts_given_to_the_constructors_become_tuples_and_frozen_maps():
-    f = t.Function(id="f", title="f", component="c", behavior="b", params={"x": [1, 2]},
-                   activation=t.Triggered(), execution=t.Fixed(0), inputs=["g"])  # type: ignore[arg-type]
+    f = t.Function(
+        id="f",
+        title="f",
+        component="c",
+        behavior="b",
+        params={"x": [1, 2]},
+        activation=t.Triggered(),
+        execution=t.Fixed(0),
+        inputs=["g"],
+    )  # type: ignore[arg-type]
     assert f.inputs == ("g",) and f.params == {"x": (1, 2)} and isinstance(f.params, FrozenMap)
     step = t.Step(id="s", chain="c", description="", depends_on=["r"])  # type: ignore[arg-type]
     chain = t.EventChain(id="c", title="c", view="white-box", steps=[step], realizes=[["a", "s"]])  # type: ignore[arg-type]
@@ -101,11 +109,13 @@ def test_wide_dataclasses_are_constructed_by_keyword():
 
 
 def test_an_unknown_id_is_a_key_error_with_a_did_you_mean(baseline):
-    for lookup, wrong, right in ((baseline.function, "data_acquisiton", "data_acquisition"),
-                                 (baseline.step, "warnd", "warned"),
-                                 (baseline.requirement, "ECREQ-22", "ECREQ-2"),
-                                 (baseline.chain, "ec_white", "ec_white_box"),
-                                 (baseline.component, "radr", "radar")):
+    for lookup, wrong, right in (
+        (baseline.function, "data_acquisiton", "data_acquisition"),
+        (baseline.step, "warnd", "warned"),
+        (baseline.requirement, "ECREQ-22", "ECREQ-2"),
+        (baseline.chain, "ec_white", "ec_white_box"),
+        (baseline.component, "radr", "radar"),
+    ):
         assert lookup(right).id == right
         with pytest.raises(KeyError) as info:
             lookup(wrong)

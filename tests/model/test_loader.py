@@ -76,8 +76,10 @@ def test_a_snapshot_that_is_not_a_model_names_each_problem_by_pointer():
     unknown["functions"]["data_acquisition"]["component"] = "nowhere"  # a semantic error, not a build error
     with pytest.raises(ModelError) as exc:
         model_from_document(unknown)
-    assert any(p.pointer == "/functions/data_acquisition/component" and "unknown component 'nowhere'" in p.message
-               for p in exc.value.problems)
+    assert any(
+        p.pointer == "/functions/data_acquisition/component" and "unknown component 'nowhere'" in p.message
+        for p in exc.value.problems
+    )
     del unknown["scenario"]  # what the schema requires: still a ModelError, not a KeyError
     with pytest.raises(ModelError, match="not a model"):
         model_from_document(unknown)

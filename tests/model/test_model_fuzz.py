@@ -36,8 +36,9 @@ def _check(path: Path, overrides: dict | None = None) -> None:
         assert not any(c in str(p) for p in exc.problems for c in "\x00\x1b\ud800\udc80")
 
 
-FAST = settings(max_examples=120, deadline=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+FAST = settings(
+    max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture]
+)
 
 
 @FAST
@@ -49,7 +50,12 @@ def test_mutated_model_gives_a_model_or_problems(tmp_path, data):
 
 
 @FAST
-@given(path=st.sampled_from(DOTTED) | st.sampled_from(HOSTILE_TEXT), value=scalars.map(str) | st.sampled_from(
-    [*HOSTILE_TEXT, "[1, 2]", "{a: 1}", '"\\ud800"', '"\\x1b"', "&a [*a]", "!!python/object:os.system x", "- ["]))
+@given(
+    path=st.sampled_from(DOTTED) | st.sampled_from(HOSTILE_TEXT),
+    value=scalars.map(str)
+    | st.sampled_from(
+        [*HOSTILE_TEXT, "[1, 2]", "{a: 1}", '"\\ud800"', '"\\x1b"', "&a [*a]", "!!python/object:os.system x", "- ["]
+    ),
+)
 def test_mutated_override_gives_a_model_or_problems(tmp_path, path, value):
     _check(ROOT / "models" / "aeb_highway_baseline.yaml", {path: value})

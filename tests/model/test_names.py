@@ -56,8 +56,10 @@ def test_the_longest_valid_id_gives_file_names_the_file_system_holds(variant):
 
 
 def test_two_ids_with_one_slug_are_an_error_at_the_second(variant):
-    extra = ("  acq budget:\n    level: budget\n    text: again.\n    derives_from: [WRN-BUDGET]\n"
-             "    constraint: {kind: latency, from: in_range, to: acquired, max: 450 ms}\n")
+    extra = (
+        "  acq budget:\n    level: budget\n    text: again.\n    derives_from: [WRN-BUDGET]\n"
+        "    constraint: {kind: latency, from: in_range, to: acquired, max: 450 ms}\n"
+    )
     _path, text, model, problems = variant("  DET-BUDGET:\n", extra + "  DET-BUDGET:\n")
     assert model is None and len(problems) == 1
     p = problems[0]
@@ -66,7 +68,10 @@ def test_two_ids_with_one_slug_are_an_error_at_the_second(variant):
 
 
 def test_collisions_are_per_kind_and_steps_share_one_kind():
-    doc = {"requirements": {"t0": {}}, "chains": {"a": {"steps": {"T0": {}}}, "b": {"steps": {"t0": {}, "t 1": {}, "T-1": {}}}},
-           "functions": {"A": {}}}
+    doc = {
+        "requirements": {"t0": {}},
+        "chains": {"a": {"steps": {"T0": {}}}, "b": {"steps": {"t0": {}, "t 1": {}, "T-1": {}}}},
+        "functions": {"A": {}},
+    }
     assert [ptr for ptr, _ in slug_collisions(doc)] == ["/chains/b/steps/t0", "/chains/b/steps/T-1"]
     assert slug_collisions({"requirements": "junk", "chains": {"c": None}}) == []  # robust to bad results data

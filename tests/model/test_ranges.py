@@ -16,21 +16,41 @@ ACQ = "activation: {periodic: {frequency: 10 Hz, phase: random}}"
 
 ABSURD = [
     # (old, new, the value as the message quotes it, the accepted range it names)
-    ("radar_to_adas: {from: radar, to: adas_ecu, latency: 0 ms}",
-     "radar_to_adas: {from: radar, to: adas_ecu, latency: 9e9 s}", "'9e9 s'", "link latency: at most 1 h"),
+    (
+        "radar_to_adas: {from: radar, to: adas_ecu, latency: 0 ms}",
+        "radar_to_adas: {from: radar, to: adas_ecu, latency: 9e9 s}",
+        "'9e9 s'",
+        "link latency: at most 1 h",
+    ),
     (ACQ, "activation: {periodic: {period: 1e9 s, phase: random}}", "'1e9 s'", "activation period: 1 us to 1 h"),
-    (ACQ, "activation: {periodic: {frequency: 1e-9 Hz, phase: random}}", "'1e-9 Hz' (a period of 1e+09 s)",
-     "activation period: 1 us to 1 h"),
-    (ACQ, "activation: {periodic: {frequency: 2000 kHz, phase: random}}", "'2000 kHz' (a period of 5e-07 s)",
-     "activation period: 1 us to 1 h"),
+    (
+        ACQ,
+        "activation: {periodic: {frequency: 1e-9 Hz, phase: random}}",
+        "'1e-9 Hz' (a period of 1e+09 s)",
+        "activation period: 1 us to 1 h",
+    ),
+    (
+        ACQ,
+        "activation: {periodic: {frequency: 2000 kHz, phase: random}}",
+        "'2000 kHz' (a period of 5e-07 s)",
+        "activation period: 1 us to 1 h",
+    ),
     ("braking: {a_const: 4 m/s^2", "braking: {a_const: 1e-12 m/s^2", "'1e-12 m/s^2'", "a_const: 0.1 m/s^2 to 50 m/s^2"),
     ("ego: {speed: 30 m/s}", "ego: {speed: 3e8 m/s}", "'3e8 m/s'", "ego speed: at most 150 m/s"),
     ("ego: {speed: 30 m/s}", "ego: {speed: {choice: {values: [30 m/s, 200 m/s]}}}", "'200 m/s'", "at most 150 m/s"),
     ("params: {horizon: 90 ms}", "params: {horizon: 1e9 s}", "'1e9 s'", "prediction horizon: -1 h to 1 h"),
-    ("constraint: {kind: detection, from: in_range, to: acquired, within: 450 ms}",
-     "constraint: {kind: detection, from: in_range, to: acquired, within: 2 h}", "'2 h'", "time limit: -1 h to 1 h"),
-    ("params: {r_g: 136.44 m, r_max: 160.44 m}", "params: {r_g: 136.44 m, r_max: 20 km}", "'20 km'",
-     "sensor range: at most 10 km"),
+    (
+        "constraint: {kind: detection, from: in_range, to: acquired, within: 450 ms}",
+        "constraint: {kind: detection, from: in_range, to: acquired, within: 2 h}",
+        "'2 h'",
+        "time limit: -1 h to 1 h",
+    ),
+    (
+        "params: {r_g: 136.44 m, r_max: 160.44 m}",
+        "params: {r_g: 136.44 m, r_max: 20 km}",
+        "'20 km'",
+        "sensor range: at most 10 km",
+    ),
 ]
 
 
@@ -45,13 +65,16 @@ def test_an_absurd_value_is_an_error_at_its_position_with_the_range(variant, old
     assert quoted in problem.message and accepted in problem.message, problem.message
 
 
-@pytest.mark.parametrize("old, new", [
-    (ACQ, "activation: {periodic: {period: 1 h, phase: random}}"),
-    (ACQ, "activation: {periodic: {frequency: 1000 kHz, phase: random}}"),
-    ("braking: {a_const: 4 m/s^2", "braking: {a_const: 0.1 m/s^2"),
-    ("ego: {speed: 30 m/s}", "ego: {speed: 150 m/s}"),
-    ("params: {horizon: 90 ms}", "params: {horizon: -1 h}"),
-])
+@pytest.mark.parametrize(
+    "old, new",
+    [
+        (ACQ, "activation: {periodic: {period: 1 h, phase: random}}"),
+        (ACQ, "activation: {periodic: {frequency: 1000 kHz, phase: random}}"),
+        ("braking: {a_const: 4 m/s^2", "braking: {a_const: 0.1 m/s^2"),
+        ("ego: {speed: 30 m/s}", "ego: {speed: 150 m/s}"),
+        ("params: {horizon: 90 ms}", "params: {horizon: -1 h}"),
+    ],
+)
 def test_the_limits_themselves_are_accepted(variant, old, new):
     _, _, _model, problems = variant(old, new)
     assert not [p for p in problems if "accepted range" in p.message], [str(p) for p in problems]
@@ -71,5 +94,9 @@ def test_every_range_reads_and_its_bounds_are_ordered():
         lo, hi = _si(r.lo), _si(r.hi)
         assert hi is not None and (lo is None or lo < hi), r
     assert out_of_range({"links": {"a": {"latency": {"uniform": {"min": "0 s", "max": "2 h"}}}}}) == [
-        ("/links/a/latency/uniform/max", "links.a.latency.uniform.max: '2 h' is outside the accepted range of a "
-         "link latency: at most 1 h (no step of a driver-assistance function takes an hour)")]
+        (
+            "/links/a/latency/uniform/max",
+            "links.a.latency.uniform.max: '2 h' is outside the accepted range of a "
+            "link latency: at most 1 h (no step of a driver-assistance function takes an hour)",
+        )
+    ]

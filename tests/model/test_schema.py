@@ -46,44 +46,100 @@ def test_shipped_models_are_schema_valid_for_editors():
     validator = Draft7Validator(json.loads(dumps()))
     for model in (ROOT / "models").glob("*.yaml"):
         import yaml
+
         assert not list(validator.iter_errors(yaml.safe_load(model.read_text()))), model
         assert model.read_text().startswith("# yaml-language-server: $schema=../schemas/model.schema.json")
 
 
-@pytest.mark.parametrize("old, new, needle, message", [
-    ("frequency: 10 Hz", "frequncy: 10 Hz", "frequncy",
-     "unknown key 'frequncy' in functions.data_acquisition.activation.periodic; did you mean 'frequency'?"),
-    ("  runs: 10000", "  runs: 0", "runs: 0", "simulation.runs must be at least 1 (got 0)"),
-    ("execution: 30 ms", "execution: 30 m", "execution: 30 m",
-     "functions.trajectory_prediction.execution: '30 m' is a length, but a time"),
-    ("{horizon: 90 ms}", "{horizon: 90}", "horizon: 90}", "the number 90 needs a unit"),
-    ("behavior: detection.forward", "behavior: detection.forwrd", "detection.forwrd",
-     "'detection.forwrd' is not allowed; did you mean 'detection.forward'?"),
-    ("phase: random}}\n    execution: 0 ms\n  object_detection",
-     "phase: randon}}\n    execution: 0 ms\n  object_detection", "randon", "did you mean 'random'?"),
-    ("activation: triggered", "activation: trigered", "trigered", "must be 'triggered' or {periodic"),
-    ("{r_g: 136.44 m, r_max: 160.44 m}", "{r_g: 136.44 m, r_max: 160.44 m, p_at_max: 0}", "p_at_max",
-     "p_at_max must be greater than 0 (got 0)"),
-    ("{r_g: 136.44 m, r_max: 160.44 m}", "{r_max: 160.44 m}", "r_max: 160.44 m}",
-     "missing key 'r_g' in functions.data_acquisition.params"),
-    ("{kind: latency, from: t1, to: t2, min: 800 ms}", "{kind: latency, step: t1, to: t2, min: 800 ms}",
-     "step: t1", "unknown key 'step' in requirements.ECREQ-2.constraint (allowed here: kind, from, to, min, max)"),
-    ("confidence: 0.95}\n  ECREQ-1.2", "confidence: 1.5}\n  ECREQ-1.2", "confidence: 1.5",
-     "confidence must be less than 1 (got 1.5)"),
-    ("max_violation_rate: 0.01, confidence: 0.95}\n\n# ---",
-     "max_violation_rate: -0.1, confidence: 0.95}\n\n# ---", "-0.1", "max_violation_rate must be at least 0"),
-    ("level: LREQ", "level: LREG", "LREG", "did you mean 'LREQ'?"),
-    ("aebcheck: 1", "aebcheck: 2", "aebcheck: 2", "aebcheck must be 1 (the format version)"),
-    ("view: black-box", "view: blackbox", "blackbox", "did you mean 'black-box'?"),
-    ("{frequency: 100 Hz, phase: random}", "{phase: random}", "{phase: random}",
-     "give exactly one of 'period' and 'frequency'"),
-    ("{frequency: 100 Hz, phase: random}", "{frequency: 10 ms, phase: random}", "frequency: 10 ms",
-     "'10 ms' is a time, but a frequency"),
-    ("{frequency: 100 Hz, phase: random}", "{period: 100 Hz, phase: random}", "period: 100 Hz",
-     "'100 Hz' is a frequency, but a time"),
-    ("ego: {speed: 30 m/s}", "ego: {speed: {uniform: {min: 20 m/s}}}", "uniform: {min",
-     "missing key 'max' in scenario.ego.speed.uniform"),
-])
+@pytest.mark.parametrize(
+    "old, new, needle, message",
+    [
+        (
+            "frequency: 10 Hz",
+            "frequncy: 10 Hz",
+            "frequncy",
+            "unknown key 'frequncy' in functions.data_acquisition.activation.periodic; did you mean 'frequency'?",
+        ),
+        ("  runs: 10000", "  runs: 0", "runs: 0", "simulation.runs must be at least 1 (got 0)"),
+        (
+            "execution: 30 ms",
+            "execution: 30 m",
+            "execution: 30 m",
+            "functions.trajectory_prediction.execution: '30 m' is a length, but a time",
+        ),
+        ("{horizon: 90 ms}", "{horizon: 90}", "horizon: 90}", "the number 90 needs a unit"),
+        (
+            "behavior: detection.forward",
+            "behavior: detection.forwrd",
+            "detection.forwrd",
+            "'detection.forwrd' is not allowed; did you mean 'detection.forward'?",
+        ),
+        (
+            "phase: random}}\n    execution: 0 ms\n  object_detection",
+            "phase: randon}}\n    execution: 0 ms\n  object_detection",
+            "randon",
+            "did you mean 'random'?",
+        ),
+        ("activation: triggered", "activation: trigered", "trigered", "must be 'triggered' or {periodic"),
+        (
+            "{r_g: 136.44 m, r_max: 160.44 m}",
+            "{r_g: 136.44 m, r_max: 160.44 m, p_at_max: 0}",
+            "p_at_max",
+            "p_at_max must be greater than 0 (got 0)",
+        ),
+        (
+            "{r_g: 136.44 m, r_max: 160.44 m}",
+            "{r_max: 160.44 m}",
+            "r_max: 160.44 m}",
+            "missing key 'r_g' in functions.data_acquisition.params",
+        ),
+        (
+            "{kind: latency, from: t1, to: t2, min: 800 ms}",
+            "{kind: latency, step: t1, to: t2, min: 800 ms}",
+            "step: t1",
+            "unknown key 'step' in requirements.ECREQ-2.constraint (allowed here: kind, from, to, min, max)",
+        ),
+        (
+            "confidence: 0.95}\n  ECREQ-1.2",
+            "confidence: 1.5}\n  ECREQ-1.2",
+            "confidence: 1.5",
+            "confidence must be less than 1 (got 1.5)",
+        ),
+        (
+            "max_violation_rate: 0.01, confidence: 0.95}\n\n# ---",
+            "max_violation_rate: -0.1, confidence: 0.95}\n\n# ---",
+            "-0.1",
+            "max_violation_rate must be at least 0",
+        ),
+        ("level: LREQ", "level: LREG", "LREG", "did you mean 'LREQ'?"),
+        ("aebcheck: 1", "aebcheck: 2", "aebcheck: 2", "aebcheck must be 1 (the format version)"),
+        ("view: black-box", "view: blackbox", "blackbox", "did you mean 'black-box'?"),
+        (
+            "{frequency: 100 Hz, phase: random}",
+            "{phase: random}",
+            "{phase: random}",
+            "give exactly one of 'period' and 'frequency'",
+        ),
+        (
+            "{frequency: 100 Hz, phase: random}",
+            "{frequency: 10 ms, phase: random}",
+            "frequency: 10 ms",
+            "'10 ms' is a time, but a frequency",
+        ),
+        (
+            "{frequency: 100 Hz, phase: random}",
+            "{period: 100 Hz, phase: random}",
+            "period: 100 Hz",
+            "'100 Hz' is a frequency, but a time",
+        ),
+        (
+            "ego: {speed: 30 m/s}",
+            "ego: {speed: {uniform: {min: 20 m/s}}}",
+            "uniform: {min",
+            "missing key 'max' in scenario.ego.speed.uniform",
+        ),
+    ],
+)
 def test_schema_messages_at_the_offending_node(variant, old, new, needle, message):
     path, text, model, problems = variant(old, new)
     assert model is None
@@ -105,8 +161,7 @@ def _patterns(node):
 
 
 #: a string that each pattern of the shipped schemas must accept
-PATTERN_EXAMPLES = ("UN-R131 5.2.1.1", "aeb_highway_baseline", "triggered", "ab" * 32,
-                    "2025-10-01T00:00:00Z")
+PATTERN_EXAMPLES = ("UN-R131 5.2.1.1", "aeb_highway_baseline", "triggered", "ab" * 32, "2025-10-01T00:00:00Z")
 
 
 @pytest.mark.parametrize("name", ["model.schema.json", "results.schema.json", "sweep.schema.json"])
@@ -123,11 +178,18 @@ def test_every_schema_pattern_matches_whole_strings_under_python_re(name):
                 assert not re.search(pattern, bad), (pattern, bad)
 
 
-@pytest.mark.parametrize("old, new, message", [  # refused when read (model/chars.py), before the patterns above
-    ("  ECREQ-2:\n", '  "ECREQ-2\\n":\n', "key 'ECREQ-2\\n': line break at character 8"),
-    ("name: aeb_highway_baseline", 'name: "aeb_highway_baseline\\n"', "line break at character 21 in a one-line value"),
-    ("activation: triggered", 'activation: "triggered\\n"', "line break at character 10 in a one-line value"),
-])
+@pytest.mark.parametrize(
+    "old, new, message",
+    [  # refused when read (model/chars.py), before the patterns above
+        ("  ECREQ-2:\n", '  "ECREQ-2\\n":\n', "key 'ECREQ-2\\n': line break at character 8"),
+        (
+            "name: aeb_highway_baseline",
+            'name: "aeb_highway_baseline\\n"',
+            "line break at character 21 in a one-line value",
+        ),
+        ("activation: triggered", 'activation: "triggered\\n"', "line break at character 10 in a one-line value"),
+    ],
+)
 def test_a_trailing_newline_does_not_make_a_valid_id_or_name(variant, old, new, message):
     _path, _text, model, problems = variant(old, new)
     assert model is None

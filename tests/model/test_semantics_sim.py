@@ -42,30 +42,67 @@ vehicle:
 
 CASES = [
     # (old, new, needle of the reported line, message, what the simulation raises without the check)
-    ("execution: 0 ms\n  object_detection:", "execution: 0 ms\n    inputs: [object_detection]\n  object_detection:",
-     "inputs: [object_detection]\n  object_detection:",
-     "function 'data_acquisition': behavior sensor.truncated_exponential takes no inputs, got 1", SimulationError),
-    ("inputs: [object_detection]", "inputs: [object_detection, data_acquisition]", "[object_detection, data",
-     "function 'trajectory_prediction': behavior prediction.constant_speed takes exactly 1 input, got 2",
-     SimulationError),
-    ("    activation: triggered\n    execution: 10 ms\n    inputs: [data_acquisition]\n",
-     "    activation: {periodic: {frequency: 100 Hz}}\n    execution: 10 ms\n", "  object_detection:\n",
-     "function 'object_detection': behavior detection.forward takes exactly 1 input, got none", SimulationError),
-    ("inputs: [trajectory_prediction]\n  brake", "inputs: [warning_assessment]\n  brake",
-     "[warning_assessment]", "function 'collision_assessment' (behavior assessment.collision) reads a track, "
-     "but 'warning_assessment' (behavior assessment.warning) outputs a signal", TypeError),
+    (
+        "execution: 0 ms\n  object_detection:",
+        "execution: 0 ms\n    inputs: [object_detection]\n  object_detection:",
+        "inputs: [object_detection]\n  object_detection:",
+        "function 'data_acquisition': behavior sensor.truncated_exponential takes no inputs, got 1",
+        SimulationError,
+    ),
+    (
+        "inputs: [object_detection]",
+        "inputs: [object_detection, data_acquisition]",
+        "[object_detection, data",
+        "function 'trajectory_prediction': behavior prediction.constant_speed takes exactly 1 input, got 2",
+        SimulationError,
+    ),
+    (
+        "    activation: triggered\n    execution: 10 ms\n    inputs: [data_acquisition]\n",
+        "    activation: {periodic: {frequency: 100 Hz}}\n    execution: 10 ms\n",
+        "  object_detection:\n",
+        "function 'object_detection': behavior detection.forward takes exactly 1 input, got none",
+        SimulationError,
+    ),
+    (
+        "inputs: [trajectory_prediction]\n  brake",
+        "inputs: [warning_assessment]\n  brake",
+        "[warning_assessment]",
+        "function 'collision_assessment' (behavior assessment.collision) reads a track, "
+        "but 'warning_assessment' (behavior assessment.warning) outputs a signal",
+        TypeError,
+    ),
     (SPEED, "ego: {speed: 1 m/s}", "speed: 1 m/s", f"ego speed 1 m/s {LIMIT}", SimulationError),
     (SPEED, "ego: {speed: 1.2 m/s}", "speed: 1.2 m/s", f"ego speed 1.2 m/s {LIMIT}", SimulationError),
-    (SPEED, "ego: {speed: {uniform: {min: 1 m/s, max: 1.1 m/s}}}", "min: 1 m/s", f"ego speed 1 m/s {LIMIT}",
-     SimulationError),
-    (SPEED, "ego: {speed: {normal: {mean: 1 m/s, sd: 0.1 m/s, min: 0.9 m/s, max: 1.1 m/s}}}", "min: 0.9",
-     f"ego speed 0.9 m/s {LIMIT}", SimulationError),
-    (SPEED, "ego: {speed: {choice: {values: [1.1 m/s, 1.15 m/s], weights: [1, 3]}}}", "1.15 m/s",
-     f"ego speed 1.15 m/s {LIMIT}", SimulationError),
+    (
+        SPEED,
+        "ego: {speed: {uniform: {min: 1 m/s, max: 1.1 m/s}}}",
+        "min: 1 m/s",
+        f"ego speed 1 m/s {LIMIT}",
+        SimulationError,
+    ),
+    (
+        SPEED,
+        "ego: {speed: {normal: {mean: 1 m/s, sd: 0.1 m/s, min: 0.9 m/s, max: 1.1 m/s}}}",
+        "min: 0.9",
+        f"ego speed 0.9 m/s {LIMIT}",
+        SimulationError,
+    ),
+    (
+        SPEED,
+        "ego: {speed: {choice: {values: [1.1 m/s, 1.15 m/s], weights: [1, 3]}}}",
+        "1.15 m/s",
+        f"ego speed 1.15 m/s {LIMIT}",
+        SimulationError,
+    ),
     # N(30, 1) on [36, 40]: Phi(10) - Phi(6) = 9.8659e-10 of the mass
-    (SPEED, "ego: {speed: {normal: {mean: 30 m/s, sd: 1 m/s, min: 36 m/s, max: 40 m/s}}}", "normal:",
-     "the truncated normal ego speed holds only 9.87e-08 % of its probability mass in [min, max]; it needs at "
-     "least 1 %", ValueError),
+    (
+        SPEED,
+        "ego: {speed: {normal: {mean: 30 m/s, sd: 1 m/s, min: 36 m/s, max: 40 m/s}}}",
+        "normal:",
+        "the truncated normal ego speed holds only 9.87e-08 % of its probability mass in [min, max]; it needs at "
+        "least 1 %",
+        ValueError,
+    ),
 ]
 
 
@@ -93,20 +130,25 @@ def test_object_in_range_needs_sensor(tmp_path):
     path.write_text(NO_SENSOR, encoding="utf-8")
     result = CliRunner().invoke(app, ["validate", str(path)])
     assert result.exit_code == 2
-    assert (f"{path}:8:39: error: step 'in_range' observes the scenario event 'object_in_range', which needs a "
-            "function with a range-source behavior (sensor.truncated_exponential): the event is defined by its "
-            "maximum range") in result.stderr
+    assert (
+        f"{path}:8:39: error: step 'in_range' observes the scenario event 'object_in_range', which needs a "
+        "function with a range-source behavior (sensor.truncated_exponential): the event is defined by its "
+        "maximum range"
+    ) in result.stderr
     with pytest.raises(SimulationError, match="needs a range-source function"):
         simulate_run(unchecked(path), 0, 1)
 
 
-@pytest.mark.parametrize("speed", [
-    "1.21 m/s",
-    "{uniform: {min: 1.21 m/s, max: 40 m/s}}",
-    "{choice: {values: [1.21 m/s, 30 m/s]}}",
-    # N(30, 1) on [32.3, inf): 1 - Phi(2.3) = 1.0724 % of the mass, just enough
-    "{normal: {mean: 30 m/s, sd: 1 m/s, min: 32.3 m/s}}",
-])
+@pytest.mark.parametrize(
+    "speed",
+    [
+        "1.21 m/s",
+        "{uniform: {min: 1.21 m/s, max: 40 m/s}}",
+        "{choice: {values: [1.21 m/s, 30 m/s]}}",
+        # N(30, 1) on [32.3, inf): 1 - Phi(2.3) = 1.0724 % of the mass, just enough
+        "{normal: {mean: 30 m/s, sd: 1 m/s, min: 32.3 m/s}}",
+    ],
+)
 def test_speeds_at_the_limits_are_accepted_and_simulate(variant, speed):
     _, _, model, problems = variant(SPEED, f"ego: {{speed: {speed}}}")
     assert model is not None, [str(p) for p in problems]
@@ -121,7 +163,8 @@ def test_normal_mass_just_below_one_percent(variant):
     assert model is None
     assert [p.message for p in problems] == [
         "the truncated normal ego speed holds only 0.82 % of its probability mass in [min, max]; it needs at "
-        "least 1 % to be sampled by rejection (move mean, min or max, or widen sd)"]
+        "least 1 % to be sampled by rejection (move mean, min or max, or widen sd)"
+    ]
 
 
 def test_normal_mass_hand_values():
@@ -138,20 +181,32 @@ def test_normal_mass_hand_values():
 SENSOR = "activation: {periodic: {frequency: 10 Hz, phase: random}}"
 
 
-@pytest.mark.parametrize("activation, needle, message", [
-    # issue 15 item 9: a 1 ns sensor never finished one run
-    ("activation: {periodic: {period: 1 ns, phase: random}}", "1 ns, phase",
-     "function 'data_acquisition' is activated every 1 ns: 30,000,000,001 activations within the horizon "
-     "of 30 s (the periodic functions together: 30,000,003,753), more than the 10,000,000 events a run may "
-     "process; lengthen the period or shorten simulation.horizon"),
-    ("activation: {periodic: {frequency: 500 kHz, phase: random}}", "500 kHz",
-     "function 'data_acquisition' is activated every 2 us: 15,000,001 activations"),
-    # 3 us: 10,000,001 activations alone
-    ("activation: {periodic: {period: 3 us, phase: random}}", "3 us, phase", "10,000,001 activations"),
-    # below the limit alone, above it with the 751 + 3001 activations of prediction and brake control
-    ("activation: {periodic: {period: 3001 ns, phase: random}}", "3001 ns",
-     "9,996,668 activations within the horizon of 30 s (the periodic functions together: 10,000,420)"),
-])
+@pytest.mark.parametrize(
+    "activation, needle, message",
+    [
+        # issue 15 item 9: a 1 ns sensor never finished one run
+        (
+            "activation: {periodic: {period: 1 ns, phase: random}}",
+            "1 ns, phase",
+            "function 'data_acquisition' is activated every 1 ns: 30,000,000,001 activations within the horizon "
+            "of 30 s (the periodic functions together: 30,000,003,753), more than the 10,000,000 events a run may "
+            "process; lengthen the period or shorten simulation.horizon",
+        ),
+        (
+            "activation: {periodic: {frequency: 500 kHz, phase: random}}",
+            "500 kHz",
+            "function 'data_acquisition' is activated every 2 us: 15,000,001 activations",
+        ),
+        # 3 us: 10,000,001 activations alone
+        ("activation: {periodic: {period: 3 us, phase: random}}", "3 us, phase", "10,000,001 activations"),
+        # below the limit alone, above it with the 751 + 3001 activations of prediction and brake control
+        (
+            "activation: {periodic: {period: 3001 ns, phase: random}}",
+            "3001 ns",
+            "9,996,668 activations within the horizon of 30 s (the periodic functions together: 10,000,420)",
+        ),
+    ],
+)
 def test_too_many_activations_within_the_horizon(variant, activation, needle, message):
     path, text, model, problems = variant(SENSOR, activation)
     assert model is None
@@ -165,6 +220,7 @@ def test_activations_at_the_limit_are_accepted(variant):
     _, _, model, problems = variant(SENSOR, "activation: {periodic: {period: 3002 ns, phase: random}}")
     assert model is not None, [str(p) for p in problems]
     # a shorter horizon brings a smaller period within the limit
-    _, _, model, problems = variant(SENSOR, "activation: {periodic: {period: 1 us, phase: random}}",
-                                    "horizon: 30 s", "horizon: 9 s")
+    _, _, model, problems = variant(
+        SENSOR, "activation: {periodic: {period: 1 us, phase: random}}", "horizon: 30 s", "horizon: 9 s"
+    )
     assert model is not None, [str(p) for p in problems]

@@ -29,7 +29,8 @@ def test_keys_stay_text_under_yaml_1_1():
 def test_all_duplicate_keys_reported():
     assert problems("a: 1\nb: 2\na: 3\nb: 4\n") == [
         "m.yaml:3:1: error: duplicate key 'a' (first at line 1) (at /a)",
-        "m.yaml:4:1: error: duplicate key 'b' (first at line 2) (at /b)"]
+        "m.yaml:4:1: error: duplicate key 'b' (first at line 2) (at /b)",
+    ]
 
 
 def test_aliases_expand_within_bounds():
@@ -55,17 +56,20 @@ def test_too_many_nodes_stop_while_composing_and_do_not_blame_aliases(head):
     assert "alias" not in msg and "invalid YAML" not in msg and "mapping" not in msg
 
 
-@pytest.mark.parametrize("text, fragment", [
-    ("a: !!binary aGVsbG8=\n", "unsupported YAML tag 'tag:yaml.org,2002:binary'"),
-    ("a: !custom 1\n", "unsupported YAML tag '!custom'"),
-    ("base: &b {x: 1}\nc:\n  <<: *b\n", "merge keys ('<<') are not supported"),
-    ("? [a, b]\n: 1\n", "a key must be a plain value"),
-    ("a: 0x7fffffffffffffffff\n", "is too large"),
-    ("a: -.inf\n", "numbers must be finite"),
-    ("a: [1, 2\n", "invalid YAML"),
-    ("a: *nothing\n", "found undefined alias"),
-    ("a: 1\n---\nb: 2\n", "more than one YAML document"),
-])
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        ("a: !!binary aGVsbG8=\n", "unsupported YAML tag 'tag:yaml.org,2002:binary'"),
+        ("a: !custom 1\n", "unsupported YAML tag '!custom'"),
+        ("base: &b {x: 1}\nc:\n  <<: *b\n", "merge keys ('<<') are not supported"),
+        ("? [a, b]\n: 1\n", "a key must be a plain value"),
+        ("a: 0x7fffffffffffffffff\n", "is too large"),
+        ("a: -.inf\n", "numbers must be finite"),
+        ("a: [1, 2\n", "invalid YAML"),
+        ("a: *nothing\n", "found undefined alias"),
+        ("a: 1\n---\nb: 2\n", "more than one YAML document"),
+    ],
+)
 def test_refusals(text, fragment):
     (msg,) = problems(text)
     assert fragment in msg and msg.startswith("m.yaml:")
@@ -77,19 +81,22 @@ def test_non_mapping_value_parse_for_overrides():
     assert parse_text("", "--set x", require_mapping=False).data is None
 
 
-@pytest.mark.parametrize("value, fragment", [
-    (r'"warn\0lead\x0b\x1b[2J"', "control character U+0000 (NUL) at character 5"),
-    (r'"a\x1b[2Jb"', "control character U+001B (ESC) at character 2"),
-    (r'"\x9b31m"', "control character U+009B (CSI) at character 1"),
-    (r'"\x7f"', "control character U+007F (DEL)"),
-    (r'"a\rb"', "control character U+000D (carriage return)"),
-    (r'"\ud800"', "lone surrogate U+D800 at character 1"),
-    (r'"ok \udfff"', "lone surrogate U+DFFF at character 4"),
-    (r'"\uffff"', "non-character U+FFFF"),
-    (r'"a\tb"', "tab at character 2 in a one-line value"),
-    (r'"two\nlines"', "line break at character 4 in a one-line value"),
-    ("|\n  two\n  lines\n", "line break at character 4 in a one-line value"),
-])
+@pytest.mark.parametrize(
+    "value, fragment",
+    [
+        (r'"warn\0lead\x0b\x1b[2J"', "control character U+0000 (NUL) at character 5"),
+        (r'"a\x1b[2Jb"', "control character U+001B (ESC) at character 2"),
+        (r'"\x9b31m"', "control character U+009B (CSI) at character 1"),
+        (r'"\x7f"', "control character U+007F (DEL)"),
+        (r'"a\rb"', "control character U+000D (carriage return)"),
+        (r'"\ud800"', "lone surrogate U+D800 at character 1"),
+        (r'"ok \udfff"', "lone surrogate U+DFFF at character 4"),
+        (r'"\uffff"', "non-character U+FFFF"),
+        (r'"a\tb"', "tab at character 2 in a one-line value"),
+        (r'"two\nlines"', "line break at character 4 in a one-line value"),
+        ("|\n  two\n  lines\n", "line break at character 4 in a one-line value"),
+    ],
+)
 def test_strings_are_checked_after_unescaping(value, fragment):
     """Escapes pass the raw-text filter; the string they make is refused at its position."""
     (msg,) = problems(f"name: ok\ntitle: {value}\n")

@@ -17,8 +17,8 @@ def decoded_rows(data: bytes) -> tuple[int, int, list[np.ndarray]]:
     assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
     pos, idat, width = 8, b"", 0
     while pos < len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        chunk = data[pos + 8:pos + 8 + length]
+        length, kind = struct.unpack(">I4s", data[pos : pos + 8])
+        chunk = data[pos + 8 : pos + 8 + length]
         if kind == b"IHDR":
             width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", chunk)
             assert depth == 8 and colour in (2, 6) and interlace == 0, "unsupported PNG"
@@ -30,7 +30,7 @@ def decoded_rows(data: bytes) -> tuple[int, int, list[np.ndarray]]:
     stride = width * bpp + 1
     rows, previous = [], None
     for y in range(height):
-        ftype, line = raw[y * stride], np.frombuffer(raw[y * stride + 1:(y + 1) * stride], dtype=np.uint8)
+        ftype, line = raw[y * stride], np.frombuffer(raw[y * stride + 1 : (y + 1) * stride], dtype=np.uint8)
         if ftype == 0:
             row = line.copy()
         elif ftype == 1:

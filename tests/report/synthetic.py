@@ -40,9 +40,19 @@ def synthetic_batch(model, runs: int, seed: int) -> Batch:
     requested = assessing + 10 * MS
     full = onset + 600 * MS
     still = full + 7100 * MS
-    wb = {"in_range": t_in, "acquired": acq, "detected": det, "tracking": tracking, "predicted": predicted,
-          "warned": warned, "assessing": assessing, "brake_requested": requested, "brake_onset": onset,
-          "full_deceleration": full, "standstill": still}
+    wb = {
+        "in_range": t_in,
+        "acquired": acq,
+        "detected": det,
+        "tracking": tracking,
+        "predicted": predicted,
+        "warned": warned,
+        "assessing": assessing,
+        "brake_requested": requested,
+        "brake_onset": onset,
+        "full_deceleration": full,
+        "standstill": still,
+    }
     ids = tuple(s.id for s in model.steps)
     times = np.empty((runs, len(ids)), dtype=np.int64)
     speed = np.full((runs, len(ids)), 30.0)
@@ -54,13 +64,19 @@ def synthetic_batch(model, runs: int, seed: int) -> Batch:
         if model.realization(sid) == "standstill":
             speed[:, j] = 0.0
             gap[:, j] = rng.uniform(0.5, 6.0, runs)
-    return Batch(ids, np.arange(runs, dtype=np.int64), np.full(runs, 30.0), times, speed, gap,
-                 np.full(runs, 100, dtype=np.int64))
+    return Batch(
+        ids, np.arange(runs, dtype=np.int64), np.full(runs, 30.0), times, speed, gap, np.full(runs, 100, dtype=np.int64)
+    )
 
 
-def synthetic_results(runs: int = 2000, seed: int = 7, title: str | None = None,
-                      created: str = "2025-10-01T00:00:00Z", analytic: bool = True,
-                      overrides: dict | None = None):
+def synthetic_results(
+    runs: int = 2000,
+    seed: int = 7,
+    title: str | None = None,
+    created: str = "2025-10-01T00:00:00Z",
+    analytic: bool = True,
+    overrides: dict | None = None,
+):
     """Results of the synthetic batch; with ``analytic`` the real analytic evaluation of
     the baseline beside it (the synthetic detection rate is not the model's, so some
     exact probabilities disagree with it: the dossier must flag them)."""
@@ -69,8 +85,15 @@ def synthetic_results(runs: int = 2000, seed: int = 7, title: str | None = None,
         doc = copy.deepcopy(doc)
         doc["title"] = title
     model = build_model(doc, source="models/aeb_highway_baseline.yaml", sha256="0" * 64)
-    return judge(model, synthetic_batch(model, runs, seed), seed=seed, created=created, overrides=overrides,
-                 analytic=analytic_data(model) if analytic else None)
+    return judge(
+        model,
+        synthetic_batch(model, runs, seed),
+        seed=seed,
+        created=created,
+        overrides=overrides,
+        analytic=analytic_data(model) if analytic else None,
+    )
+
 
 #: a model title that tries HTML, Markdown and link injection
 HOSTILE = "AEB <script>alert('x')</script> | *bold* & [link](http://evil)"

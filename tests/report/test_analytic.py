@@ -18,8 +18,8 @@ from synthetic import ROOT, synthetic_results
 
 
 def _section(html: str) -> str:
-    part = html[html.index('id="sec-analytic"'):]
-    return part[:part.index("</section>")]
+    part = html[html.index('id="sec-analytic"') :]
+    return part[: part.index("</section>")]
 
 
 def test_crosscheck_uses_the_stricter_interval_and_the_error_bound(results):
@@ -33,14 +33,21 @@ def test_crosscheck_uses_the_stricter_interval_and_the_error_bound(results):
     assert lo < entry.interval[0] and hi > entry.interval[1]
     # the synthetic sensor detects with p = 0.55 per sample, not the model's p(d): 4.7 % exact
     assert abs(acq.exact - 0.0473057) < 1e-6 and not (lo <= acq.exact <= hi) and not acq.agrees
+
     # an exact value just outside the interval agrees only within its error bound
     def moved(value: float, error_bound: float) -> CrossCheck:
         an = results.analytic
-        rows = tuple(dataclasses.replace(c, probability=dataclasses.replace(c.probability, value=value,
-                                                                            error_bound=error_bound))
-                     if c.requirement == "ACQ-BUDGET" else c for c in an.constraints)
-        (check,) = [c for c in crosscheck(dataclasses.replace(an, constraints=rows), results.budgets)
-                    if c.requirement == "ACQ-BUDGET"]
+        rows = tuple(
+            dataclasses.replace(c, probability=dataclasses.replace(c.probability, value=value, error_bound=error_bound))
+            if c.requirement == "ACQ-BUDGET"
+            else c
+            for c in an.constraints
+        )
+        (check,) = [
+            c
+            for c in crosscheck(dataclasses.replace(an, constraints=rows), results.budgets)
+            if c.requirement == "ACQ-BUDGET"
+        ]
         return check
 
     assert moved(hi + 1e-4, 2e-4).agrees
@@ -57,7 +64,7 @@ def test_section_shows_exact_beside_monte_carlo_and_flags_disagreement_in_red(re
     assert sec.count('badge error">DISAGREES') == len(bad)
     assert "Interval @ 99.9 %" in sec and "6.2164 %" in sec  # ECREQ-2's exact probability
     assert ".badge.error { color: #fff; background: var(--fail)" in html  # red
-    assert "DISAGREE" in html[html.index('id="sec-summary"'):html.index('id="sec-traceability"')]
+    assert "DISAGREE" in html[html.index('id="sec-summary"') : html.index('id="sec-traceability"')]
     md = (dossier_dir / "dossier.md").read_text()
     assert "> **⛔ Error:** " in md and "⛔ DISAGREES" in md
 
@@ -66,7 +73,7 @@ def test_agreeing_results_show_no_error():
     r = synthetic_results(runs=300)
     agreeing = dataclasses.replace(r, crosscheck=tuple(dataclasses.replace(c, agrees=True) for c in r.crosscheck))
     sec = _section(render_dossier(agreeing, Path("."), ("html",))["dossier.html"].decode())
-    assert "lies outside the simulated rate" not in sec and "badge error\">DISAGREES" not in sec
+    assert "lies outside the simulated rate" not in sec and 'badge error">DISAGREES' not in sec
     assert sec.count('badge pass">agrees') == len(r.crosscheck) == 4
 
 
@@ -80,8 +87,10 @@ def test_bounds_and_design_quantities_with_their_equations(dossier_dir):
 
 
 def test_simulated_range_outside_the_bounds_is_an_error(results):
-    budgets = tuple(dataclasses.replace(b, summary=dataclasses.replace(b.summary, max=31.0))
-                    if b.id == "TRJ-BUDGET" else b for b in results.budgets)  # the analysis says exactly 30 ms
+    budgets = tuple(
+        dataclasses.replace(b, summary=dataclasses.replace(b.summary, max=31.0)) if b.id == "TRJ-BUDGET" else b
+        for b in results.budgets
+    )  # the analysis says exactly 30 ms
     before = {b["id"] for b in analytic_section(results)["outside"]}
     # the synthetic batch is not physical: its warning comes before the sensor model allows
     assert "WRN-BUDGET" in before and "TRJ-BUDGET" not in before
@@ -102,20 +111,26 @@ def test_without_analytic_results_the_section_says_why(tmp_path):
 
 
 def test_uniform_speed_says_why_there_is_no_exact_probability(results):
-    model = load_model(ROOT / "models" / "aeb_highway_baseline.yaml",
-                       overrides={"scenario.ego.speed": "{uniform: {min: 25 m/s, max: 35 m/s}}"})
+    model = load_model(
+        ROOT / "models" / "aeb_highway_baseline.yaml",
+        overrides={"scenario.ego.speed": "{uniform: {min: 25 m/s, max: 35 m/s}}"},
+    )
     an = analytic_data(model)
     assert an.exact_note and all(c.probability is None for c in an.constraints)
-    html = render_dossier(dataclasses.replace(results, analytic=an, crosscheck=()), Path("."),
-                          ("html",))["dossier.html"].decode()
+    html = render_dossier(dataclasses.replace(results, analytic=an, crosscheck=()), Path("."), ("html",))[
+        "dossier.html"
+    ].decode()
     assert "no exact violation probability for this model: " + an.exact_note in _section(html)
     assert "no exact probability to compare" in html
 
 
 def test_formatting_helpers():
     assert ms(810_000_000) == "810 ms" and ms(810_000_000, True) == "< 810 ms" and ms(None) == "\u2013"
-    bound = next(c for c in analytic_data(load_model(ROOT / "models" / "aeb_highway_baseline.yaml")).constraints
-                 if c.min_ns is not None and c.max_ns is None)
+    bound = next(
+        c
+        for c in analytic_data(load_model(ROOT / "models" / "aeb_highway_baseline.yaml")).constraints
+        if c.min_ns is not None and c.max_ns is None
+    )
     assert limit(dataclasses.replace(bound, min_ns=800_000_000)) == "\u2265 800 ms"
     assert quantity_value(DerivedQuantity("t", "t", 0.09, "s", "", "")) == "90 ms"
     assert quantity_value(DerivedQuantity("s", "s", 121.44, "m", "", "")) == "121.44 m"

@@ -33,9 +33,16 @@ def chromium():
 
 
 def _chromium(binary, tmp_path, *args: str) -> subprocess.CompletedProcess:
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-             "--disable-component-update", "--disable-sync", "--no-first-run",
-             f"--user-data-dir={tmp_path / 'profile'}"]
+    flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+        f"--user-data-dir={tmp_path / 'profile'}",
+    ]
     return subprocess.run([binary, *flags, *args], capture_output=True, text=True, timeout=60)
 
 
@@ -50,8 +57,8 @@ def test_dossier_loads_renders_and_screenshots(which, chromium, dossier_dir, tmp
     assert dom.stdout.count("<svg") >= 12 and 'id="sec-evidence"' in dom.stdout and 'id="sec-analytic"' in dom.stdout
     if which == "baseline":  # the done-when path: paragraph -> ECREQ-2, its histogram, verdict, root cause
         assert 'id="para-un-r131-5-2-1-1"' in dom.stdout and 'id="fig-req-ecreq-2-histogram"' in dom.stdout
-        ev = dom.stdout[dom.stdout.index('id="req-ecreq-2"'):]
-        ev = ev[:ev.index("</article>")]
+        ev = dom.stdout[dom.stdout.index('id="req-ecreq-2"') :]
+        ev = ev[: ev.index("</article>")]
         data = json.loads((BASELINE.parent / "results.json").read_text(encoding="utf-8"))
         ecreq2 = next(r for r in data["requirements"] if r["id"] == "ECREQ-2")
         assert ecreq2["verdict"] == "fail" and interval(ecreq2["interval"]) in ev

@@ -22,7 +22,11 @@ def run():
 def test_header_and_time_order(run):
     _, _, text = run
     lines = text.splitlines()
-    assert lines[0] == "#version 2.1.3" and "#timeScale ns" in lines[:7] and lines[2] == "#creationDate 2026-12-12T00:00:00Z"
+    assert (
+        lines[0] == "#version 2.1.3"
+        and "#timeScale ns" in lines[:7]
+        and lines[2] == "#creationDate 2026-12-12T00:00:00Z"
+    )
     times = [e[0] for e in parse_btf(text)]
     assert times == sorted(times) and len(times) > 100
 
@@ -35,7 +39,9 @@ def test_every_job_is_activated_started_and_terminated_once_in_order(run):
         mine = [e for e in events if e[3] == "T" and e[4] == fn.id]
         assert Counter(e[6] for e in mine) == {"activate": len(jobs), "start": len(jobs), "terminate": len(jobs)}
         for k, job in enumerate(jobs):
-            act, start, end = ([e for e in mine if e[5] == k and e[6] == ev] for ev in ("activate", "start", "terminate"))
+            act, start, end = (
+                [e for e in mine if e[5] == k and e[6] == ev] for ev in ("activate", "start", "terminate")
+            )
             assert act[0][0] == start[0][0] == job.activation_ns
             assert end[0][0] == (job.output_ns if job.output_ns is not None else job.activation_ns)
             assert events.index(act[0]) < events.index(start[0]) < events.index(end[0])
@@ -50,7 +56,7 @@ def test_every_job_is_activated_started_and_terminated_once_in_order(run):
 
 def test_steps_are_stimulus_triggers_at_their_instants(run):
     _, timeline, text = run
-    triggers = {e[4][len("STI_step_"):]: e[0] for e in parse_btf(text) if e[4].startswith("STI_step_")}
+    triggers = {e[4][len("STI_step_") :]: e[0] for e in parse_btf(text) if e[4].startswith("STI_step_")}
     assert triggers == {sid: at for sid, at in timeline.steps.items() if at != NEVER}
     assert triggers["t2"] - triggers["t1"] == 440_854_374  # the counterexample's lead time, in ns
 
@@ -65,8 +71,9 @@ def test_a_triggered_activation_follows_the_write_that_caused_it(name, run_index
     model = load_model(f"models/aeb_highway_{name}.yaml")
     events = list(parse_btf(btf_text(model, replay(model, run_index, 20251001), created="x")))
     where = {(e[1], e[2], e[4]): i for i, e in enumerate(events) if e[6] == "write"}
-    triggered = [(i, e) for i, e in enumerate(events) if e[3] == "STI" and e[6] == "trigger"
-                 and not e[4].startswith("STI_step_")]
+    triggered = [
+        (i, e) for i, e in enumerate(events) if e[3] == "STI" and e[6] == "trigger" and not e[4].startswith("STI_step_")
+    ]
     assert triggered
     for i, (time, source, inst, _, stimulus, k, _) in triggered:
         w = where[(source, inst, f"{source}_out")]  # that very job wrote a value ...
@@ -83,6 +90,8 @@ def test_ids_that_would_become_one_btf_name_are_refused():
     model = load_model("models/aeb_highway_baseline.yaml")
     timeline = replay(model, 0, 1)
     a, b = model.functions[:2]
-    clash = dataclasses.replace(model, functions=(dataclasses.replace(a, id="x y"), dataclasses.replace(b, id="x_y"), *model.functions[2:]))
+    clash = dataclasses.replace(
+        model, functions=(dataclasses.replace(a, id="x y"), dataclasses.replace(b, id="x_y"), *model.functions[2:])
+    )
     with pytest.raises(BTFError, match="'x y' and 'x_y'"):
         btf_text(clash, timeline, created="x")

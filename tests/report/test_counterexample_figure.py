@@ -20,22 +20,40 @@ def _step(sid: str, chain: str, depends_on: tuple[str, ...] = (), observes: Obse
 
 
 CHAINS = (
-    EventChain(id="bb", title="", view="black-box",
-               steps=(_step("t0", "bb"), _step("t1", "bb", ("t0",)), _step("t9", "bb", ("t0",)))),
-    EventChain(id="wb", title="", view="white-box",
-               steps=(_step("seen", "wb", observes=Observation("object_in_range")),
-                      _step("hit", "wb", observes=Observation("detection", "sense")),
-                      _step("warn", "wb", observes=Observation("warning", "judge")))),
+    EventChain(
+        id="bb",
+        title="",
+        view="black-box",
+        steps=(_step("t0", "bb"), _step("t1", "bb", ("t0",)), _step("t9", "bb", ("t0",))),
+    ),
+    EventChain(
+        id="wb",
+        title="",
+        view="white-box",
+        steps=(
+            _step("seen", "wb", observes=Observation("object_in_range")),
+            _step("hit", "wb", observes=Observation("detection", "sense")),
+            _step("warn", "wb", observes=Observation("warning", "judge")),
+        ),
+    ),
 )
 BASELINE = build_model(baseline_document())
 #: the chains above and no function: no lane is a sensor's
 MODEL = dataclasses.replace(BASELINE, chains=CHAINS, functions=())
 CX = Counterexample(
-    "REQ-<1>", 42, 512.5, "ms",
+    "REQ-<1>",
+    42,
+    512.5,
+    "ms",
     {"t0": 100 * MS, "t1": 260 * MS, "t9": -1, "seen": 100 * MS, "hit": 200 * MS, "warn": 260 * MS},
     (0, 400 * MS),
-    (Lane("sense", "Sensor <script>", "radar & co", ((100 * MS, None, False), (200 * MS, 200 * MS, True))),
-     Lane("judge", "Judge", "ecu", ((250 * MS, 260 * MS, True), (300 * MS, None, False), (350 * MS, 355 * MS, False)))))
+    (
+        Lane("sense", "Sensor <script>", "radar & co", ((100 * MS, None, False), (200 * MS, 200 * MS, True))),
+        Lane(
+            "judge", "Judge", "ecu", ((250 * MS, 260 * MS, True), (300 * MS, None, False), (350 * MS, 355 * MS, False))
+        ),
+    ),
+)
 
 
 def test_chain_steps_split_black_box_ids_and_observed_functions():

@@ -57,7 +57,7 @@ def parse(html: str) -> Structure:
 
 def test_html_sections_anchors_and_structure(dossier_dir):
     html = (dossier_dir / "dossier.html").read_text()
-    assert html.startswith("<!DOCTYPE html>\n<html lang=\"en\">")
+    assert html.startswith('<!DOCTYPE html>\n<html lang="en">')
     s = parse(html)
     assert not s.errors and not s.stack
     for sid, title in SECTIONS:
@@ -73,8 +73,8 @@ def test_html_sections_anchors_and_structure(dossier_dir):
 
 def test_evidence_shows_verdict_interval_and_root_cause(results, dossier_dir):
     html = (dossier_dir / "dossier.html").read_text()
-    ev = html[html.index('id="req-ecreq-2"'):]
-    ev = ev[:ev.index("</article>")]
+    ev = html[html.index('id="req-ecreq-2"') :]
+    ev = ev[: ev.index("</article>")]
     entry = next(r for r in results.requirements if r.id == "ECREQ-2")
     assert f"{entry.violations} of {entry.runs:,}".replace(",", "\u202f") in ev
     assert "Root cause" in ev and 'href="#req-acq-budget"' in ev and "<svg" in ev
@@ -157,8 +157,10 @@ def test_figures_are_anchored_and_reproduce_names_the_overrides(tmp_path):
     files = render_dossier(r, tmp_path, ("html", "md"), shown_out="out dir")
     html, md = files["dossier.html"].decode(), files["dossier.md"].decode()
     assert 'id="fig-req-ecreq-2-histogram"' in html and '<a id="fig-req-ecreq-2-histogram"></a>' in md
-    cmd = ("SOURCE_DATE_EPOCH=1759276800 aebcheck run models/aeb_highway_baseline.yaml --runs 200 --seed 7 "
-           "--set functions.data_acquisition.params.p_at_max=0.2 --out 'out dir' --format html,md")
+    cmd = (
+        "SOURCE_DATE_EPOCH=1759276800 aebcheck run models/aeb_highway_baseline.yaml --runs 200 --seed 7 "
+        "--set functions.data_acquisition.params.p_at_max=0.2 --out 'out dir' --format html,md"
+    )
     assert cmd in md and cmd.replace("'", "&#39;") in html
     assert "aebcheck report 'out dir/results.json' --out 'out dir'" in md
 

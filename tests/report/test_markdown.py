@@ -62,8 +62,11 @@ def folded(text: str) -> str:
 
 def shape(ts) -> list:
     """The document's structure without its texts: what a text must not change."""
-    return [(t.type, t.tag, t.markup, t.info, t.content if t.type.startswith("html") else None)
-            for t in ts if t.type not in ("text", "inline", "fence")]
+    return [
+        (t.type, t.tag, t.markup, t.info, t.content if t.type.startswith("html") else None)
+        for t in ts
+        if t.type not in ("text", "inline", "fence")
+    ]
 
 
 def texts(ts) -> list[str]:
@@ -75,11 +78,21 @@ def render_macro(call: str, value: str) -> str:
     return env.from_string('{% import "md/fmt.j2" as fmt %}' + call).render(v=value)
 
 
-MACROS = ("{{ fmt.para(v) }}", "{{ fmt.heading(3, v) }}", "{{ fmt.note(v) }}", "{{ fmt.strong(v) }}",
-          "{{ fmt.link(v, 'req-x') }}", "{{ fmt.code(v) }}", "{{ fmt.badge('pass', v) }}",
-          "{{ fmt.error(v) }}", "{{ fmt.table(['Head', v], [[v, 'x'], ['y', v]]) }}",
-          "{{ fmt.dl([(v, v)]) }}", "{{ fmt.text(v) }} and more", "{{ fmt.indent(2, v) }}",
-          "{{ fmt.link_file(v, 'docs/a b(c).md') }}")
+MACROS = (
+    "{{ fmt.para(v) }}",
+    "{{ fmt.heading(3, v) }}",
+    "{{ fmt.note(v) }}",
+    "{{ fmt.strong(v) }}",
+    "{{ fmt.link(v, 'req-x') }}",
+    "{{ fmt.code(v) }}",
+    "{{ fmt.badge('pass', v) }}",
+    "{{ fmt.error(v) }}",
+    "{{ fmt.table(['Head', v], [[v, 'x'], ['y', v]]) }}",
+    "{{ fmt.dl([(v, v)]) }}",
+    "{{ fmt.text(v) }} and more",
+    "{{ fmt.indent(2, v) }}",
+    "{{ fmt.link_file(v, 'docs/a b(c).md') }}",
+)
 
 
 @pytest.mark.parametrize("call", MACROS)
@@ -100,8 +113,17 @@ def test_md_escape_leaves_ordinary_text_alone():
     assert md_escape("1. first") == "1\\. first" and md_escape("# h") == "\\# h" and md_escape("---") == "\\---"
 
 
-@pytest.mark.parametrize("text", ["aebcheck run m.yaml", "a ``` b", "x\n```\n<img src=x onerror=alert(1)>",
-                                  "````\n`````` y ``", "`", "ends with ```"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "aebcheck run m.yaml",
+        "a ``` b",
+        "x\n```\n<img src=x onerror=alert(1)>",
+        "````\n`````` y ``",
+        "`",
+        "ends with ```",
+    ],
+)
 def test_a_code_block_fence_is_longer_than_any_backtick_run_inside(text):
     md = f"before\n\n{md_code_block(text, 'sh')}\n\nafter <b>\n"
     ts = parser().parse(md)
@@ -143,8 +165,9 @@ def test_hostile_model_and_results_texts_cannot_inject_into_dossier_md(tmp_path)
     raw = [t.content for t in got if t.type.startswith("html") and not OWN_HTML.fullmatch(t.content)]
     assert not raw  # no raw HTML but the templates' own anchors and <code>
     assert shape(got) == shape(ref)  # the same headings, tables, links, images, lists (none)
-    assert [t.attrGet("href") for t in got if t.type == "link_open"] == \
-        [t.attrGet("href") for t in ref if t.type == "link_open"]
+    assert [t.attrGet("href") for t in got if t.type == "link_open"] == [
+        t.attrGet("href") for t in ref if t.type == "link_open"
+    ]
     # every text round-trips: what the plain render shows, with each plain text replaced
     assert texts(got) == [re.sub(r"plain(\d+)x", lambda m: folded(hostile[int(m[1])]), t) for t in texts(ref)]
     fences = [t.content for t in got if t.type == "fence"]
@@ -158,17 +181,44 @@ def sweep_document(values) -> dict:
     """A sweep.json of two configurations whose model path, lever values and
     requirement titles are ``values``."""
     lever = "functions.data_acquisition.activation.periodic.frequency"
-    decision = {"id": "ECREQ-2", "level": "ECREQ", "verdict": "pass", "runs": 100, "violations": 0, "missing": 0,
-                "violation_rate": 0.0, "interval": [0.0, 0.03], "confidence": 0.95, "max_violation_rate": 0.01,
-                "runs_to_decide": None}
-    return {"format": 1, "kind": "sweep", "tool": {"name": "aebcheck", "version": "0.1.0"},
-            "created": "1970-01-01T00:00:00Z", "model": {"path": values[2], "sha256": "ab" * 32},
-            "seed": 1, "common_random_numbers": True, "runs": 100,
-            "levers": [{"path": lever, "unit": "", "values": [{"text": values[0]}, {"text": values[1]}]}],
-            "requirements": [{"id": "ECREQ-2", "level": "ECREQ", "title": values[3], "max_violation_rate": 0.01,
-                              "confidence": 0.95}],
-            "configurations": [{"index": k, "values": {lever: values[k]}, "model_sha256": f"{k}" * 64, "runs": 100,
-                                "verdict": "pass", "requirements": [decision]} for k in (0, 1)]}
+    decision = {
+        "id": "ECREQ-2",
+        "level": "ECREQ",
+        "verdict": "pass",
+        "runs": 100,
+        "violations": 0,
+        "missing": 0,
+        "violation_rate": 0.0,
+        "interval": [0.0, 0.03],
+        "confidence": 0.95,
+        "max_violation_rate": 0.01,
+        "runs_to_decide": None,
+    }
+    return {
+        "format": 1,
+        "kind": "sweep",
+        "tool": {"name": "aebcheck", "version": "0.1.0"},
+        "created": "1970-01-01T00:00:00Z",
+        "model": {"path": values[2], "sha256": "ab" * 32},
+        "seed": 1,
+        "common_random_numbers": True,
+        "runs": 100,
+        "levers": [{"path": lever, "unit": "", "values": [{"text": values[0]}, {"text": values[1]}]}],
+        "requirements": [
+            {"id": "ECREQ-2", "level": "ECREQ", "title": values[3], "max_violation_rate": 0.01, "confidence": 0.95}
+        ],
+        "configurations": [
+            {
+                "index": k,
+                "values": {lever: values[k]},
+                "model_sha256": f"{k}" * 64,
+                "runs": 100,
+                "verdict": "pass",
+                "requirements": [decision],
+            }
+            for k in (0, 1)
+        ],
+    }
 
 
 def test_hostile_sweep_texts_cannot_inject_into_sweep_md():

@@ -26,7 +26,7 @@ PATHS = paths(BASE)
 TEXT_DAMAGE = [
     lambda t: t.replace('"runs": ', '"runs": NaN, "x": ', 1),
     lambda t: t.replace('"seed": ', '"seed": ' + "7" * 5000 + ', "x": ', 1),
-    lambda t: t.replace('"analytic": ', '"analytic": ' + "{\"a\": " * 5000 + "1" + "}" * 5000 + ', "x": ', 1),
+    lambda t: t.replace('"analytic": ', '"analytic": ' + '{"a": ' * 5000 + "1" + "}" * 5000 + ', "x": ', 1),
     lambda t: t.replace('"title": "', '"title": "\\udc80', 1),
     lambda t: t.replace('"title": "', '"title": "\x07', 1),  # a raw control character: not JSON
     lambda t: t[: len(t) // 2],

@@ -39,8 +39,18 @@ def test_a_range_too_narrow_for_a_tick_step_gets_ticks():
 
 def _hist(**kw):
     edges = [700.0, 750.0, 800.0, 850.0, 900.0]
-    return figures.histogram(edges, [5, 10, 20, 3], quantity="latency t2 \u2212 t1", unit="ms",
-                             title="T <b>", lower=800.0, median=810.0, runs=38, violations=15, **kw)
+    return figures.histogram(
+        edges,
+        [5, 10, 20, 3],
+        quantity="latency t2 \u2212 t1",
+        unit="ms",
+        title="T <b>",
+        lower=800.0,
+        median=810.0,
+        runs=38,
+        violations=15,
+        **kw,
+    )
 
 
 def test_histogram_limit_shading_and_colours():
@@ -68,8 +78,9 @@ def test_histogram_deterministic_and_upper_limit():
 
 
 def test_rate_and_bar_charts_are_wellformed():
-    rate = figures.rate_chart([{"id": "R<1>", "rate": 0.2, "interval": (0.18, 0.22), "max_rate": 0.01,
-                                "verdict": "fail"}], "rates")
+    rate = figures.rate_chart(
+        [{"id": "R<1>", "rate": 0.2, "interval": (0.18, 0.22), "max_rate": 0.01, "verdict": "fail"}], "rates"
+    )
     ET.fromstring(rate)
     assert "R&lt;1&gt;" in rate
     bar = figures.bar_chart(["A", "B"], [1.0, 0.25], title="t", axis="a", reference=[0.1, 0.0], reference_label="r")
@@ -83,15 +94,18 @@ def test_chain_and_swimlane_diagrams_from_the_model():
     root = ET.fromstring(fig["svg"])
     labels = {t.text for t in root.iter("{http://www.w3.org/2000/svg}text")}
     assert {"t0", "t4", "in_range", "acquired", "brake_onset", "standstill"} <= labels
-    refinement = [ln for ln in root.iter("{http://www.w3.org/2000/svg}line") if ln.get("stroke") == svg.ACCENT
-                  and ln.get("stroke-dasharray") == "4 3"]
+    refinement = [
+        ln
+        for ln in root.iter("{http://www.w3.org/2000/svg}line")
+        if ln.get("stroke") == svg.ACCENT and ln.get("stroke-dasharray") == "4 3"
+    ]
     assert len(refinement) == 5 + 1  # five realizes pairs + the legend sample
     for ln in refinement[:5]:  # each black-box step sits above the step that realizes it
         assert ln.get("x1") == ln.get("x2")
     lanes = diagrams.swimlanes(model)
     ET.fromstring(lanes)
     assert "periodic 10 Hz (100 ms), random phase" in lanes and "execution 30 ms" in lanes
-    assert lanes.count("<a href=\"#function-") == 6
+    assert lanes.count('<a href="#function-') == 6
 
 
 def test_histogram_switches_to_a_log_axis_for_a_long_tail():
@@ -108,8 +122,9 @@ def test_rate_chart_axis_clears_the_longest_whisker():
     from aebcheck.report import figures
 
     # 7.7 % after the 10 % headroom: the ticks 0..6 alone would cut the 7 % whisker off
-    chart = figures.rate_chart([{"id": "ECREQ-2", "rate": 0.065, "interval": (0.0602, 0.0700), "max_rate": 0.01,
-                                 "verdict": "fail"}], "rates")
+    chart = figures.rate_chart(
+        [{"id": "ECREQ-2", "rate": 0.065, "interval": (0.0602, 0.0700), "max_rate": 0.01, "verdict": "fail"}], "rates"
+    )
     width = float(re.search(r'viewBox="0 0 ([\d.]+)', chart).group(1))
     xs = [float(x) for x in re.findall(r'<line x1="([\d.]+)"', chart)]
     assert max(xs) <= width - 30 + 0.01  # inside the plot area (right margin 30)

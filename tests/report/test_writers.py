@@ -32,8 +32,9 @@ class Verdicts(Writer):
     description = "verdicts.csv"
 
     def render(self, request: Request) -> Mapping[str, bytes]:
-        rows = ["id,verdict,violations,runs"] + [f"{e.id},{e.verdict},{e.violations},{e.runs}"
-                                                 for e in request.source.results.requirements]
+        rows = ["id,verdict,violations,runs"] + [
+            f"{e.id},{e.verdict},{e.violations},{e.runs}" for e in request.source.results.requirements
+        ]
         return {"verdicts.csv": ("\n".join(rows) + "\n").encode("utf-8")}
 
 
@@ -86,20 +87,23 @@ def _writer(**attrs: object) -> Writer:
     return type("W", (Verdicts,), attrs)()
 
 
-@pytest.mark.parametrize("attrs, message", [
-    ({"name": "CSV"}, "its name 'CSV' is not a lower-case word"),
-    ({"name": "a,b"}, "its name 'a,b' is not a lower-case word"),
-    ({"files": ()}, "are not a non-empty tuple"),
-    ({"files": "verdicts.csv"}, "are not a non-empty tuple"),
-    ({"files": ("../verdicts.csv",)}, "its file '../verdicts.csv' is not a relative path"),
-    ({"files": ("/tmp/x",)}, "its file '/tmp/x' is not a relative path"),
-    ({"files": (".hidden",)}, "its file '.hidden' is not a relative path"),
-    ({"files": ("a//b",)}, "its file 'a//b' is not a relative path"),
-    ({"files": ("dossier.html",)}, "would write dossier.html, which format 'html' writes"),
-    ({"files": ("*.html",)}, "would write dossier.html, which format 'html' writes"),
-    ({"files": ("figures/x.svg",)}, "would write figures/x.svg, which format 'md' writes"),
-    ({"name": "md"}, "output format 'md' is already registered"),
-])
+@pytest.mark.parametrize(
+    "attrs, message",
+    [
+        ({"name": "CSV"}, "its name 'CSV' is not a lower-case word"),
+        ({"name": "a,b"}, "its name 'a,b' is not a lower-case word"),
+        ({"files": ()}, "are not a non-empty tuple"),
+        ({"files": "verdicts.csv"}, "are not a non-empty tuple"),
+        ({"files": ("../verdicts.csv",)}, "its file '../verdicts.csv' is not a relative path"),
+        ({"files": ("/tmp/x",)}, "its file '/tmp/x' is not a relative path"),
+        ({"files": (".hidden",)}, "its file '.hidden' is not a relative path"),
+        ({"files": ("a//b",)}, "its file 'a//b' is not a relative path"),
+        ({"files": ("dossier.html",)}, "would write dossier.html, which format 'html' writes"),
+        ({"files": ("*.html",)}, "would write dossier.html, which format 'html' writes"),
+        ({"files": ("figures/x.svg",)}, "would write figures/x.svg, which format 'md' writes"),
+        ({"name": "md"}, "output format 'md' is already registered"),
+    ],
+)
 def test_a_malformed_writer_is_refused(attrs, message):
     with pytest.raises(WriterError, match=re.escape(message)):
         writers.register(_writer(**attrs))
@@ -125,7 +129,7 @@ def test_a_writer_renders_only_the_files_it_declares(results, tmp_path):
 
 # --- plugins: an installed distribution with an entry point in aebcheck.writers ---------------
 
-PLUGIN = '''
+PLUGIN = """
 from aebcheck.report.writers import Writer
 
 
@@ -141,7 +145,7 @@ class Verdicts(Writer):
 
 WRITER = Verdicts()
 NOT_A_WRITER = print
-'''
+"""
 
 
 def _install(site: Path, module: str, source: str, entry: str) -> None:
@@ -179,8 +183,9 @@ def test_an_installed_plugin_is_a_format_of_run_and_report(site, results, tmp_pa
     assert writers.advertised()[-1] == "csv"  # named in --help without importing it
     assert "aebcheck_plugin_csv" not in sys.modules
     out = tmp_path / "d"
-    res = runner.invoke(app, ["report", str(_results_file(results, tmp_path)), "--out", str(out),
-                              "--format", "csv,junit"])
+    res = runner.invoke(
+        app, ["report", str(_results_file(results, tmp_path)), "--out", str(out), "--format", "csv,junit"]
+    )
     assert res.exit_code == 0, res.output
     assert sorted(p.name for p in out.iterdir()) == ["junit.xml", "verdicts.csv"]
     assert (out / "verdicts.csv").read_text().startswith("ECREQ-1.1,pass\n")
@@ -191,21 +196,36 @@ def test_a_plugin_may_name_its_writer_class(site, results, tmp_path):
     assert "verdicts.csv" in render_dossier(results, tmp_path, ("csv",))
 
 
-@pytest.mark.parametrize("source, entry, says", [
-    ("raise ImportError('no module named reportlab')", "csv = aebcheck_plugin_broken:WRITER",
-     "cannot be loaded: ImportError: no module named reportlab"),
-    (PLUGIN, "csv = aebcheck_plugin_broken:MISSING",
-     "cannot be loaded: AttributeError: "),
-    (PLUGIN, "csv = aebcheck_plugin_broken:NOT_A_WRITER",
-     "is not a writer: aebcheck_plugin_broken:NOT_A_WRITER is a builtin_function_or_method"),
-    (PLUGIN, "xml = aebcheck_plugin_broken:WRITER", "names format 'csv', not its entry point's 'xml'"),
-    (PLUGIN.replace('("verdicts.csv",)', '("../verdicts.csv",)'), "csv = aebcheck_plugin_broken:WRITER",
-     "its file '../verdicts.csv' is not a relative path"),
-    (PLUGIN.replace('("verdicts.csv",)', '("junit.xml",)'), "csv = aebcheck_plugin_broken:WRITER",
-     "would write junit.xml, which format 'junit' writes"),
-])
-def test_a_broken_plugin_is_skipped_with_a_warning_and_choosing_it_is_an_error(site, results, tmp_path, source,
-                                                                               entry, says):
+@pytest.mark.parametrize(
+    "source, entry, says",
+    [
+        (
+            "raise ImportError('no module named reportlab')",
+            "csv = aebcheck_plugin_broken:WRITER",
+            "cannot be loaded: ImportError: no module named reportlab",
+        ),
+        (PLUGIN, "csv = aebcheck_plugin_broken:MISSING", "cannot be loaded: AttributeError: "),
+        (
+            PLUGIN,
+            "csv = aebcheck_plugin_broken:NOT_A_WRITER",
+            "is not a writer: aebcheck_plugin_broken:NOT_A_WRITER is a builtin_function_or_method",
+        ),
+        (PLUGIN, "xml = aebcheck_plugin_broken:WRITER", "names format 'csv', not its entry point's 'xml'"),
+        (
+            PLUGIN.replace('("verdicts.csv",)', '("../verdicts.csv",)'),
+            "csv = aebcheck_plugin_broken:WRITER",
+            "its file '../verdicts.csv' is not a relative path",
+        ),
+        (
+            PLUGIN.replace('("verdicts.csv",)', '("junit.xml",)'),
+            "csv = aebcheck_plugin_broken:WRITER",
+            "would write junit.xml, which format 'junit' writes",
+        ),
+    ],
+)
+def test_a_broken_plugin_is_skipped_with_a_warning_and_choosing_it_is_an_error(
+    site, results, tmp_path, source, entry, says
+):
     _install(site, "aebcheck_plugin_broken", source, entry)
     name, value = (part.strip() for part in entry.split("="))
     plugin = f"output format plugin '{name}' ({value}, from aebcheck_plugin_broken 1.0)"
@@ -213,11 +233,26 @@ def test_a_broken_plugin_is_skipped_with_a_warning_and_choosing_it_is_an_error(s
     res = runner.invoke(app, ["report", str(src), "--out", str(out)], env={"COLUMNS": "500"})
     assert res.exit_code == 0, res.output  # the default formats do not need it
     assert f"warning: {plugin}" in res.stderr and says in res.stderr and "Traceback" not in res.output
-    assert sorted(p.name for p in out.iterdir()) == ["dossier.html", "dossier.md", "figures", "junit.xml",
-                                                     "results.json"]
-    for args in (["report", str(src), "--out", str(tmp_path / "e"), "--format", f"html,{name}"],
-                 ["run", str(ROOT / "models" / "aeb_highway_baseline.yaml"), "--runs", "5",
-                  "--out", str(tmp_path / "e"), "--format", name]):  # before it simulates
+    assert sorted(p.name for p in out.iterdir()) == [
+        "dossier.html",
+        "dossier.md",
+        "figures",
+        "junit.xml",
+        "results.json",
+    ]
+    for args in (
+        ["report", str(src), "--out", str(tmp_path / "e"), "--format", f"html,{name}"],
+        [
+            "run",
+            str(ROOT / "models" / "aeb_highway_baseline.yaml"),
+            "--runs",
+            "5",
+            "--out",
+            str(tmp_path / "e"),
+            "--format",
+            name,
+        ],
+    ):  # before it simulates
         res = runner.invoke(app, args, env={"COLUMNS": "500"})
         assert res.exit_code == 2, res.output
         assert f"error: {plugin}" in res.stderr and says in res.stderr and "Traceback" not in res.output
@@ -227,14 +262,22 @@ def test_a_broken_plugin_is_skipped_with_a_warning_and_choosing_it_is_an_error(s
 
 
 def test_a_plugin_with_the_name_of_a_format_is_an_error(site, results, tmp_path):
-    _install(site, "aebcheck_plugin_clash", PLUGIN.replace('name = "csv"', 'name = "html"'),
-             "html = aebcheck_plugin_clash:WRITER")
+    _install(
+        site,
+        "aebcheck_plugin_clash",
+        PLUGIN.replace('name = "csv"', 'name = "html"'),
+        "html = aebcheck_plugin_clash:WRITER",
+    )
     out = tmp_path / "d"
-    for args in (["report", str(_results_file(results, tmp_path)), "--out", str(out)],
-                 ["run", str(ROOT / "models" / "aeb_highway_baseline.yaml"), "--runs", "5", "--out", str(out)]):
+    for args in (
+        ["report", str(_results_file(results, tmp_path)), "--out", str(out)],
+        ["run", str(ROOT / "models" / "aeb_highway_baseline.yaml"), "--runs", "5", "--out", str(out)],
+    ):
         res = runner.invoke(app, args, env={"COLUMNS": "500"})
         assert res.exit_code == 2, res.output
-        assert ("error: output format plugin 'html' (aebcheck_plugin_clash:WRITER, from aebcheck_plugin_clash 1.0): "
-                "output format 'html' is already registered (built-in); uninstall one of them") in res.stderr
+        assert (
+            "error: output format plugin 'html' (aebcheck_plugin_clash:WRITER, from aebcheck_plugin_clash 1.0): "
+            "output format 'html' is already registered (built-in); uninstall one of them"
+        ) in res.stderr
         assert "Traceback" not in res.output and not out.exists()
     assert "aebcheck_plugin_clash" not in sys.modules  # refused by its name, never imported

@@ -21,8 +21,9 @@ def load_baseline() -> t.Model:
 
 def replace_function(model: t.Model, fid: str, **changes) -> t.Model:
     """``model`` with function ``fid`` changed (``dataclasses.replace``)."""
-    return dataclasses.replace(model, functions=tuple(
-        dataclasses.replace(f, **changes) if f.id == fid else f for f in model.functions))
+    return dataclasses.replace(
+        model, functions=tuple(dataclasses.replace(f, **changes) if f.id == fid else f for f in model.functions)
+    )
 
 
 def with_params(model: t.Model, fid: str, **params) -> t.Model:

@@ -66,21 +66,36 @@ class ReferenceEngine:
         self.rank = data_flow_rank(functions)
         periodic = [f.activation for f in functions if isinstance(f.activation, t.Periodic)]
         # section 2: T_pre = max over periodic functions of max(P_f, phase_f max); t0 = T_pre
-        t_pre = max((max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
-                     for p in periodic), default=0)
+        t_pre = max(
+            (
+                max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
+                for p in periodic
+            ),
+            default=0,
+        )
         # section 2: the object is at the largest maximum range of the range sources at t0
         decls = [registry.current()[f.behavior] for f in functions]
-        d0 = max((d.role.profile(f.params).max_range for f, d in zip(functions, decls, strict=True)
-                  if isinstance(d.role, RangeSource)), default=0.0)
+        d0 = max(
+            (
+                d.role.profile(f.params).max_range
+                for f, d in zip(functions, decls, strict=True)
+                if isinstance(d.role, RangeSource)
+            ),
+            default=0.0,
+        )
         ego = model.scenario.ego_speed
         self.v0 = draws.draw_value(ego, draws.stream(seed, run_index, draws.SCENARIO) if draws.is_random(ego) else None)
         braking = model.vehicle.braking
         self.world = World(t_pre, d0, self.v0, braking.a_const, braking.t_response_ns)
         # section 4: one phase word per periodic function with a random phase, in model order
-        random_phases = [k for k, f in enumerate(functions)
-                         if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.UniformTime)]
-        words = draws.bits(seed, run_index, draws.PHASES).random_raw(len(random_phases)).tolist() \
-            if random_phases else []
+        random_phases = [
+            k
+            for k, f in enumerate(functions)
+            if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.UniformTime)
+        ]
+        words = (
+            draws.bits(seed, run_index, draws.PHASES).random_raw(len(random_phases)).tolist() if random_phases else []
+        )
         self.phase: list[int | None] = []
         for k, f in enumerate(functions):
             if not isinstance(f.activation, t.Periodic):
@@ -217,8 +232,11 @@ class ReferenceEngine:
                     continue
                 latency = 0
                 if reader.component != source.component:
-                    link = next(k for k, lk in enumerate(self.model.links)
-                                if (lk.source, lk.target) == (source.component, reader.component))
+                    link = next(
+                        k
+                        for k, lk in enumerate(self.model.links)
+                        if (lk.source, lk.target) == (source.component, reader.component)
+                    )
                     latency = self.link_latency(link)
                 if latency == 0:
                     self.arrive(time_ns, r, slot, value, stamp)

@@ -80,7 +80,10 @@ def test_world_before_and_after_brake_onset(world):
     assert world.gap(1100 * MS) == pytest.approx(130.44)
     t3, t4 = world.brake(1100 * MS)
     assert (t3, t4) == (1700 * MS, 8900 * MS)
-    assert world.state(t3) == (physics.remaining_speed(30, 4, 0.6), world.gap_onset - physics.response_distance(30, 4, 0.6))
+    assert world.state(t3) == (
+        physics.remaining_speed(30, 4, 0.6),
+        world.gap_onset - physics.response_distance(30, 4, 0.6),
+    )
     assert world.state(t4) == (0.0, world.gap_onset - physics.stopping_distance(30, 4, 0.6))
     assert world.state(t4 + 10**9) == world.state(t4)
     s, v = physics.braking_state(0.3, 30, 4, 0.6)
@@ -131,8 +134,9 @@ def test_prediction_ttr_with_horizon(world):
     assert len(b.engine.notes) == 1  # the track event is the first job's
 
 
-@pytest.mark.parametrize("cls, threshold, event", [(WarningAssessment, 800 * MS, "warning"),
-                                                   (CollisionAssessment, 0, "brake_request")])
+@pytest.mark.parametrize(
+    "cls, threshold, event", [(WarningAssessment, 800 * MS, "warning"), (CollisionAssessment, 0, "brake_request")]
+)
 def test_assessments_fire_once_below_threshold(world, cls, threshold, event):
     b = attach(cls({"threshold": threshold}, world, None), 10 * MS)
     limit = threshold / 1e9
@@ -150,8 +154,11 @@ def test_two_phase_brake(world):
     assert b.wake(3) is None and job(b, 3) is None
     b.inputs[0] = True
     assert job(b, 1000 * MS) is True and b.retired and job(b, 1010 * MS) is None
-    assert b.engine.notes == [("brake_onset", 1000 * MS, 1000 * MS), ("full_deceleration", 1000 * MS, 1600 * MS),
-                              ("standstill", 1000 * MS, 8800 * MS)]
+    assert b.engine.notes == [
+        ("brake_onset", 1000 * MS, 1000 * MS),
+        ("full_deceleration", 1000 * MS, 1600 * MS),
+        ("standstill", 1000 * MS, 8800 * MS),
+    ]
     assert world.onset == 1000 * MS
 
 

@@ -90,6 +90,7 @@ def test_raw_uniforms_equal_generator_random_and_blocks_do_not_matter():
 
 def test_prefetched_and_single_runs_agree(baseline):
     from aebcheck.sim.run import plan_for, run_row
+
     plan = plan_for(baseline)
     chunk = simulate_chunk(baseline, 8, 40, 60)
     for k, i in enumerate(range(40, 60)):

@@ -23,8 +23,9 @@ def oracle(seed: int, i: int, sensor_period: int, h_ns: int) -> dict[str, int]:
     """The baseline's steps computed directly from run i's random streams."""
     T0 = max(sensor_period, 40 * MS)  # t0 = T_pre = the largest period
     words = draws.bits(seed, i, draws.PHASES).random_raw(3).tolist()
-    ph_da, ph_tp, ph_bc = (draws.phase_from_word(w, 0, p - 1) for w, p in
-                           zip(words, (sensor_period, 40 * MS, 10 * MS), strict=True))
+    ph_da, ph_tp, ph_bc = (
+        draws.phase_from_word(w, 0, p - 1) for w, p in zip(words, (sensor_period, 40 * MS, 10 * MS), strict=True)
+    )
     us = iter(draws.stream(seed, i, draws.BEHAVIOR, 0).random(400).tolist())
     v, a, t_r = 30.0, 4.0, 0.6
     t = grid(ph_da, sensor_period, T0)
@@ -46,9 +47,18 @@ def oracle(seed: int, i: int, sensor_period: int, h_ns: int) -> dict[str, int]:
 
     tau_w, tau_b = first_tau(0.8), first_tau(0.0)
     onset = grid(ph_bc, 10 * MS, tau_b + 40 * MS)
-    return {"acquired": acquired, "detected": detected, "tracking": tracking, "predicted": tracking + 30 * MS,
-            "warned": tau_w + 40 * MS, "assessing": tau_b + 30 * MS, "brake_requested": tau_b + 40 * MS,
-            "brake_onset": onset, "full_deceleration": onset + 600 * MS, "standstill": onset + 7800 * MS}
+    return {
+        "acquired": acquired,
+        "detected": detected,
+        "tracking": tracking,
+        "predicted": tracking + 30 * MS,
+        "warned": tau_w + 40 * MS,
+        "assessing": tau_b + 30 * MS,
+        "brake_requested": tau_b + 40 * MS,
+        "brake_onset": onset,
+        "full_deceleration": onset + 600 * MS,
+        "standstill": onset + 7800 * MS,
+    }
 
 
 @pytest.mark.parametrize("variant", ["baseline", "baseline_20hz", "baseline_literal"])
@@ -84,6 +94,7 @@ def test_mean_deceleration_is_a_const_for_other_speeds(baseline):
     import dataclasses
 
     from aebcheck.model import types as t
+
     model = dataclasses.replace(baseline, scenario=t.Scenario(t.Uniform(20.0, 30.0)))
     batch = simulate(model, 200, 5, jobs=1)
     t3, t4 = batch.col("t3"), batch.col("t4")

@@ -32,7 +32,8 @@ def times(unit: int, lo: int, hi: int):
     """A duration: a fixed or a uniform multiple of ``unit`` in [lo, hi] units."""
     fixed = st.integers(lo, hi).map(lambda k: t.Fixed(k * unit))
     uniform = st.tuples(st.integers(lo, hi), st.integers(lo, hi)).map(
-        lambda ab: t.UniformTime(min(ab) * unit, max(ab) * unit))
+        lambda ab: t.UniformTime(min(ab) * unit, max(ab) * unit)
+    )
     return st.one_of(fixed, uniform)
 
 
@@ -77,24 +78,43 @@ def models(draw) -> dict:
             activation: t.Periodic | t.Triggered = t.Triggered()
         else:
             period = draw(st.integers(1, 12)) * unit
-            phase = draw(st.one_of(
-                st.integers(0, period - 1).map(t.Fixed),
-                st.just(t.UniformTime(0, period - 1)),
-                st.tuples(st.integers(0, period - 1), st.integers(0, period - 1)).map(
-                    lambda ab: t.UniformTime(min(ab), max(ab)))))
+            phase = draw(
+                st.one_of(
+                    st.integers(0, period - 1).map(t.Fixed),
+                    st.just(t.UniformTime(0, period - 1)),
+                    st.tuples(st.integers(0, period - 1), st.integers(0, period - 1)).map(
+                        lambda ab: t.UniformTime(min(ab), max(ab))
+                    ),
+                )
+            )
             activation = t.Periodic(period, phase)
         component = f"c{draw(st.integers(0, n_components - 1))}"
-        built.append(t.Function(id=f"f{k}", title=f"f{k}", component=component, behavior=behavior,
-                                params=params(draw, spec, unit), activation=activation,
-                                execution=draw(times(unit, 0, 4)), inputs=inputs))
+        built.append(
+            t.Function(
+                id=f"f{k}",
+                title=f"f{k}",
+                component=component,
+                behavior=behavior,
+                params=params(draw, spec, unit),
+                activation=activation,
+                execution=draw(times(unit, 0, 4)),
+                inputs=inputs,
+            )
+        )
     component_of = {g.id: g.component for g in built}
-    pairs = sorted({(component_of[i], f.component)
-                    for f in built for i in f.inputs} - {(c, c) for c in {f.component for f in built}})
+    pairs = sorted(
+        {(component_of[i], f.component) for f in built for i in f.inputs}
+        - {(c, c) for c in {f.component for f in built}}
+    )
     links = tuple(t.Link(f"l_{a}_{b}", a, b, draw(times(unit, 0, 6))) for a, b in pairs)
     functions = draw(st.permutations(built))  # model order differs from the data-flow order
-    steps = [t.Step(id=f"{f.id}.{event}.{at}", chain="c", description="", observes=t.Observation(event, f.id, at))
-             for f in functions for event in GENERIC_EVENTS + BEHAVIORS[f.behavior].event_names
-             for at in ("activation", "output") if at == "output" or draw(st.booleans())]
+    steps = [
+        t.Step(id=f"{f.id}.{event}.{at}", chain="c", description="", observes=t.Observation(event, f.id, at))
+        for f in functions
+        for event in GENERIC_EVENTS + BEHAVIORS[f.behavior].event_names
+        for at in ("activation", "output")
+        if at == "output" or draw(st.booleans())
+    ]
     if any(isinstance(BEHAVIORS[f.behavior].role, RangeSource) for f in functions):
         steps.append(t.Step(id="in_range", chain="c", description="", observes=t.Observation("object_in_range")))
     chain = t.EventChain(id="c", title="c", view="white-box", steps=tuple(steps))
@@ -102,9 +122,14 @@ def models(draw) -> dict:
     t_pre = max(max(p.period_ns, getattr(p.phase, "max_ns", getattr(p.phase, "value_ns", 0))) for p in periodic)
     horizon = t_pre + draw(st.integers(0, 300)) * unit
     ego = draw(st.sampled_from([t.FixedValue(30.0), t.Uniform(12.0, 40.0)]))
-    return dict(functions=tuple(functions), links=links, chains=(chain,), scenario=t.Scenario(ego),
-                components=tuple(t.Component(c, "ecu") for c in sorted({f.component for f in functions})),
-                simulation=t.Simulation(3, 0, horizon))
+    return dict(
+        functions=tuple(functions),
+        links=links,
+        chains=(chain,),
+        scenario=t.Scenario(ego),
+        components=tuple(t.Component(c, "ecu") for c in sorted({f.component for f in functions})),
+        simulation=t.Simulation(3, 0, horizon),
+    )
 
 
 @contextmanager
@@ -118,6 +143,7 @@ def jobs_read():
         def recorded(self, t):
             seen.append((cls.__name__, t, tuple(self.inputs)))
             return job(self, t)
+
         return recorded
 
     try:
@@ -144,13 +170,20 @@ def test_the_fast_engine_agrees_with_the_plain_reference(baseline, parts, seed):
     for i in range(runs):
         with jobs_read() as reference_reads:
             ref = simulate_reference(model, i, seed)
-        expected = (ref.v0, np.array([ref.times[s] for s in plan.step_ids]),
-                    np.array([ref.speed[s] for s in plan.step_ids]), np.array([ref.gap[s] for s in plan.step_ids]))
+        expected = (
+            ref.v0,
+            np.array([ref.times[s] for s in plan.step_ids]),
+            np.array([ref.speed[s] for s in plan.step_ids]),
+            np.array([ref.gap[s] for s in plan.step_ids]),
+        )
         log: list = []
         with jobs_read() as fast_reads:
             plain = run_row(plan, seed, i, shortcuts=False, log=log)
-        rows = {"shortcuts": run_row(plan, seed, i, shortcuts=True), "plain": plain,
-                "batch": (batch.v0[i], batch.times[i].tolist(), batch.speed[i].tolist(), batch.gap[i].tolist())}
+        rows = {
+            "shortcuts": run_row(plan, seed, i, shortcuts=True),
+            "plain": plain,
+            "batch": (batch.v0[i], batch.times[i].tolist(), batch.speed[i].tolist(), batch.gap[i].tolist()),
+        }
         for name, row in rows.items():
             got = as_arrays(row)
             assert got[0] == expected[0], (name, i)

@@ -37,7 +37,9 @@ def test_jobs_follow_the_activation_grid_and_explain_the_steps(baseline):
     hits = [j for j in timeline.jobs["data_acquisition"] if j.published]
     assert hits and hits[0].activation_ns == timeline.steps["acquired"]
     # before t0 the object is beyond r_max: no sample can detect it
-    assert not any(j.published for j in timeline.jobs["data_acquisition"] if j.activation_ns < timeline.steps["in_range"])
+    assert not any(
+        j.published for j in timeline.jobs["data_acquisition"] if j.activation_ns < timeline.steps["in_range"]
+    )
     # the warning is the output of the one warning job that published
     (warning,) = [j for j in timeline.jobs["warning_assessment"] if j.published]
     assert warning.output_ns == timeline.steps["warned"] == timeline.steps["t1"]

@@ -131,7 +131,7 @@ def enumerate_latencies(path: ChainPath, phases: Mapping[str, int] | None = None
     pre += (q.link_min_ns, q.link_max_ns)[bound]  # from-instant to arrival at q
     act = _fixed_phase(q, phases) + np.arange(n, dtype=np.int64) * _period(q)
     done = act + ((q.exec_min_ns, q.exec_max_ns)[bound] if q.include_exec else 0)
-    rest = _downstream(done, path.stages[k + 1:], phases, bound) - act
+    rest = _downstream(done, path.stages[k + 1 :], phases, bound) - act
     return np.concatenate([pre + rest, pre + _period(q) - 1 + rest])
 
 
@@ -158,8 +158,9 @@ def free_phase_bounds(path: ChainPath) -> tuple[int, int]:
 
 def phases_free(path: ChainPath) -> bool:
     """True when some periodic stage's phase is drawn per run (not fixed)."""
-    return any(s.phase is not None and bounds_of(s.phase)[0] != bounds_of(s.phase)[1]
-               for s in path.source + path.stages)
+    return any(
+        s.phase is not None and bounds_of(s.phase)[0] != bounds_of(s.phase)[1] for s in path.source + path.stages
+    )
 
 
 def chain_bounds(path: ChainPath, phases: Mapping[str, int] | None = None) -> ChainBounds:

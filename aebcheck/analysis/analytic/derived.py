@@ -83,8 +83,17 @@ def processing_budgets(model: Model, step_id: str) -> tuple[list[str], int]:
 
 
 def _event_step(model: Model, function: str, event: str) -> str | None:
-    return next((s.id for s in model.steps if s.observes is not None and s.observes.function == function
-                 and s.observes.event == event and s.observes.at == "output"), None)
+    return next(
+        (
+            s.id
+            for s in model.steps
+            if s.observes is not None
+            and s.observes.function == function
+            and s.observes.event == event
+            and s.observes.at == "output"
+        ),
+        None,
+    )
 
 
 def horizon_path(model: Model) -> ChainPath | None:
@@ -111,9 +120,14 @@ def derive(model: Model) -> tuple[DerivedQuantity, ...]:
     a, tr = b.a_const, b.t_response_ns * NS
     s_stop, t_stop = physics.stopping_distance(v, a, tr), physics.stopping_time(v, a, tr)
     out = [
-        DerivedQuantity("stopping distance", "s_stop", s_stop, "m",
-                        "s_stop = v t_r - a t_r^2/6 + (v - a t_r/2)^2/(2a)",
-                        f"v = {v:g} m/s (design speed), a_const = {a:g} m/s^2, t_response = {tr:g} s"),
+        DerivedQuantity(
+            "stopping distance",
+            "s_stop",
+            s_stop,
+            "m",
+            "s_stop = v t_r - a t_r^2/6 + (v - a t_r/2)^2/(2a)",
+            f"v = {v:g} m/s (design speed), a_const = {a:g} m/s^2, t_response = {tr:g} s",
+        ),
         DerivedQuantity("stopping time", "t_stop", t_stop, "s", "t_stop = t_r + (v - a t_r/2)/a", "as above"),
     ]
     cast = roles(model)
@@ -124,30 +138,65 @@ def derive(model: Model) -> tuple[DerivedQuantity, ...]:
         if ids:
             t_proc = total * NS
             out += [
-                DerivedQuantity("processing budget before braking", "t_proc", t_proc, "s",
-                                "t_proc = sum of budget max",
-                                " + ".join(ids) + f" (budgets tiling the steps up to {req_step})"),
-                DerivedQuantity("distance during processing", "s_proc", v * t_proc, "m", "s_proc = v t_proc",
-                                "design speed"),
-                DerivedQuantity("implied guaranteed range", "r_g", s_stop + v * t_proc, "m",
-                                "r_g = s_stop + v t_proc", "compare with the sensor's r_g"),
+                DerivedQuantity(
+                    "processing budget before braking",
+                    "t_proc",
+                    t_proc,
+                    "s",
+                    "t_proc = sum of budget max",
+                    " + ".join(ids) + f" (budgets tiling the steps up to {req_step})",
+                ),
+                DerivedQuantity(
+                    "distance during processing", "s_proc", v * t_proc, "m", "s_proc = v t_proc", "design speed"
+                ),
+                DerivedQuantity(
+                    "implied guaranteed range",
+                    "r_g",
+                    s_stop + v * t_proc,
+                    "m",
+                    "r_g = s_stop + v t_proc",
+                    "compare with the sensor's r_g",
+                ),
             ]
     hp = horizon_path(model)
     if hp is not None:
-        out.append(DerivedQuantity("minimum prediction horizon", "h_min", duerr_bound(hp) * NS, "s",
-                                   "h_min = sum_periodic T_i + sum_i R_i (TTR crossing -> brake onset)",
-                                   " -> ".join(hp.functions) + "; the crossing is sampled by the first"))
+        out.append(
+            DerivedQuantity(
+                "minimum prediction horizon",
+                "h_min",
+                duerr_bound(hp) * NS,
+                "s",
+                "h_min = sum_periodic T_i + sum_i R_i (TTR crossing -> brake onset)",
+                " -> ".join(hp.functions) + "; the crossing is sampled by the first",
+            )
+        )
     if warners:
         warner, decision = warners[0]
         theta = decision.threshold_ns(warner.params) * NS
-        out.append(DerivedQuantity("warning distance", "d_w", physics.distance_for_ttr(theta, v, a, tr), "m",
-                                   "d_w = s_stop + v theta_w (TTR = theta_w)", f"theta_w = {theta:g} s of {warner.id}"))
+        out.append(
+            DerivedQuantity(
+                "warning distance",
+                "d_w",
+                physics.distance_for_ttr(theta, v, a, tr),
+                "m",
+                "d_w = s_stop + v theta_w (TTR = theta_w)",
+                f"theta_w = {theta:g} s of {warner.id}",
+            )
+        )
     if cast.range_sources:
         sensor, source = cast.range_sources[0]
         profile = source.profile(sensor.params)
         if profile.certain_range is not None:
             certain, maximum = profile.labels
             zone = (profile.max_range - profile.certain_range) / v
-            out.append(DerivedQuantity("uncertain-zone crossing time", "t_zone", zone, "s",
-                                       f"t_zone = ({maximum} - {certain})/v", f"{sensor.id} {certain}, {maximum}"))
+            out.append(
+                DerivedQuantity(
+                    "uncertain-zone crossing time",
+                    "t_zone",
+                    zone,
+                    "s",
+                    f"t_zone = ({maximum} - {certain})/v",
+                    f"{sensor.id} {certain}, {maximum}",
+                )
+            )
     return tuple(out)

@@ -210,9 +210,11 @@ def reference_chain(model: Model) -> ReferenceChain:
     warner, collider = (warning[0].id if warning else None), (request[0].id if request else None)
     brake = actuation[0].id if actuation else None
     for fid in (warner, collider):
-        if fid is not None and (predictor not in model.function(fid).inputs or
-                                isinstance(model.function(fid).activation, Periodic)
-                                or not triggers_on(model, predictor, fid)):
+        if fid is not None and (
+            predictor not in model.function(fid).inputs
+            or isinstance(model.function(fid).activation, Periodic)
+            or not triggers_on(model, predictor, fid)
+        ):
             raise NotExact(f"{fid} must be triggered by the predictor")
     wd = _delay(model, (predictor, warner), False)[0] if warner else 0.0
     bd: float = 0.0
@@ -221,15 +223,29 @@ def reference_chain(model: Model) -> ReferenceChain:
         bd, bw = _delay(model, _path(model, predictor, brake), allow_periodic=True)
     b = model.vehicle.braking
     return ReferenceChain(
-        sampler, predictor, warner, collider, brake, source.detection_event,
-        warning[1].event if warning else None, actuation[1].onset_event if actuation else None,
-        _period(model, sampler), _period(model, predictor), speeds,
-        profile, b.a_const, b.t_response_ns * NS, prediction.horizon_ns(pred.params) * NS,
-        _fixed(s.execution, f"execution time of {sampler}"), _fixed(s.execution, "") + avail + into_pred,
+        sampler,
+        predictor,
+        warner,
+        collider,
+        brake,
+        source.detection_event,
+        warning[1].event if warning else None,
+        actuation[1].onset_event if actuation else None,
+        _period(model, sampler),
+        _period(model, predictor),
+        speeds,
+        profile,
+        b.a_const,
+        b.t_response_ns * NS,
+        prediction.horizon_ns(pred.params) * NS,
+        _fixed(s.execution, f"execution time of {sampler}"),
+        _fixed(s.execution, "") + avail + into_pred,
         warning[1].threshold_ns(warning[0].params) * NS if warning else math.nan,
         _fixed(pred.execution, f"execution time of {predictor}") + wd,
         request[1].threshold_ns(request[0].params) * NS if request else math.nan,
-        _fixed(pred.execution, "") + bd, bw)
+        _fixed(pred.execution, "") + bd,
+        bw,
+    )
 
 
 def conditions(ref: ReferenceChain) -> tuple[str, ...]:
@@ -250,8 +266,9 @@ def _bounded(points: float) -> None:
         raise TooLarge(points)
 
 
-def _estimate(ref: ReferenceChain, compute: Callable[[int], float], method: str,
-              extra: tuple[str, ...] = ()) -> ExactProbability:
+def _estimate(
+    ref: ReferenceChain, compute: Callable[[int], float], method: str, extra: tuple[str, ...] = ()
+) -> ExactProbability:
     fine, coarse = compute(FINE), compute(COARSE)
     return ExactProbability(float(fine), float(max(abs(fine - coarse), 1e-15)), method, conditions(ref) + extra)
 
@@ -263,6 +280,7 @@ def acquisition_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
 
     def compute(n: int) -> float:
         return sum(w * float(no_detection(ref.sampler_at(v), np.array([c]), n)[0]) for v, w in ref.speeds)
+
     return _estimate(ref, compute, "F(deadline), Gauss-Legendre over the sampler phase")
 
 
@@ -338,8 +356,11 @@ def warning_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
     def g_breaks(xw: float, kmax: int, v: float) -> list[float]:
         return [deadline - ref.warn_delay - xw - k * T for k in range(kmax + 1)]
 
-    return _estimate(ref, _lateness_sum(ref, g, g_breaks, 1),
-                     "sum over the warning's lateness K, Gauss-Legendre over the predictor phase")
+    return _estimate(
+        ref,
+        _lateness_sum(ref, g, g_breaks, 1),
+        "sum over the warning's lateness K, Gauss-Legendre over the predictor phase",
+    )
 
 
 def _brake_periods(ref: ReferenceChain, u: np.ndarray, xw: float, v: float) -> np.ndarray:
@@ -367,10 +388,12 @@ def lead_short(ref: ReferenceChain, minimum: float) -> ExactProbability:
         return [delta - j * T for j in range(-1, int(delta / T) + 2)]
 
     terms = 2 ** sum(1 for w in ref.brake_waits if w > 0)  # of uniform_sum_cdf, per value
-    return _estimate(ref, _lateness_sum(ref, g, g_breaks, terms),
-                     "sum over the warning's lateness K, brake waits in closed form, "
-                     "Gauss-Legendre over the predictor phase",
-                     ("the brake decision's activation always has a detection (checked)",))
+    return _estimate(
+        ref,
+        _lateness_sum(ref, g, g_breaks, terms),
+        "sum over the warning's lateness K, brake waits in closed form, Gauss-Legendre over the predictor phase",
+        ("the brake decision's activation always has a detection (checked)",),
+    )
 
 
 def lead_conditional_bounds(ref: ReferenceChain) -> tuple[float, float]:
@@ -395,6 +418,11 @@ def warning_bounds(ref: ReferenceChain) -> tuple[float, float]:
     """``(best, worst]`` of warning - t0 over phases and detections."""
     T = ref.predictor_period
     best = min(ref.crossing(ref.warn_threshold, v) for v, _ in ref.speeds) + ref.warn_delay
-    worst = max(max(ref.crossing(ref.warn_threshold, v), ref.sampler_at(v).x_g + ref.sample_period + ref.avail_delay)
-                + T for v, _ in ref.speeds) + ref.warn_delay
+    worst = (
+        max(
+            max(ref.crossing(ref.warn_threshold, v), ref.sampler_at(v).x_g + ref.sample_period + ref.avail_delay) + T
+            for v, _ in ref.speeds
+        )
+        + ref.warn_delay
+    )
     return best, worst

@@ -190,46 +190,70 @@ def resolve(model: Model, from_step: str, to_step: str) -> StepPair:
         return pair(kind="unobserved", reason="a step observes no event")
     gf, gt = _gating(model, fo), _gating(model, to)
     if fo.function is None:  # a scenario event (_gating: "scenario")
-        return pair(kind="scenario", reason=(
-            "starts at a scenario event (t0): the latency includes the approach physics and "
-            "the sensor's random detection, not only timing"))
+        return pair(
+            kind="scenario",
+            reason=(
+                "starts at a scenario event (t0): the latency includes the approach physics and "
+                "the sensor's random detection, not only timing"
+            ),
+        )
     if "unconditioned" in (gf, gt):
-        return pair(kind="unconditioned", reason=(
-            "a generic activation/output event occurs first at the start of the run, "
-            "unrelated to the data"))
+        return pair(
+            kind="unconditioned",
+            reason=("a generic activation/output event occurs first at the start of the run, unrelated to the data"),
+        )
     given = gf == "probabilistic"
     if fo.function == to.function:
         if fo.event == to.event and fo.at == "activation" and to.at == "output":
             g0 = _stage(model, model.function(fo.function), None)
             job = Stage(g0.function, None, None, g0.exec_min_ns, g0.exec_max_ns)  # no wait: the same job
             path = ChainPath((fo.function,), (job,), _source(model, fo.function), "activation")
-            return pair(kind="timing", reason="activation to output of one job: its execution time",
-                            given_detection=given, path=path)
+            return pair(
+                kind="timing",
+                reason="activation to output of one job: its execution time",
+                given_detection=given,
+                path=path,
+            )
         if fo.event == to.event and fo.at == to.at:
             path = ChainPath((fo.function,), (), _source(model, fo.function), fo.at)
             return pair(kind="timing", reason="the same instant", given_detection=given, path=path)
-        return pair(kind="physics", reason=(
-            "two events of one function separated by its behavior (e.g. the braking "
-            "profile), not by scheduling"))
+        return pair(
+            kind="physics",
+            reason=(
+                "two events of one function separated by its behavior (e.g. the braking profile), not by scheduling"
+            ),
+        )
     paths = data_paths(model, fo.function, to.function) if to.function is not None else []
     if not paths:
-        return pair(kind="no-path", reason=(
-            f"{fo.function} does not feed {to.function}: the steps lie on different branches, "
-            "so their distance is set by the decisions (TTR thresholds), not by a data path"))
+        return pair(
+            kind="no-path",
+            reason=(
+                f"{fo.function} does not feed {to.function}: the steps lie on different branches, "
+                "so their distance is set by the decisions (TTR thresholds), not by a data path"
+            ),
+        )
     if len(paths) > 1:
         return pair(kind="no-path", reason="several data paths; the reaction bound is per path")
     fns = paths[0]
     quiet = _quiet_hop(model, fns)
     if quiet is not None:
-        return pair(kind="no-path", reason=(
-            f"{quiet[0]} reads {quiet[1]} through an input that does not trigger it: the data waits for "
-            "another input's arrival, not only for scheduling"))
+        return pair(
+            kind="no-path",
+            reason=(
+                f"{quiet[0]} reads {quiet[1]} through an input that does not trigger it: the data waits for "
+                "another input's arrival, not only for scheduling"
+            ),
+        )
     behaviors = registry.current()
     inner = [behaviors[model.function(f).behavior].role.role for f in fns[1:-1]]
     if gt == "decision" or any(passes_data(role) == "decision" for role in inner):
-        return pair(kind="decision", reason=(
-            "a TTR-threshold decision gates the path: the to step waits for the physical "
-            "crossing, not only for the data"))
+        return pair(
+            kind="decision",
+            reason=(
+                "a TTR-threshold decision gates the path: the to step waits for the physical "
+                "crossing, not only for the data"
+            ),
+        )
     if gt == "physics":
         return pair(kind="physics", reason="the to step is timed by the vehicle dynamics")
     stages: list[Stage] = []
@@ -238,8 +262,14 @@ def resolve(model: Model, from_step: str, to_step: str) -> StepPair:
         stages.append(Stage(g0.function, None, None, g0.exec_min_ns, g0.exec_max_ns))  # already activated
     for i, fid in enumerate(fns[1:], start=1):
         last = i == len(fns) - 1
-        stages.append(_stage(model, model.function(fid), model.function(fns[i - 1]),
-                             include_exec=not (last and to.at == "activation")))
+        stages.append(
+            _stage(
+                model,
+                model.function(fid),
+                model.function(fns[i - 1]),
+                include_exec=not (last and to.at == "activation"),
+            )
+        )
     path = ChainPath(fns, tuple(stages), _source(model, fns[0]), fo.at)
     why = "reaction latency along the data path " + " -> ".join(fns)
     if given:

@@ -110,7 +110,7 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
     rows = max(1, min(512, BLOCK_ELEMENTS // (per_sample * kmax)))
     step = max(1, BLOCK_ELEMENTS // (per_sample * rows))
     for lo in range(0, c.size, rows):
-        cc = c[lo:lo + rows]
+        cc = c[lo : lo + rows]
         rc = np.where(cc >= 0, np.mod(cc, T), 0.0)
         b = np.sort(np.stack([rc, *(np.full_like(cc, math.fmod(xk, T)) for xk in kinks)], axis=1), axis=1)
         edges = np.concatenate([np.zeros((cc.size, 1)), b, np.full((cc.size, 1), T)], axis=1)
@@ -118,11 +118,11 @@ def no_detection(s: Sampler, c: np.ndarray, n: int = 32) -> np.ndarray:
         sigma = edges[:, :-1, None] + width[:, :, None] * nodes[None, None, :]  # (m, pieces, n)
         integrand = np.ones(sigma.shape)
         for k0 in range(0, kmax, step):
-            x = sigma[..., None] + ks[k0:k0 + step]  # (m, pieces, n, k)
+            x = sigma[..., None] + ks[k0 : k0 + step]  # (m, pieces, n, k)
             p = s.profile.probability(s.profile.max_range - s.v * x)
             integrand *= np.where(x <= cc[:, None, None, None], 1.0 - p, 1.0).prod(axis=-1)
         val = (integrand * weights).sum(axis=-1) * width
-        out[lo:lo + rows] = np.where(cc < 0, 1.0, val.sum(axis=-1) / T)
+        out[lo : lo + rows] = np.where(cc < 0, 1.0, val.sum(axis=-1) / T)
     return out
 
 

@@ -77,11 +77,19 @@ class AnalyticReport:
         """The report of its :meth:`to_dict` data after a JSON round trip (results.json's
         ``analytic``): lists become tuples, ``enumeration`` stays a mapping. A missing
         field raises KeyError, an unknown one ValueError."""
-        return _typed(cls, data,
-                      constraints=tuple(_typed(ConstraintAnalysis, c, probability=None if c["probability"] is None
-                                               else _typed(exact.ExactProbability, c["probability"]))
-                                        for c in data["constraints"]),
-                      quantities=tuple(_typed(DerivedQuantity, q) for q in data["quantities"]))
+        return _typed(
+            cls,
+            data,
+            constraints=tuple(
+                _typed(
+                    ConstraintAnalysis,
+                    c,
+                    probability=None if c["probability"] is None else _typed(exact.ExactProbability, c["probability"]),
+                )
+                for c in data["constraints"]
+            ),
+            quantities=tuple(_typed(DerivedQuantity, q) for q in data["quantities"]),
+        )
 
     def constraint(self, rid: str) -> ConstraintAnalysis:
         """The analysis of requirement ``rid``; :class:`UnknownId` if it has none."""
@@ -98,8 +106,9 @@ def _typed(cls: type[D], data: Mapping[str, Any], **nested: Any) -> D:
     unknown = sorted(set(data) - set(names))
     if unknown:
         raise ValueError(f"unknown field(s) {unknown} in {cls.__name__}")
-    return cls(**{n: nested[n] if n in nested else tuple(data[n]) if isinstance(data[n], list) else data[n]
-                  for n in names})
+    return cls(
+        **{n: nested[n] if n in nested else tuple(data[n]) if isinstance(data[n], list) else data[n] for n in names}
+    )
 
 
 def _ns(seconds: float) -> int:
@@ -114,48 +123,94 @@ def _span(req: Requirement) -> Span:
 
 def _prob_class(best: int, worst: int, lo: int | None, hi: int | None, p: exact.ExactProbability | None) -> str:
     cls = classify(best, worst, lo, hi)
-    return "depends on detection" if cls == "depends on phase" or (p is not None and p.value > 0 and cls != "infeasible") else cls
+    return (
+        "depends on detection"
+        if cls == "depends on phase" or (p is not None and p.value > 0 and cls != "infeasible")
+        else cls
+    )
 
 
-def _constraint_analysis(model: Model, req: Requirement, ref: exact.ReferenceChain | None, why_not: str) -> ConstraintAnalysis:
+def _constraint_analysis(
+    model: Model, req: Requirement, ref: exact.ReferenceChain | None, why_not: str
+) -> ConstraintAnalysis:
     c = _span(req)
     lo, hi = c.min_ns, c.max_ns
     pair = resolve(model, c.from_step, c.to_step)
-    row = functools.partial(ConstraintAnalysis, requirement=req.id, level=req.level, from_step=c.from_step,
-                            to_step=c.to_step, min_ns=lo, max_ns=hi, pair=pair.kind,
-                            max_violation_rate=req.acceptance.max_violation_rate)
+    row = functools.partial(
+        ConstraintAnalysis,
+        requirement=req.id,
+        level=req.level,
+        from_step=c.from_step,
+        to_step=c.to_step,
+        min_ns=lo,
+        max_ns=hi,
+        pair=pair.kind,
+        max_violation_rate=req.acceptance.max_violation_rate,
+    )
     if pair.kind == "timing":
         assert pair.path is not None  # resolve() gives every timing pair its path
         b = chain_bounds(pair.path)
         cls = classify(b.best_ns, b.worst_ns, lo, hi)
-        return row(basis="timing, given detection" if pair.given_detection else "timing",
-                   best_ns=b.best_ns, worst_ns=b.worst_ns, worst_is_supremum=False,
-                   davare_ns=b.davare_ns, duerr_ns=b.duerr_ns,
-                   enumeration=asdict(b.enumeration) if b.enumeration else None,
-                   classification=cls, probability=None, meets_acceptance=None, note=pair.reason)
+        return row(
+            basis="timing, given detection" if pair.given_detection else "timing",
+            best_ns=b.best_ns,
+            worst_ns=b.worst_ns,
+            worst_is_supremum=False,
+            davare_ns=b.davare_ns,
+            duerr_ns=b.duerr_ns,
+            enumeration=asdict(b.enumeration) if b.enumeration else None,
+            classification=cls,
+            probability=None,
+            meets_acceptance=None,
+            note=pair.reason,
+        )
     fo, to = pair.from_obs, pair.to_obs
     special: tuple[str, tuple[float, float], Callable[[], exact.ExactProbability], str] | None = None
     prob: exact.ExactProbability | None = None
     if ref is not None and to is not None and fo is not None:
         certain = ref.profile.labels[0]  # the certain range's name, e.g. r_g
         try:  # (basis, bounds, the exact probability, note); the probability is bounded work
-            if (pair.kind == "scenario" and to.function == ref.sampler and to.event == ref.detection_event
-                    and hi is not None):
-                special = ("sensor model", exact.acquisition_bounds(ref), lambda: exact.acquisition_late(ref, hi * 1e-9),
-                           "t0 is a scenario event: the acquisition waits for a successful sample; "
-                           f"bounded because a sample at or inside {certain} always succeeds")
-            elif (pair.kind == "scenario" and to.function == ref.warner and to.event == ref.warning_event
-                  and hi is not None):
-                special = ("sensor model", exact.warning_bounds(ref), lambda: exact.warning_late(ref, hi * 1e-9),
-                           "t0 is a scenario event: the warning comes at the TTR crossing, later when no "
-                           f"detection is available yet; bounded because detection is certain at {certain}")
-            elif (fo.function == ref.warner and to.function == ref.brake and to.event == ref.onset_event
-                  and lo is not None and hi is None):
-                special = ("given a timely detection", exact.lead_conditional_bounds(ref),
-                           lambda: exact.lead_short(ref, lo * 1e-9),
-                           pair.reason + "; the bound holds when the warning is not late (a detection available "
-                           "at the first prediction after the warning crossing); a late warning shortens the "
-                           "lead by whole prediction periods: see the exact probability")
+            if (
+                pair.kind == "scenario"
+                and to.function == ref.sampler
+                and to.event == ref.detection_event
+                and hi is not None
+            ):
+                special = (
+                    "sensor model",
+                    exact.acquisition_bounds(ref),
+                    lambda: exact.acquisition_late(ref, hi * 1e-9),
+                    "t0 is a scenario event: the acquisition waits for a successful sample; "
+                    f"bounded because a sample at or inside {certain} always succeeds",
+                )
+            elif (
+                pair.kind == "scenario"
+                and to.function == ref.warner
+                and to.event == ref.warning_event
+                and hi is not None
+            ):
+                special = (
+                    "sensor model",
+                    exact.warning_bounds(ref),
+                    lambda: exact.warning_late(ref, hi * 1e-9),
+                    "t0 is a scenario event: the warning comes at the TTR crossing, later when no "
+                    f"detection is available yet; bounded because detection is certain at {certain}",
+                )
+            elif (
+                fo.function == ref.warner
+                and to.function == ref.brake
+                and to.event == ref.onset_event
+                and lo is not None
+                and hi is None
+            ):
+                special = (
+                    "given a timely detection",
+                    exact.lead_conditional_bounds(ref),
+                    lambda: exact.lead_short(ref, lo * 1e-9),
+                    pair.reason + "; the bound holds when the warning is not late (a detection available "
+                    "at the first prediction after the warning crossing); a late warning shortens the "
+                    "lead by whole prediction periods: see the exact probability",
+                )
             if special is not None:
                 basis, bounds, probability, note = special
                 try:
@@ -166,17 +221,37 @@ def _constraint_analysis(model: Model, req: Requirement, ref: exact.ReferenceCha
             special, why_not = None, str(exc)
     if special is None:
         extra = f"; exact probability not available: {why_not}" if why_not and pair.kind != "physics" else ""
-        return row(basis="none", best_ns=None, worst_ns=None, worst_is_supremum=False, davare_ns=None, duerr_ns=None,
-                   enumeration=None, classification="not applicable", probability=None, meets_acceptance=None,
-                   note=pair.reason + extra)
+        return row(
+            basis="none",
+            best_ns=None,
+            worst_ns=None,
+            worst_is_supremum=False,
+            davare_ns=None,
+            duerr_ns=None,
+            enumeration=None,
+            classification="not applicable",
+            probability=None,
+            meets_acceptance=None,
+            note=pair.reason + extra,
+        )
     basis, (best, worst), _, note = special
     best_ns, worst_ns = _ns(best), _ns(worst)
     # worst is a supremum (approached, not reached): compare it strictly
     cls = _prob_class(best_ns, worst_ns - (1 if hi is not None else 0), lo, hi, prob)
     meets = prob.value <= req.acceptance.max_violation_rate if prob is not None else None
-    return row(basis=basis, best_ns=best_ns, worst_ns=worst_ns, worst_is_supremum=True,
-               davare_ns=None, duerr_ns=None, enumeration=None, classification=cls,
-               probability=prob, meets_acceptance=meets, note=note)
+    return row(
+        basis=basis,
+        best_ns=best_ns,
+        worst_ns=worst_ns,
+        worst_is_supremum=True,
+        davare_ns=None,
+        duerr_ns=None,
+        enumeration=None,
+        classification=cls,
+        probability=prob,
+        meets_acceptance=meets,
+        note=note,
+    )
 
 
 def not_computed(report: AnalyticReport) -> list[str]:
@@ -197,8 +272,9 @@ def evaluate_analytically(model: Model) -> AnalyticReport:
         ref, why_not = exact.reference_chain(model), ""
     except exact.NotExact as exc:
         ref, why_not = None, str(exc)
-    rows = tuple(_constraint_analysis(model, r, ref, why_not) for r in model.constrained
-                 if timing_span(r.constraint) is not None)
+    rows = tuple(
+        _constraint_analysis(model, r, ref, why_not) for r in model.constrained if timing_span(r.constraint) is not None
+    )
     return AnalyticReport(FORMAT, model.name, rows, derive(model), why_not)
 
 

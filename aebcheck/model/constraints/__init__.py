@@ -67,8 +67,9 @@ def kind(name: str) -> ConstraintKind[Any]:
     try:
         return _BY_NAME[name]
     except KeyError:
-        raise UnknownKind(f"unknown constraint kind {name!r}{did_you_mean(name, list(_BY_NAME))}; "
-                          f"known: {', '.join(_BY_NAME)}") from None
+        raise UnknownKind(
+            f"unknown constraint kind {name!r}{did_you_mean(name, list(_BY_NAME))}; known: {', '.join(_BY_NAME)}"
+        ) from None
 
 
 def kind_of(c: object) -> ConstraintKind[Any]:

@@ -72,10 +72,12 @@ class Refinement:
 
 
 #: the two fields of every kind that measures between two steps
-FROM = Field(name="from", role="step", phrase="the step where the measured interval starts", value=Value("step"),
-             required=True)
-TO = Field(name="to", role="step", phrase="the step where the measured interval ends", value=Value("step"),
-           required=True)
+FROM = Field(
+    name="from", role="step", phrase="the step where the measured interval starts", value=Value("step"), required=True
+)
+TO = Field(
+    name="to", role="step", phrase="the step where the measured interval ends", value=Value("step"), required=True
+)
 
 
 class Reader(Protocol):

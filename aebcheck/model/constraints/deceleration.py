@@ -44,9 +44,14 @@ class Deceleration(ConstraintKind[DecelerationConstraint]):
     fields = (
         FROM,
         TO,
-        Field(name="min", role="bound", phrase="lower bound",
-              value=Value("least mean deceleration", "acceleration", "4 m/s^2"), required=True,
-              detail="an acceleration"),
+        Field(
+            name="min",
+            role="bound",
+            phrase="lower bound",
+            value=Value("least mean deceleration", "acceleration", "4 m/s^2"),
+            required=True,
+            detail="an acceleration",
+        ),
     )
 
     def build(self, fields: Reader) -> DecelerationConstraint:

@@ -45,8 +45,13 @@ class Detection(ConstraintKind[DetectionConstraint]):
     fields = (
         FROM,
         TO,
-        Field(name="within", role="bound", phrase="the time within which 'to' must follow 'from'",
-              value=Value("to must occur no later than this after from", "time", "800 ms"), required=True),
+        Field(
+            name="within",
+            role="bound",
+            phrase="the time within which 'to' must follow 'from'",
+            value=Value("to must occur no later than this after from", "time", "800 ms"),
+            required=True,
+        ),
     )
 
     def build(self, fields: Reader) -> DetectionConstraint:

@@ -49,16 +49,29 @@ class Latency(ConstraintKind[LatencyConstraint]):
     fields = (
         FROM,
         TO,
-        Field(name="min", role="bound", phrase="lower bound",
-              value=Value("lower bound of t(to) - t(from)", "time", "800 ms"), detail="a time"),
-        Field(name="max", role="bound", phrase="upper bound",
-              value=Value("upper bound of t(to) - t(from)", "time", "800 ms"), detail="a time"),
+        Field(
+            name="min",
+            role="bound",
+            phrase="lower bound",
+            value=Value("lower bound of t(to) - t(from)", "time", "800 ms"),
+            detail="a time",
+        ),
+        Field(
+            name="max",
+            role="bound",
+            phrase="upper bound",
+            value=Value("upper bound of t(to) - t(from)", "time", "800 ms"),
+            detail="a time",
+        ),
     )
 
     def build(self, fields: Reader) -> LatencyConstraint:
-        return LatencyConstraint(from_step=fields.word("from"), to_step=fields.word("to"),
-                                 min_ns=fields.time_ns("min") if "min" in fields else None,
-                                 max_ns=fields.time_ns("max") if "max" in fields else None)
+        return LatencyConstraint(
+            from_step=fields.word("from"),
+            to_step=fields.word("to"),
+            min_ns=fields.time_ns("min") if "min" in fields else None,
+            max_ns=fields.time_ns("max") if "max" in fields else None,
+        )
 
     def steps(self, c: LatencyConstraint) -> tuple[str, ...]:
         return (c.from_step, c.to_step)

@@ -55,25 +55,42 @@ class QuantityKind(ConstraintKind[QuantityConstraint]):
     name = "quantity"
     type = QuantityConstraint
     fields = (
-        Field(name="step", role="step", phrase="the step at which the quantity is recorded", value=Value("step"),
-              required=True),
-        Field(name="quantity", role="selector",
-              phrase="what is recorded (" + ", ".join(f"{q} in {u}" for q, u in _UNITS.items()) + ")",
-              value=Value("quantity"), required=True, choices=QUANTITIES),
+        Field(
+            name="step",
+            role="step",
+            phrase="the step at which the quantity is recorded",
+            value=Value("step"),
+            required=True,
+        ),
+        Field(
+            name="quantity",
+            role="selector",
+            phrase="what is recorded (" + ", ".join(f"{q} in {u}" for q, u in _UNITS.items()) + ")",
+            value=Value("quantity"),
+            required=True,
+            choices=QUANTITIES,
+        ),
         Field(name="min", role="bound", phrase="lower bound", value=None, detail="the quantity's unit"),
         Field(name="max", role="bound", phrase="upper bound", value=None, detail="the quantity's unit"),
     )
     refinements = tuple(
-        Refinement("quantity", q, (("min", Value("lower bound", d, f"0 {SI_UNIT[d]}")),
-                                   ("max", Value("upper bound", d, f"0 {SI_UNIT[d]}"))))
-        for q, d in QUANTITY_DIMENSIONS.items())
+        Refinement(
+            "quantity",
+            q,
+            (("min", Value("lower bound", d, f"0 {SI_UNIT[d]}")), ("max", Value("upper bound", d, f"0 {SI_UNIT[d]}"))),
+        )
+        for q, d in QUANTITY_DIMENSIONS.items()
+    )
 
     def build(self, fields: Reader) -> QuantityConstraint:
         quantity = fields.word("quantity")
         dimension = QUANTITY_DIMENSIONS[quantity]
-        return QuantityConstraint(step=fields.word("step"), quantity=quantity,
-                                  min=fields.si("min", dimension) if "min" in fields else None,
-                                  max=fields.si("max", dimension) if "max" in fields else None)
+        return QuantityConstraint(
+            step=fields.word("step"),
+            quantity=quantity,
+            min=fields.si("min", dimension) if "min" in fields else None,
+            max=fields.si("max", dimension) if "max" in fields else None,
+        )
 
     def steps(self, c: QuantityConstraint) -> tuple[str, ...]:
         return (c.step,)

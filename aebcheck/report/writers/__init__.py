@@ -101,8 +101,7 @@ def writer(name: str) -> Writer:
         return _BY_NAME[name]
     if name in _SKIPPED:
         raise UnknownFormat(f"{_SKIPPED[name]}; so format {name!r} cannot be written")
-    raise UnknownFormat(f"unknown format {name!r}{did_you_mean(name, _BY_NAME)}; "
-                        f"choose from {','.join(_BY_NAME)}")
+    raise UnknownFormat(f"unknown format {name!r}{did_you_mean(name, _BY_NAME)}; choose from {','.join(_BY_NAME)}")
 
 
 def skipped() -> Mapping[str, str]:
@@ -137,8 +136,9 @@ def load_plugins() -> None:
             continue
         if ep.name in _BY_NAME:
             other = _PLUGINS.get(ep.name) or ("built-in" if _BY_NAME[ep.name] in SHIPPED else "registered in-process")
-            raise WriterError(f"{what}: output format {ep.name!r} is already registered ({other}); "
-                              "uninstall one of them")
+            raise WriterError(
+                f"{what}: output format {ep.name!r} is already registered ({other}); uninstall one of them"
+            )
         _SEEN.add(what)
         try:
             register(_load(ep))
@@ -172,11 +172,14 @@ def _load(ep: EntryPoint) -> Writer:
     except (Exception, SystemExit) as exc:  # noqa: BLE001 - a plugin's defect: one clear line
         raise WriterError(f"{_plugin(ep)} cannot be loaded: {type(exc).__name__}: {exc}") from None
     if not isinstance(obj, Writer):
-        raise WriterError(f"{_plugin(ep)} is not a writer: {ep.value} is a {type(obj).__name__}, "
-                          "not an aebcheck.report.writers.Writer (instance or subclass)")
+        raise WriterError(
+            f"{_plugin(ep)} is not a writer: {ep.value} is a {type(obj).__name__}, "
+            "not an aebcheck.report.writers.Writer (instance or subclass)"
+        )
     if getattr(obj, "name", None) != ep.name:
-        raise WriterError(f"{_plugin(ep)} names format {getattr(obj, 'name', None)!r}, "
-                          f"not its entry point's {ep.name!r}")
+        raise WriterError(
+            f"{_plugin(ep)} names format {getattr(obj, 'name', None)!r}, not its entry point's {ep.name!r}"
+        )
     return obj
 
 
@@ -184,6 +187,22 @@ for _w in SHIPPED:
     register(_w)
 
 __all__ = [
-    "DEFAULT", "GROUP", "SHIPPED", "ReportError", "Request", "UnknownFormat", "Writer", "WriterError", "advertised",
-    "forget_plugins", "load_plugins", "names", "register", "registered", "skipped", "unregister", "writer", "writers",
+    "DEFAULT",
+    "GROUP",
+    "SHIPPED",
+    "ReportError",
+    "Request",
+    "UnknownFormat",
+    "Writer",
+    "WriterError",
+    "advertised",
+    "forget_plugins",
+    "load_plugins",
+    "names",
+    "register",
+    "registered",
+    "skipped",
+    "unregister",
+    "writer",
+    "writers",
 ]

@@ -64,8 +64,9 @@ class Request:
         (:func:`aebcheck.report.context.build_context`), built once per request."""
         from aebcheck.report.context import build_context
 
-        return build_context(self.source, docs_base=self.docs_base, out_dir=self.shown_out,
-                             formats=self.reproduce_formats)
+        return build_context(
+            self.source, docs_base=self.docs_base, out_dir=self.shown_out, formats=self.reproduce_formats
+        )
 
 
 class Writer(ABC):
@@ -107,9 +108,12 @@ def problems(w: object) -> list[str]:
     if not isinstance(files, tuple) or not files or not all(isinstance(f, str) for f in files):
         found.append(f"its files {files!r} are not a non-empty tuple of relative paths")
     else:
-        found += [f"its file {f!r} is not a relative path of plain names (letters, digits, '_', '-', '.', '*'; "
-                  "no segment starts with '.')" for f in files
-                  if len(f) > 200 or not all(_SEGMENT.fullmatch(s) for s in f.split("/"))]
+        found += [
+            f"its file {f!r} is not a relative path of plain names (letters, digits, '_', '-', '.', '*'; "
+            "no segment starts with '.')"
+            for f in files
+            if len(f) > 200 or not all(_SEGMENT.fullmatch(s) for s in f.split("/"))
+        ]
     if not isinstance(description, str):
         found.append("its description is not a string")
     return found

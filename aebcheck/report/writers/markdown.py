@@ -21,8 +21,9 @@ class Markdown(Writer):
         out = {"dossier.md": render("md", request.context).encode("utf-8")}
         for fig in figures(request.context):
             if fig["file"] in out:
-                raise ReportError(f"two figures would be written to {fig['file']}: ids that differ only in "
-                                  "case or punctuation")
+                raise ReportError(
+                    f"two figures would be written to {fig['file']}: ids that differ only in case or punctuation"
+                )
             out[fig["file"]] = fig["svg"].encode("utf-8")
         return out
 

@@ -7,8 +7,9 @@ from aebcheck.model import types as t
 
 def with_function(model, fid, **changes):
     """``model`` with function ``fid`` replaced field-wise."""
-    return dataclasses.replace(model, functions=tuple(
-        dataclasses.replace(f, **changes) if f.id == fid else f for f in model.functions))
+    return dataclasses.replace(
+        model, functions=tuple(dataclasses.replace(f, **changes) if f.id == fid else f for f in model.functions)
+    )
 
 
 def periodic(period_ns, phase=None):

@@ -16,8 +16,11 @@ from aebcheck.model import load_model
 
 BASELINE = "models/aeb_highway_baseline.yaml"
 FREQ = "functions.data_acquisition.activation.periodic.frequency"
-S = quadrature.Sampler(period=0.1, v=30.0, profile=truncated_exponential.profile(
-    {"r_g": 136.44, "r_max": 160.44, "p_at_max": math.exp(-1.0)}))
+S = quadrature.Sampler(
+    period=0.1,
+    v=30.0,
+    profile=truncated_exponential.profile({"r_g": 136.44, "r_max": 160.44, "p_at_max": math.exp(-1.0)}),
+)
 
 
 def test_a_1_khz_sensor_gets_its_bounds_but_not_its_lateness_integrals():
@@ -74,10 +77,15 @@ def test_analyze_and_run_say_what_was_not_computed_and_carry_on(monkeypatch, tmp
     assert res.exit_code == 0, res.output
     assert "ECREQ-2: exact probability not computed: too large (1.29e+06 points > 1e+06)" in res.output
     data = AnalyticReport.from_dict(json.loads((tmp_path / "a.json").read_text()))
-    assert not_computed(data) == ["ECREQ-2: exact probability not computed: too large (1.29e+06 points > 1e+06)",
-                                  "WRN-BUDGET: exact probability not computed: too large (1.94e+06 points > 1e+06)"]
-    res = CliRunner().invoke(app, ["run", BASELINE, "--runs", "300", "--jobs", "1", "-q", "--json",
-                                   str(tmp_path / "r.json")], env={"SOURCE_DATE_EPOCH": "1759276800"})
+    assert not_computed(data) == [
+        "ECREQ-2: exact probability not computed: too large (1.29e+06 points > 1e+06)",
+        "WRN-BUDGET: exact probability not computed: too large (1.94e+06 points > 1e+06)",
+    ]
+    res = CliRunner().invoke(
+        app,
+        ["run", BASELINE, "--runs", "300", "--jobs", "1", "-q", "--json", str(tmp_path / "r.json")],
+        env={"SOURCE_DATE_EPOCH": "1759276800"},
+    )
     assert res.exit_code == 1, res.output  # the baseline fails ECREQ-2, as always
     assert "note: analytic evaluation: ECREQ-2: exact probability not computed: too large" in res.stderr
     results = json.loads((tmp_path / "r.json").read_text())

@@ -38,9 +38,11 @@ def test_reading_at_the_arrival_instant_sees_the_value():
 
 
 def test_free_phase_bounds_and_published_bounds():
-    stages = (Stage("tp", 40 * MS, t.UniformTime(0, 40 * MS - 1), 30 * MS, 30 * MS),
-              Stage("ca", None, None, 10 * MS, 10 * MS, 2 * MS, 3 * MS, inherited_period_ns=40 * MS),
-              Stage("bc", 10 * MS, t.UniformTime(0, 10 * MS - 1), 0, 0, include_exec=False))
+    stages = (
+        Stage("tp", 40 * MS, t.UniformTime(0, 40 * MS - 1), 30 * MS, 30 * MS),
+        Stage("ca", None, None, 10 * MS, 10 * MS, 2 * MS, 3 * MS, inherited_period_ns=40 * MS),
+        Stage("bc", 10 * MS, t.UniformTime(0, 10 * MS - 1), 0, 0, include_exec=False),
+    )
     path = ChainPath(("tp", "ca", "bc"), stages)
     assert free_phase_bounds(path) == (42 * MS, 93 * MS - 2)  # waits 0 / T - 1 ns
     assert duerr_bound(path) == 40 * MS + 30 * MS + 13 * MS + 10 * MS
@@ -48,13 +50,19 @@ def test_free_phase_bounds_and_published_bounds():
 
 
 def test_non_harmonic_fixed_phases():
-    path = ChainPath(("a", "b", "c"), (_p("b", 30 * MS, 7 * MS, 4 * MS), _p("c", 70 * MS, 11 * MS, 2 * MS)),
-                     (_p("a", 20 * MS, 0, 1 * MS),), "output")
+    path = ChainPath(
+        ("a", "b", "c"),
+        (_p("b", 30 * MS, 7 * MS, 4 * MS), _p("c", 70 * MS, 11 * MS, 2 * MS)),
+        (_p("a", 20 * MS, 0, 1 * MS),),
+        "output",
+    )
     lat = enumerate_latencies(path)
     assert lat.size == 420 // 20  # lcm(20, 30, 70) = 420 ms
+
     # brute force: every source job, by hand-rolled "first activation at or after"
     def nxt(x, T, ph):
         return ph + -(-(x - ph) // T) * T
+
     ref = []
     for k in range(lat.size):
         s = k * 20 * MS + 1 * MS

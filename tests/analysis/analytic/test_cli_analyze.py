@@ -37,7 +37,9 @@ def _ecreq2(res):
 
 def test_analyze_set_overrides_like_the_variant_file():
     freq = "functions.data_acquisition.activation.periodic.frequency"
-    by_set = runner.invoke(app, ["analyze", "models/aeb_highway_baseline.yaml", "--set", f"{freq}=20 Hz", "--json", "-"])
+    by_set = runner.invoke(
+        app, ["analyze", "models/aeb_highway_baseline.yaml", "--set", f"{freq}=20 Hz", "--json", "-"]
+    )
     by_file = runner.invoke(app, ["analyze", "models/aeb_highway_20hz.yaml", "--json", "-"])
     assert _ecreq2(by_set) == _ecreq2(by_file)
 

@@ -31,6 +31,9 @@ def test_budgets_on_the_path_to_the_brake_request(baseline):
 def test_horizon_follows_the_architecture(baseline):
     slower = with_function(baseline, "brake_control", activation=periodic(20_000_000))
     assert _q(slower)["h_min"] == pytest.approx(0.10)
-    fast = with_function(baseline, "trajectory_prediction", execution=dataclasses.replace(
-        baseline.function("trajectory_prediction").execution, value_ns=20_000_000))
+    fast = with_function(
+        baseline,
+        "trajectory_prediction",
+        execution=dataclasses.replace(baseline.function("trajectory_prediction").execution, value_ns=20_000_000),
+    )
     assert _q(fast)["h_min"] == pytest.approx(0.08)

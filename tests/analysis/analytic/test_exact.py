@@ -30,7 +30,9 @@ def test_no_detection_limits():
 
 
 def test_uniform_sum_cdf_hand_values():
-    assert uniform_sum_cdf(np.array([0.5, 1.0, 1.5, 2.5]), (1.0, 1.0)).tolist() == pytest.approx([0.125, 0.5, 0.875, 1.0])
+    assert uniform_sum_cdf(np.array([0.5, 1.0, 1.5, 2.5]), (1.0, 1.0)).tolist() == pytest.approx(
+        [0.125, 0.5, 0.875, 1.0]
+    )
     assert uniform_sum_cdf(np.array([-1e-9, 0.0]), ()).tolist() == [0.0, 1.0]
     assert uniform_sum_cdf(np.array([0.005]), (0.01,))[0] == pytest.approx(0.5)
 
@@ -38,7 +40,8 @@ def test_uniform_sum_cdf_hand_values():
 def test_vectorised_detection_probability_matches_scalar():
     d = np.linspace(100, 170, 71)
     assert physics.detection_probability_array(d, 136.44, 160.44, 1.3).tolist() == pytest.approx(
-        [physics.detection_probability(x, 136.44, 160.44, 1.3) for x in d])
+        [physics.detection_probability(x, 136.44, 160.44, 1.3) for x in d]
+    )
     assert physics.distance_for_ttr(0.8, 30.0, 4.0, 0.6) == pytest.approx(145.44)
 
 
@@ -70,8 +73,11 @@ def test_exact_matches_independent_monte_carlo(baseline, period_ns):
     ref = exact.reference_chain(m)
     mc_lead, mc_acq, mc_wrn = _independent_mc(ref)
     n = 400_000
-    for p, mc in ((exact.lead_short(ref, 0.8).value, mc_lead), (exact.acquisition_late(ref, 0.45).value, mc_acq),
-                  (exact.warning_late(ref, 0.8).value, mc_wrn)):
+    for p, mc in (
+        (exact.lead_short(ref, 0.8).value, mc_lead),
+        (exact.acquisition_late(ref, 0.45).value, mc_acq),
+        (exact.warning_late(ref, 0.8).value, mc_wrn),
+    ):
         assert abs(p - mc) <= 5 * math.sqrt(max(p, 1e-6) / n) + 1e-6
 
 
@@ -96,6 +102,7 @@ def test_not_exact_for_continuous_speed(baseline):
     import dataclasses
 
     from aebcheck.model import types as t
+
     m = dataclasses.replace(baseline, scenario=dataclasses.replace(baseline.scenario, ego_speed=t.Uniform(25, 30)))
     with pytest.raises(exact.NotExact, match="ego speed"):
         exact.reference_chain(m)
@@ -103,6 +110,9 @@ def test_not_exact_for_continuous_speed(baseline):
 
 def test_lambda_increases_violation(baseline):
     lo = exact.reference_chain(baseline)
-    hi = exact.reference_chain(with_function(baseline, "data_acquisition", params={
-        **baseline.function("data_acquisition").params, "p_at_max": 0.2}))
+    hi = exact.reference_chain(
+        with_function(
+            baseline, "data_acquisition", params={**baseline.function("data_acquisition").params, "p_at_max": 0.2}
+        )
+    )
     assert exact.lead_short(hi, 0.8).value > exact.lead_short(lo, 0.8).value

@@ -22,9 +22,13 @@ def test_built_in_events_and_roles_gate_as_in_the_case_study():
         ("actuation.two_phase_brake", "standstill"): "physics",
     }
     assert {d.name: passes_data(d.role.role) for d in registry.BUILTINS} == {
-        "sensor.truncated_exponential": "probabilistic", "detection.forward": "forward",
-        "prediction.constant_speed": "forward", "assessment.warning": "decision",
-        "assessment.collision": "decision", "actuation.two_phase_brake": "forward"}
+        "sensor.truncated_exponential": "probabilistic",
+        "detection.forward": "forward",
+        "prediction.constant_speed": "forward",
+        "assessment.warning": "decision",
+        "assessment.collision": "decision",
+        "actuation.two_phase_brake": "forward",
+    }
 
 
 def test_the_baseline_by_role(baseline):
@@ -32,7 +36,8 @@ def test_the_baseline_by_role(baseline):
     assert [f.id for f, _ in cast.range_sources] == ["data_acquisition"]
     assert [f.id for f in cast.forwards] == ["object_detection"]
     assert [(f.id, p.horizon_ns(f.params)) for f, p in cast.predictions] == [("trajectory_prediction", 90_000_000)]
-    assert [(f.id, d.threshold_ns(f.params)) for f, d in cast.deciding(Decides.WARNING)] == \
-        [("warning_assessment", 800_000_000)]
+    assert [(f.id, d.threshold_ns(f.params)) for f, d in cast.deciding(Decides.WARNING)] == [
+        ("warning_assessment", 800_000_000)
+    ]
     assert [f.id for f, _ in cast.deciding(Decides.BRAKE_REQUEST)] == ["collision_assessment"]
     assert [(f.id, a.onset_event) for f, a in cast.actuations] == [("brake_control", "brake_onset")]

@@ -100,9 +100,14 @@ def profile(params: Params) -> DetectionProfile:
         inside = np.interp(d, distances, probabilities)
         return np.where(d > distances[-1], 0.0, inside)
 
-    return DetectionProfile(max_range=distances[-1], certain_range=certain, kinks=distances[:-1],
-                            probability=vectorised, labels=("d_certain", "d_max"),
-                            formula="the table of sensor.camera_table")
+    return DetectionProfile(
+        max_range=distances[-1],
+        certain_range=certain,
+        kinks=distances[:-1],
+        probability=vectorised,
+        labels=("d_certain", "d_max"),
+        formula="the table of sensor.camera_table",
+    )
 
 
 def check(params: Params) -> Iterable[tuple[str, str]]:
@@ -117,12 +122,16 @@ def check(params: Params) -> Iterable[tuple[str, str]]:
 DECLARATION = Declaration(
     name="sensor.camera_table",
     description="Camera: one Bernoulli detection draw per sample with a detection probability "
-                "tabulated over distance (linear between the points, 0 beyond the last).",
+    "tabulated over distance (linear between the points, 0 beyond the last).",
     params=(
-        Param("distances", "length", "table distances, increasing; the last is the maximum range",
-              range=POSITIVE, many=True),
-        Param("probabilities", "probability", "detection probability at each distance",
-              range=UNIT_INTERVAL, many=True),
+        Param(
+            "distances",
+            "length",
+            "table distances, increasing; the last is the maximum range",
+            range=POSITIVE,
+            many=True,
+        ),
+        Param("probabilities", "probability", "detection probability at each distance", range=UNIT_INTERVAL, many=True),
     ),
     inputs=(),  # a source: it samples the scenario
     publishes="detection",
