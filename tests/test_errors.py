@@ -58,24 +58,27 @@ def test_every_exception_class_is_an_aebcheck_error_or_a_documented_outsider():
         assert f"`{name.rsplit('.', 1)[1]}`" in documented, name
 
 
-@pytest.mark.parametrize("name, builtin", [
-    ("aebcheck.model.units.UnitError", ValueError),
-    ("aebcheck.model.registry.UnknownBehavior", KeyError),
-    ("aebcheck.model.registry.PluginError", ValueError),
-    ("aebcheck.model.constraints.UnknownKind", KeyError),
-    ("aebcheck.model.types.UnknownId", KeyError),
-    ("aebcheck.model.build.BuildError", ValueError),
-    ("aebcheck.outdir.OutDirError", ValueError),
-    ("aebcheck.report.btf.BTFError", ValueError),
-    ("aebcheck.report.writers.base.ReportError", ValueError),
-    ("aebcheck.report.writers.base.WriterError", ValueError),
-    ("aebcheck.report.writers.UnknownFormat", ValueError),
-    ("aebcheck.sim.plan.SimulationError", ValueError),
-    ("aebcheck.analysis.assemble.CreatedError", ValueError),
-    ("aebcheck.analysis.resultscheck.ResultsError", ValueError),
-    ("aebcheck.levers.executors.ExecutorError", RuntimeError),
-    ("aebcheck.levers.grid.LeverError", ValueError),
-])
+@pytest.mark.parametrize(
+    "name, builtin",
+    [
+        ("aebcheck.model.units.UnitError", ValueError),
+        ("aebcheck.model.registry.UnknownBehavior", KeyError),
+        ("aebcheck.model.registry.PluginError", ValueError),
+        ("aebcheck.model.constraints.UnknownKind", KeyError),
+        ("aebcheck.model.types.UnknownId", KeyError),
+        ("aebcheck.model.build.BuildError", ValueError),
+        ("aebcheck.outdir.OutDirError", ValueError),
+        ("aebcheck.report.btf.BTFError", ValueError),
+        ("aebcheck.report.writers.base.ReportError", ValueError),
+        ("aebcheck.report.writers.base.WriterError", ValueError),
+        ("aebcheck.report.writers.UnknownFormat", ValueError),
+        ("aebcheck.sim.plan.SimulationError", ValueError),
+        ("aebcheck.analysis.assemble.CreatedError", ValueError),
+        ("aebcheck.analysis.resultscheck.ResultsError", ValueError),
+        ("aebcheck.levers.executors.ExecutorError", RuntimeError),
+        ("aebcheck.levers.grid.LeverError", ValueError),
+    ],
+)
 def test_the_builtin_base_callers_catch_is_kept(name, builtin):
     cls = _exception_classes()[name]
     assert issubclass(cls, AebcheckError) and issubclass(cls, builtin)
@@ -109,6 +112,7 @@ def test_the_lines_of_an_error():
 
 # --- the crash report ----------------------------------------------------------------------
 
+
 def _raised(exc: BaseException) -> BaseException:
     try:
         raise exc
@@ -123,7 +127,7 @@ def test_the_report_is_a_new_private_file_in_the_cache_with_the_traceback(tmp_pa
     assert match, line
     path = Path(match.group(1))
     assert path.parent == tmp_path / "cache" / "aebcheck"
-    assert re.fullmatch(r"crash-\d{8}T\d{6}Z-%d-\w+\.txt" % os.getpid(), path.name)
+    assert re.fullmatch(rf"crash-\d{{8}}T\d{{6}}Z-{os.getpid()}-\w+\.txt", path.name)
     assert stat.S_IMODE(path.stat().st_mode) == 0o600 and stat.S_IMODE(path.parent.stat().st_mode) == 0o700
     text = path.read_text(encoding="utf-8")
     assert f"aebcheck {aebcheck.__version__}" in text and "Traceback (most recent call last)" in text
@@ -155,4 +159,5 @@ def test_the_message_is_one_printable_line_of_bounded_length():
     assert crash.one_line("a\n  b\tc\x1b[2J") == "a b c\\x1b[2J"
     assert len(crash.one_line("x" * 5000)) == crash.MAX_SHOWN
     assert crash.internal_error(_raised(RuntimeError()), [Path("/proc/no/such")]).startswith(
-        "internal error: RuntimeError; the traceback")
+        "internal error: RuntimeError; the traceback"
+    )

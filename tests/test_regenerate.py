@@ -16,7 +16,7 @@ from aebcheck.cli import app
 from aebcheck.regenerate import created_from, regenerate
 
 sys.path.insert(0, str(Path(__file__).parent / "report"))
-from synthetic import ROOT, mask_date  # noqa: E402
+from synthetic import ROOT, mask_date
 
 REPORTS = ROOT / "reports"
 MODELS = sorted(p.stem for p in (ROOT / "models").glob("*.yaml"))
@@ -55,14 +55,15 @@ def test_the_reproduce_command_regenerates_the_results(tmp_path, monkeypatch):
     assert argv[-2:] == ["--out", "reports/aeb_highway_baseline"]
     monkeypatch.chdir(ROOT)
     out = tmp_path / "again"
-    res = CliRunner().invoke(app, argv[1:-1] + [str(out), "-q"], env=dict([env.split("=", 1)]))
+    res = CliRunner().invoke(app, [*argv[1:-1], str(out), "-q"], env=dict([env.split("=", 1)]))
     assert res.exit_code == 1, res.output  # the baseline does not comply
     for rel in ("results.json", "junit.xml"):
         assert (out / rel).read_bytes() == (REPORTS / "aeb_highway_baseline" / rel).read_bytes(), rel
     html = (out / "dossier.html").read_text(encoding="utf-8")
     committed = (REPORTS / "aeb_highway_baseline" / "dossier.html").read_text(encoding="utf-8")
     assert html.replace(str(out), "reports/aeb_highway_baseline") == re.sub(
-        r'href="\.\./\.\./docs/', 'href="' + _docs_from(out), committed)
+        r'href="\.\./\.\./docs/', 'href="' + _docs_from(out), committed
+    )
 
 
 def _docs_from(out) -> str:

@@ -16,18 +16,26 @@ worst-case gap of exactly 0 m) does not flip on rounding.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
 from aebcheck.model.constraints import Constraint, kind_of
 from aebcheck.model.constraints.base import MeasuredQuantity, StepColumns, tolerance_band
-from aebcheck.model.types import Model
+from aebcheck.model.types import Model, Requirement
 from aebcheck.sim.trace import NEVER, Batch
 
-__all__ = ["Evaluation", "MeasuredQuantity", "evaluate", "evaluate_model", "formal", "limits", "quantity_of",
-           "tolerance_band"]
+__all__ = [
+    "Evaluation",
+    "MeasuredQuantity",
+    "evaluate",
+    "evaluate_model",
+    "formal",
+    "limits",
+    "quantity_of",
+    "tolerance_band",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,5 +109,12 @@ def evaluate(constraint: Constraint, batch: Batch, resolve: Callable[[str], str]
 
 def evaluate_model(model: Model, batch: Batch) -> dict[str, Evaluation]:
     """Every constrained requirement of ``model`` (ECREQs and budgets, file order)."""
-    return {r.id: evaluate(r.constraint, batch, model.realization)  # type: ignore[arg-type]
-            for r in model.constrained}
+    return {r.id: evaluate(constraint_of(r), batch, model.realization) for r in model.constrained}
+
+
+def constraint_of(req: Requirement) -> Constraint:
+    """The constraint of an ECREQ or budget (``Model.constrained``); ValueError for
+    a requirement without one."""
+    if req.constraint is None:
+        raise ValueError(f"requirement {req.id} has no constraint")
+    return req.constraint

@@ -10,18 +10,28 @@ round-tripping repr, no wall-clock time except ``created``.
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import MeasuredQuantity
-from aebcheck.analysis.resultscheck import FORMAT, ResultsError, check  # noqa: F401 (FORMAT: re-exported)
+from aebcheck.analysis.resultscheck import FORMAT as FORMAT  # re-exported: the format to_json writes
+from aebcheck.analysis.resultscheck import ResultsError as ResultsError  # re-exported: what from_json raises
+from aebcheck.analysis.resultscheck import check
 from aebcheck.analysis.resultsfile import loads_bounded
 from aebcheck.analysis.rootcause import RootCause
+from aebcheck.analysis.stats import Verdict
 from aebcheck.analysis.summary import Histogram, Summary
 from aebcheck.analysis.verdicts import compliant
 from aebcheck.model import constraints
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+    D = TypeVar("D", bound=DataclassInstance)
+
 
 @dataclass(frozen=True)
 class ToolInfo:
@@ -85,7 +95,7 @@ class RequirementResult:
     derives_from: tuple[str, ...]
     constraint: ConstraintInfo
     quantity: MeasuredQuantity
-    verdict: str  # pass | fail | inconclusive
+    verdict: Verdict
     runs: int
     violations: int  # including missing
     missing: int
@@ -179,17 +189,18 @@ class Results:
 
     def compliant(self, allow_inconclusive: bool = False) -> bool:
         """Every requirement (ECREQ) passes; budgets do not decide."""
-        return compliant([r.verdict for r in self.requirements], allow_inconclusive)  # type: ignore[misc]
+        return compliant([r.verdict for r in self.requirements], allow_inconclusive)
 
     def to_dict(self) -> dict[str, Any]:
-        return _plain(self)
+        data: dict[str, Any] = _plain(self)
+        return data
 
     def to_json(self) -> str:
         """The results.json text (UTF-8, 2-space indent, trailing newline)."""
         return json.dumps(self.to_dict(), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any], *, validate: bool = True) -> "Results":
+    def from_dict(cls, data: Mapping[str, Any], *, validate: bool = True) -> Results:
         """The results of JSON data; raises :class:`ResultsError` (with the JSON
         pointer of every bad value) unless the data passes
         :func:`aebcheck.analysis.resultscheck.check`. ``validate=False`` reads the
@@ -203,7 +214,7 @@ class Results:
             raise ResultsError(f"malformed results.json: {exc!r}") from None
 
     @classmethod
-    def from_json(cls, text: str) -> "Results":
+    def from_json(cls, text: str) -> Results:
         """The results of a results.json text, read within the limits of
         :func:`~aebcheck.analysis.resultsfile.loads_bounded` (size, nesting, values;
         strict JSON), then :meth:`from_dict`."""
@@ -229,7 +240,7 @@ def _plain(obj: Any) -> Any:
     return obj
 
 
-def _build(cls: type, data: Mapping[str, Any], **nested: Any) -> Any:
+def _build(cls: type[D], data: Mapping[str, Any], **nested: Any) -> D:
     """``cls(**data)`` with JSON keys mapped back, lists as tuples, and ``nested``
     overriding fields that hold dataclasses. A missing required key raises TypeError."""
     kwargs = {}
@@ -249,17 +260,29 @@ def _build(cls: type, data: Mapping[str, Any], **nested: Any) -> Any:
 
 def _requirement(d: Mapping[str, Any]) -> RequirementResult:
     constraints.kind(d["constraint"]["kind"])  # the dossier shows it through its kind: unknown is malformed
-    return _build(RequirementResult, d, constraint=_build(ConstraintInfo, d["constraint"]),
-                  quantity=_build(MeasuredQuantity, d["quantity"]), summary=_build(Summary, d["summary"]),
-                  histogram=_build(Histogram, d["histogram"]), interval=tuple(d["interval"]))
+    return _build(
+        RequirementResult,
+        d,
+        constraint=_build(ConstraintInfo, d["constraint"]),
+        quantity=_build(MeasuredQuantity, d["quantity"]),
+        summary=_build(Summary, d["summary"]),
+        histogram=_build(Histogram, d["histogram"]),
+        interval=tuple(d["interval"]),
+    )
 
 
 def _results(d: Mapping[str, Any]) -> Results:
     return _build(
-        Results, d,
+        Results,
+        d,
         tool=_build(ToolInfo, d["tool"]),
-        model=_build(ModelInfo, d["model"], document=d["model"]["document"],
-                     overrides=dict(d["model"].get("overrides", {})), origins=dict(d["model"].get("origins", {}))),
+        model=_build(
+            ModelInfo,
+            d["model"],
+            document=d["model"]["document"],
+            overrides=dict(d["model"].get("overrides", {})),
+            origins=dict(d["model"].get("origins", {})),
+        ),
         requirements=tuple(_requirement(r) for r in d["requirements"]),
         budgets=tuple(_requirement(r) for r in d["budgets"]),
         trace=tuple(_build(TraceResult, t) for t in d["trace"]),
@@ -272,6 +295,8 @@ def _results(d: Mapping[str, Any]) -> Results:
 
 
 def _counterexample(d: Mapping[str, Any]) -> Counterexample:
-    lanes = tuple(_build(Lane, lane, jobs=tuple((int(a), None if o is None else int(o), bool(p))
-                                               for a, o, p in lane["jobs"])) for lane in d["lanes"])
+    lanes = tuple(
+        _build(Lane, lane, jobs=tuple((int(a), None if o is None else int(o), bool(p)) for a, o, p in lane["jobs"]))
+        for lane in d["lanes"]
+    )
     return _build(Counterexample, d, steps=dict(d["steps"]), window=tuple(d["window"]), lanes=lanes)

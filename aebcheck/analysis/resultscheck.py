@@ -25,10 +25,11 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from functools import lru_cache
 from importlib import resources
-from itertools import islice
-from typing import Any, Iterable, Mapping, Sequence
+from itertools import islice, pairwise
+from typing import Any, cast
 
 from jsonschema import Draft202012Validator, ValidationError, validators
 
@@ -58,7 +59,7 @@ class ResultsError(AebcheckError, ValueError):
         self.source = source
         super().__init__(str(self))
 
-    def within(self, source: str) -> "ResultsError":
+    def within(self, source: str) -> ResultsError:
         """The same problems, found in the file ``source``."""
         return ResultsError(problems=self.problems, source=source)
 
@@ -128,8 +129,11 @@ def check(data: Any) -> None:
         raise ResultsError(f"not a results.json: {kind_of(data, _KINDS)}, not an object with 'format': {FORMAT}")
     if type(data.get("format")) is not int or data["format"] != FORMAT:  # True and 1.0 are not 1
         found = data.get("format")
-        shown = ("no 'format' key" if "format" not in data else
-                 f"format: {'a refused number' if isinstance(found, _Refused) else _short(found)}")
+        shown = (
+            "no 'format' key"
+            if "format" not in data
+            else f"format: {'a refused number' if isinstance(found, _Refused) else _short(found)}"
+        )
         raise ResultsError(f"not a results.json of format {FORMAT} ({shown})")
     found = string_problems(data, lines=_lines_allowed)
     if not found:  # the pointers are clean now: say where the refused numbers are
@@ -153,8 +157,13 @@ def _validator() -> Draft202012Validator:
     schema = json.loads(resources.files("aebcheck").joinpath("data/results.schema.json").read_text(encoding="utf-8"))
     # an integer is an int, not 1.0 (which the standard also counts): aebcheck writes ints as ints
     checker = Draft202012Validator.TYPE_CHECKER.redefine(
-        "integer", lambda _, v: isinstance(v, int) and not isinstance(v, bool))
-    return validators.extend(Draft202012Validator, type_checker=checker)(schema)
+        "integer", lambda _, v: isinstance(v, int) and not isinstance(v, bool)
+    )
+    # types-jsonschema leaves validators.extend unannotated
+    cls: type[Draft202012Validator] = validators.extend(  # type: ignore[no-untyped-call]
+        Draft202012Validator, type_checker=checker
+    )
+    return cls(schema)
 
 
 def _schema_problems(data: Any) -> list[tuple[str, str]]:
@@ -165,15 +174,33 @@ def _schema_problems(data: Any) -> list[tuple[str, str]]:
     return sorted(found, key=lambda pm: pm[0])
 
 
-_KIND = {"string": "a string", "object": "an object", "array": "an array", "number": "a number",
-         "integer": "an integer", "boolean": "true or false", "null": "null"}
-_BOUNDS = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
-           "exclusiveMaximum": "less than"}
+_KIND = {
+    "string": "a string",
+    "object": "an object",
+    "array": "an array",
+    "number": "a number",
+    "integer": "an integer",
+    "boolean": "true or false",
+    "null": "null",
+}
+_BOUNDS = {
+    "minimum": "at least",
+    "maximum": "at most",
+    "exclusiveMinimum": "greater than",
+    "exclusiveMaximum": "less than",
+}
 
 
 #: a value's type in a message, in JSON's words
-_KINDS = {type(None): "null", bool: "true/false", str: "a string", dict: "an object", list: "an array",
-          int: "an integer", float: "a number"}
+_KINDS = {
+    type(None): "null",
+    bool: "true/false",
+    str: "a string",
+    dict: "an object",
+    list: "an array",
+    int: "an integer",
+    float: "a number",
+}
 
 
 def _short(value: object, width: int = 40) -> str:
@@ -188,7 +215,8 @@ def _short(value: object, width: int = 40) -> str:
 
 def _message(err: ValidationError) -> str:
     """One sentence for a schema error, never quoting more than :func:`_short` of the data."""
-    v, value, inst = err.validator, err.validator_value, err.instance
+    # the schema's keyword, its value there and the offending data: JSON of any shape
+    v, value, inst = err.validator, cast(Any, err.validator_value), cast(Any, err.instance)
     if v == "type":
         expected = " or ".join(_KIND.get(t, t) for t in ([value] if isinstance(value, str) else value))
         shown = "" if isinstance(inst, (dict, list)) or inst is None else f" ({_short(inst)})"
@@ -198,17 +226,22 @@ def _message(err: ValidationError) -> str:
     if v == "const":
         return f"must be {value!r}, not {_short(inst)}"
     if v in _BOUNDS:
-        return f"must be {_BOUNDS[v]} {value:g}, not {_short(inst)}" if isinstance(value, float) \
+        return (
+            f"must be {_BOUNDS[v]} {value:g}, not {_short(inst)}"
+            if isinstance(value, float)
             else f"must be {_BOUNDS[v]} {value}, not {_short(inst)}"
+        )
     if v in ("minItems", "maxItems"):
         return f"must have {'at least' if v == 'minItems' else 'at most'} {value} items, not {len(inst)}"
     if v == "required":
         missing = [k for k in value if k not in inst]
         return f"missing key{'s' if len(missing) > 1 else ''} {', '.join(map(repr, missing))}"
     if v == "additionalProperties":
-        extra = [k for k in inst if k not in err.schema.get("properties", {})]
-        return f"unknown key{'s' if len(extra) > 1 else ''} {', '.join(_short(k) for k in extra[:5])}" + \
-            (f" and {len(extra) - 5} more" if len(extra) > 5 else "")
+        properties = err.schema.get("properties", {}) if isinstance(err.schema, Mapping) else {}
+        extra = [k for k in inst if k not in properties]
+        return f"unknown key{'s' if len(extra) > 1 else ''} {', '.join(_short(k) for k in extra[:5])}" + (
+            f" and {len(extra) - 5} more" if len(extra) > 5 else ""
+        )
     if v == "pattern":
         return f"{_short(inst)} does not have the form {value}"
     return _short(err.message, 120)
@@ -274,19 +307,19 @@ def value_problems(data: Mapping[str, Any]) -> list[tuple[str, str]]:
     return out
 
 
-def _counts(out: list, ptr: str, runs: int, violations: int, missing: int) -> None:
+def _counts(out: list[tuple[str, str]], ptr: str, runs: int, violations: int, missing: int) -> None:
     if violations > runs:
         out.append((ptr + "/violations", f"{violations} violations in {runs} runs"))
     if missing > violations:
         out.append((ptr + "/missing", f"{missing} missing runs but {violations} violations (missing ones count)"))
 
 
-def _interval(out: list, ptr: str, interval: Sequence[float]) -> None:
+def _interval(out: list[tuple[str, str]], ptr: str, interval: Sequence[float]) -> None:
     if interval[0] > interval[1]:
         out.append((ptr, f"lower end {interval[0]!r} above upper end {interval[1]!r}"))
 
 
-def _summary(out: list, ptr: str, summary: Mapping[str, Any], runs: int) -> None:
+def _summary(out: list[tuple[str, str]], ptr: str, summary: Mapping[str, Any], runs: int) -> None:
     if summary["count"] > runs:
         out.append((ptr + "/count", f"{summary['count']} values measured in {runs} runs"))
     values = [summary[k] for k in ("min", "p1", "p50", "p99", "max", "mean")]
@@ -296,12 +329,16 @@ def _summary(out: list, ptr: str, summary: Mapping[str, Any], runs: int) -> None
         out.append((ptr, f"count is {summary['count']} but a statistic is null"))
 
 
-def _histogram(out: list, ptr: str, hist: Mapping[str, Any], runs: int) -> None:
+def _histogram(out: list[tuple[str, str]], ptr: str, hist: Mapping[str, Any], runs: int) -> None:
     edges, counts = hist["edges"], hist["counts"]
     if len(edges) != (len(counts) + 1 if counts else 0):
-        out.append((ptr + "/edges", f"{len(edges)} edges for {len(counts)} counts "
-                                    "(one more than the counts, or none without counts)"))
-    elif any(a >= b for a, b in zip(edges, edges[1:])):
+        out.append(
+            (
+                ptr + "/edges",
+                f"{len(edges)} edges for {len(counts)} counts (one more than the counts, or none without counts)",
+            )
+        )
+    elif any(a >= b for a, b in pairwise(edges)):
         out.append((ptr + "/edges", "edges must increase"))
     if sum(counts) > runs:
         out.append((ptr + "/counts", f"{sum(counts)} values counted in {runs} runs"))

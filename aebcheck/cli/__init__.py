@@ -16,7 +16,8 @@ import errno
 import importlib
 import sys
 import warnings
-from typing import Any, Iterator
+from collections.abc import Iterator
+from typing import Any
 
 import typer
 from typer.core import TyperGroup
@@ -24,8 +25,18 @@ from typer.core import TyperGroup
 from aebcheck import __version__
 from aebcheck.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_SOFTWARE, AebcheckError, Interruption
 
-__all__ = ["EXIT_OK", "EXIT_FAIL", "EXIT_BAD_INPUT", "EXIT_SOFTWARE", "EXIT_INTERRUPTED", "app", "main", "exit_for",
-           "interrupted_exit", "Commands"]
+__all__ = [
+    "EXIT_BAD_INPUT",
+    "EXIT_FAIL",
+    "EXIT_INTERRUPTED",
+    "EXIT_OK",
+    "EXIT_SOFTWARE",
+    "Commands",
+    "app",
+    "exit_for",
+    "interrupted_exit",
+    "main",
+]
 
 EXIT_OK, EXIT_FAIL = 0, 1
 
@@ -58,8 +69,9 @@ def exit_for(exc: BaseException) -> int:
 def _typer_handles(exc: BaseException) -> bool:
     """Exceptions typer turns into exit codes itself: its exits and usage errors, and
     a closed stdout (EPIPE, e.g. ``aebcheck behaviors | head -1``)."""
-    return (isinstance(exc, (typer.Exit, typer.Abort, typer.TyperException))
-            or (isinstance(exc, OSError) and exc.errno == errno.EPIPE))
+    return isinstance(exc, (typer.Exit, typer.Abort, typer.TyperException)) or (
+        isinstance(exc, OSError) and exc.errno == errno.EPIPE
+    )
 
 
 class Commands(TyperGroup):
@@ -99,7 +111,7 @@ def _plugin_warnings() -> None:
     if getattr(shown, "aebcheck", False):
         return
 
-    def show(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001 - warnings' signature
+    def show(message, category, filename, lineno, file=None, line=None):  # warnings.showwarning's signature
         from aebcheck.model.registry import PluginWarning
 
         if issubclass(category, PluginWarning):
@@ -107,13 +119,15 @@ def _plugin_warnings() -> None:
         else:
             shown(message, category, filename, lineno, file, line)
 
-    show.aebcheck = True  # type: ignore[attr-defined]
+    show.aebcheck = True  # type: ignore[attr-defined]  # marks ours: installed once
     warnings.showwarning = show
 
 
 @app.callback()
 def _root(
-    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version and exit."),
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
 ) -> None:
     """aebcheck: does the architecture meet the timing that regulations demand?"""
     _plugin_warnings()
@@ -141,5 +155,5 @@ def main() -> None:
     while it parses the command line) is mapped here by the same :func:`exit_for`."""
     try:
         app(standalone_mode=True)
-    except (Exception, KeyboardInterrupt) as exc:
+    except (Exception, KeyboardInterrupt) as exc:  # noqa: BLE001 - mapped to an exit code, never a traceback
         sys.exit(exit_for(exc))

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import typer
 from rich.console import Console
@@ -22,6 +23,7 @@ from aebcheck.files import write_file
 if TYPE_CHECKING:
     from aebcheck.analysis.results import Results
     from aebcheck.model.types import Model
+    from aebcheck.report.source import Source
 
 
 def console(stderr: bool = False) -> Console:
@@ -60,7 +62,7 @@ def parse_sets(items: list[str]) -> dict[str, str]:
     return out
 
 
-def load(path: Path, overrides: dict[str, str]) -> "Model":
+def load(path: Path, overrides: dict[str, str]) -> Model:
     """The loaded model (a ``ModelError`` lists its problems, exit 2); a Ctrl-C while
     it loads exits 130 saying so."""
     from aebcheck.model import load_model
@@ -96,7 +98,7 @@ def check_out_dir(out: str, owned: Callable[[str], bool] | None = None) -> None:
         raise OutDirError(f"--out: {exc}") from None
 
 
-def write_dossier_into(results: "Results", out: str, formats: "tuple[str, ...] | None") -> list:
+def write_dossier_into(results: Results | Source, out: str, formats: tuple[str, ...] | None) -> list:
     """The dossier as the directory ``out`` (every file rendered first, the whole
     directory swapped in at once); its Reproduce section names ``out`` as typed.
     Returns the paths written; an unusable or busy directory is an ``OutDirError``
@@ -107,8 +109,11 @@ def write_dossier_into(results: "Results", out: str, formats: "tuple[str, ...] |
     try:
         return write_dossier(results, out, formats or FORMATS, shown_out=out)
     except KeyboardInterrupt as exc:
-        done = (f"the new dossier in {out} is complete (Ctrl-C came as it was swapped in)"
-                if isinstance(exc, InterruptedAfterSwap) else f"no file written, {out} is as it was")
+        done = (
+            f"the new dossier in {out} is complete (Ctrl-C came as it was swapped in)"
+            if isinstance(exc, InterruptedAfterSwap)
+            else f"no file written, {out} is as it was"
+        )
         raise Interruption(f"interrupted while writing the dossier: {done}") from None
     except OSError as exc:
         raise FileError(f"cannot write the dossier into {out}: {exc.strerror or exc}") from None
@@ -122,13 +127,22 @@ def capped_jobs(jobs: int | None, err: Console, remote: bool = False) -> int | N
 
     if jobs is None or remote or jobs <= max_jobs():
         return jobs
-    err.print(f"warning: --jobs {jobs} is more than {JOBS_PER_CORE} x the {available_cores()} available cores; "
-              f"using {max_jobs()} workers (the results are the same for any number)", markup=False)
+    err.print(
+        f"warning: --jobs {jobs} is more than {JOBS_PER_CORE} x the {available_cores()} available cores; "
+        f"using {max_jobs()} workers (the results are the same for any number)",
+        markup=False,
+    )
     return max_jobs()
 
 
-STYLE = {"pass": "green", "fail": "bold red", "inconclusive": "yellow",
-          "complies": "green", "does-not-comply": "bold red", "not-demonstrated": "yellow"}
+STYLE = {
+    "pass": "green",
+    "fail": "bold red",
+    "inconclusive": "yellow",
+    "complies": "green",
+    "does-not-comply": "bold red",
+    "not-demonstrated": "yellow",
+}
 
 
 def fmt_rate(p: float) -> str:

@@ -10,7 +10,6 @@ every model is valid, 2 when any is invalid or unreadable.
 from __future__ import annotations
 
 import json
-from typing import List
 
 import typer
 
@@ -28,10 +27,11 @@ def _check(path: str, overrides: dict[str, str]) -> list[Problem]:
 
 
 def validate(
-    models: List[str] = typer.Argument(..., metavar="MODEL...", help="Model files to check."),
+    models: list[str] = typer.Argument(..., metavar="MODEL...", help="Model files to check."),
     fmt: str = typer.Option("text", "--format", help="Output format: text or json."),
-    sets: List[str] = typer.Option([], "--set", metavar="PATH=VALUE",
-                                   help="Override a value after 'extends', e.g. --set simulation.runs=1000."),
+    sets: list[str] = typer.Option(
+        [], "--set", metavar="PATH=VALUE", help="Override a value after 'extends', e.g. --set simulation.runs=1000."
+    ),
 ) -> None:
     """Check model files: YAML, schema, units and semantics, with line-accurate messages."""
     if fmt not in ("text", "json"):

@@ -144,23 +144,26 @@ def parse_range(text: str) -> tuple[Value, ...]:
     except ValueError:
         raise LeverError(f"cannot read range {text!r}: write LO..HI:STEP, e.g. 10Hz..30Hz:2.5Hz") from None
     lo, hi, step = (parse_value(t) for t in (lo_text, hi_text, step_text))
-    for v in (lo, hi, step):
-        if v.si is None:
-            raise LeverError(f"range {text!r}: {v.text!r} is not a number with a unit")
+    lo_si, hi_si, step_si = lo.si, hi.si, step.si
+    if lo_si is None or hi_si is None or step_si is None:
+        v = next(v for v in (lo, hi, step) if v.si is None)
+        raise LeverError(f"range {text!r}: {v.text!r} is not a number with a unit")
     if len({lo.dimension, hi.dimension, step.dimension}) != 1:
-        raise LeverError(f"range {text!r}: LO, HI and STEP must have the same dimension "
-                         f"(got {lo.dimension}, {hi.dimension}, {step.dimension})")
-    if step.si == 0:
+        raise LeverError(
+            f"range {text!r}: LO, HI and STEP must have the same dimension "
+            f"(got {lo.dimension}, {hi.dimension}, {step.dimension})"
+        )
+    if step_si == 0:
         raise LeverError(f"range {text!r}: the step must not be zero")
-    if (hi.si - lo.si) * step.si < 0:
+    if (hi_si - lo_si) * step_si < 0:
         raise LeverError(f"range {text!r}: the step {step.text!r} never reaches {hi.text!r} from {lo.text!r}")
-    count = int((hi.si - lo.si) / step.si) + 1  # floor: the end only when a step lands on it
+    count = int((hi_si - lo_si) / step_si) + 1  # floor: the end only when a step lands on it
     if count > MAX_RANGE_VALUES:
         raise LeverError(f"range {text!r} has {count} values (at most {MAX_RANGE_VALUES}); use a larger step")
     units = [unit_of(lo.text), unit_of(step.text), unit_of(hi.text)]
     values = []
     for k in range(count):
-        exact = lo.si + k * step.si
+        exact = lo_si + k * step_si
         values.append(Value(format_value(exact, units), exact, lo.dimension))
     return tuple(values)
 
@@ -186,8 +189,10 @@ def parse_lever(spec: str) -> Lever:
     if not sep or not path:
         raise LeverError(f"cannot read --vary {spec!r}: write PATH=V1,V2,... or PATH=LO..HI:STEP")
     if not _PATH.fullmatch(path):
-        raise LeverError(f"--vary {spec!r}: {path!r} is not a dotted model path such as "
-                         "functions.data_acquisition.activation.periodic.frequency")
+        raise LeverError(
+            f"--vary {spec!r}: {path!r} is not a dotted model path such as "
+            "functions.data_acquisition.activation.periodic.frequency"
+        )
     values = parse_values(rest)
     seen: dict[object, str] = {}
     for v in values:
@@ -215,4 +220,4 @@ def grid(levers: list[Lever] | tuple[Lever, ...]) -> tuple[Configuration, ...]:
     if size > MAX_CONFIGURATIONS:
         raise LeverError(f"the grid has {size} configurations (at most {MAX_CONFIGURATIONS})")
     combos = itertools.product(*(lever.values for lever in levers))
-    return tuple(Configuration(i, tuple(zip(paths, combo))) for i, combo in enumerate(combos))
+    return tuple(Configuration(i, tuple(zip(paths, combo, strict=True))) for i, combo in enumerate(combos))

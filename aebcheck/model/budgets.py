@@ -13,6 +13,7 @@ max is necessary, not sufficient.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from aebcheck.model.constraints import Span, latency_span
@@ -43,7 +44,7 @@ class BudgetPath:
 
     @property
     def steps(self) -> tuple[str, ...]:
-        return (self.from_step,) + tuple(s.to_step for s in self.segments)
+        return (self.from_step, *(s.to_step for s in self.segments))
 
     @property
     def sum_ns(self) -> int:
@@ -63,8 +64,10 @@ class BudgetPath:
 
     def describe(self) -> str:
         """``"budgets along a -> b -> c: sum 490 ms of 800 ms (slack 310 ms); unbudgeted segments: b -> c"``."""
-        text = (f"budgets along {' -> '.join(self.steps)}: sum {format_ns(self.sum_ns)} of "
-                f"{format_ns(self.limit_ns)} (slack {format_ns(self.slack_ns)})")
+        text = (
+            f"budgets along {' -> '.join(self.steps)}: sum {format_ns(self.sum_ns)} of "
+            f"{format_ns(self.limit_ns)} (slack {format_ns(self.slack_ns)})"
+        )
         if self.unbudgeted:
             text += "; unbudgeted segments: " + ", ".join(f"{s.from_step} -> {s.to_step}" for s in self.unbudgeted)
         return text
@@ -83,8 +86,11 @@ def budget_paths(model: Model) -> tuple[BudgetPath, ...]:
         limit = _latency_max(req)
         if limit is None:
             continue
-        kids = [b for b in model.requirements
-                if b.level == "budget" and req.id in b.derives_from and _latency_max(b) is not None]
+        kids = [
+            b
+            for b in model.requirements
+            if b.level == "budget" and req.id in b.derives_from and _latency_max(b) is not None
+        ]
         if kids:
             path = _walk(model, req, limit, kids)
             if path is not None:
@@ -106,22 +112,23 @@ def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) 
     def reaches(x: str, target: str) -> bool:
         return target in reachable(dependents, x)
 
-    starting: dict[str, tuple[Requirement, str]] = {}
+    starting: dict[str, tuple[Requirement, str, int]] = {}  # from step -> (budget, its to step, max)
     for k in kids:
         c = _latency_max(k)
-        assert c is not None  # kids have one
+        assert c is not None and c.max_ns is not None  # kids have one
         to = model.realization(c.to_step)
         if reaches(to, b):
-            starting.setdefault(model.realization(c.from_step), (k, to))
+            starting.setdefault(model.realization(c.from_step), (k, to, c.max_ns))
     segments: list[Segment] = []
     cur = a
     for _ in range(len(chain.steps) + 1):
         if cur == b:
-            return BudgetPath(requirement=req.id, from_step=a, to_step=b, limit_ns=limit.max_ns or 0,
-                              segments=tuple(segments))
+            return BudgetPath(
+                requirement=req.id, from_step=a, to_step=b, limit_ns=limit.max_ns or 0, segments=tuple(segments)
+            )
         if cur in starting:
-            k, to = starting[cur]
-            segments.append(Segment(cur, to, k.id, _latency_max(k).max_ns))  # type: ignore[union-attr]
+            k, to, max_ns = starting[cur]
+            segments.append(Segment(cur, to, k.id, max_ns))
             cur = to
             continue
         nxt = _nearest(cur, dependents, lambda x: x == b or (x in starting and reaches(x, b)))
@@ -132,7 +139,7 @@ def _walk(model: Model, req: Requirement, limit: Span, kids: list[Requirement]) 
     return None
 
 
-def _nearest(start: str, dependents: dict[str, list[str]], good) -> str | None:
+def _nearest(start: str, dependents: dict[str, list[str]], good: Callable[[str], bool]) -> str | None:
     """Breadth-first along the dependents of ``start`` (excluding it)."""
     seen, todo = {start}, deque(dependents.get(start, ()))
     while todo:

@@ -16,7 +16,8 @@ YAML scalar or flow value. Their nodes are marked with the ``--set`` text.
 from __future__ import annotations
 
 import os
-from typing import Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from aebcheck.model.chars import bad_character, printable
 from aebcheck.model.problems import Mark, ModelError, Problem, did_you_mean, pointer
@@ -54,9 +55,11 @@ def _load_base(path: str) -> Tree:
     names, so no message may show its content: not its keys, not a parser's quote
     of it. A model that does not parse says where; ``aebcheck validate`` on it alone
     says what."""
+
     def not_a_model(why: str) -> ModelError:
-        return ModelError([Problem(path, 0, 0, "", f"{path} is not an aebcheck model ({why}); "
-                                                   "its content is not shown")])
+        return ModelError(
+            [Problem(path, 0, 0, "", f"{path} is not an aebcheck model ({why}); its content is not shown")]
+        )
 
     try:
         tree = load_file(path)
@@ -64,9 +67,11 @@ def _load_base(path: str) -> Tree:
         if all(p.line == 0 for p in exc.problems):  # no such file, too large, ...: nothing of it quoted
             raise
         first = min((p for p in exc.problems if p.line), key=lambda p: (p.line, p.col))
-        raise not_a_model(f"it does not load: a problem at line {first.line}, column {first.col}, "
-                          f"which 'aebcheck validate' of that file shows") from None
-    if FORMAT_KEY not in tree.data:
+        raise not_a_model(
+            f"it does not load: a problem at line {first.line}, column {first.col}, "
+            f"which 'aebcheck validate' of that file shows"
+        ) from None
+    if not isinstance(tree.data, dict) or FORMAT_KEY not in tree.data:
         raise not_a_model(f"no '{FORMAT_KEY}: 1' format key")
     return tree
 
@@ -81,11 +86,11 @@ def _compose(path: str, chain: tuple[str, ...]) -> tuple[Tree, list[str]]:
     if not isinstance(ext, str) or not ext.strip():
         raise ModelError([Problem.at(mark, "/extends", "'extends' must name a model file, e.g. 'extends: base.yaml'")])
     base_path = os.path.normpath(os.path.join(os.path.dirname(path), ext))
-    here = chain + (path,)
+    here = (*chain, path)
     reals = [os.path.realpath(p) for p in here]
     if os.path.realpath(base_path) in reals:
         start = reals.index(os.path.realpath(base_path))
-        cycle = " -> ".join(list(here[start:]) + [base_path])
+        cycle = " -> ".join([*here[start:], base_path])
         raise ModelError([Problem.at(mark, "/extends", f"extends cycle: {cycle}")])
     if len(here) >= MAX_EXTENDS:
         raise ModelError([Problem.at(mark, "/extends", f"'extends' nested deeper than {MAX_EXTENDS} files")])
@@ -93,12 +98,14 @@ def _compose(path: str, chain: tuple[str, ...]) -> tuple[Tree, list[str]]:
         base, sources = _compose(base_path, here)
     except ModelError as exc:
         # the base itself unreadable: say so at the 'extends' line of this file
-        problems = [Problem.at(mark, "/extends", f"extends {ext!r}: {p.message}")
-                    if p.path == base_path and p.line == 0 else p for p in exc.problems]
+        problems = [
+            Problem.at(mark, "/extends", f"extends {ext!r}: {p.message}") if p.path == base_path and p.line == 0 else p
+            for p in exc.problems
+        ]
         raise ModelError(problems) from None
     merged = Tree(deep_merge(base.data, tree.data))
     _remark(merged.data, "", tree, base, merged)
-    return merged, sources + [path]
+    return merged, [*sources, path]
 
 
 def _remark(value: object, ptr: str, child: Tree, base: Tree, out: Tree) -> None:
@@ -127,8 +134,7 @@ def apply_overrides(tree: Tree, overrides: Mapping[str, object], path: str) -> l
             continue
         if isinstance(raw, str):
             try:  # the base names the key assigned to: it decides whether the value may span lines
-                value = parse_text(raw, note, base=pointer(dotted_path.rsplit(".", 1)[-1]),
-                                   require_mapping=False).data
+                value = parse_text(raw, note, base=pointer(dotted_path.rsplit(".", 1)[-1]), require_mapping=False).data
             except ModelError as exc:
                 problems.append(Problem(path, 0, 0, "", f"{note}: cannot read the value: {exc.problems[0].message}"))
                 continue
@@ -139,7 +145,10 @@ def apply_overrides(tree: Tree, overrides: Mapping[str, object], path: str) -> l
         except ValueError as exc:
             problems.append(Problem(path, 0, 0, "", f"{note}: {exc}"))
             continue
-        container[key] = value  # type: ignore[index]
+        if isinstance(container, list):
+            container[int(key)] = value
+        else:
+            container[str(key)] = value
         mark = Mark(path, 0, 0, note)
         for table in (tree.marks, tree.keymarks):
             for p in [p for p in table if p == ptr or p.startswith(ptr + "/")]:
@@ -166,8 +175,9 @@ def _mark_all(value: object, ptr: str, mark: Mark, marks: dict[str, Mark]) -> No
         _mark_all(item, ptr + pointer(key), mark, marks)
 
 
-def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
-    """(container, key, pointer) that ``dotted_path`` assigns to.
+def _resolve(doc: object, dotted_path: str) -> tuple[list[Any] | dict[str, Any], int | str, str]:
+    """(container, key, pointer) that ``dotted_path`` assigns to: a list and an index
+    in it, or a mapping and a key.
 
     Every segment but the last must exist; the last may be a new mapping key: one
     the schema allows there (:func:`~aebcheck.model.schema.allowed_keys`, e.g. a
@@ -176,15 +186,19 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
     segs = dotted_path.split(".")
     if not dotted_path or any(not s for s in segs):
         raise ValueError(f"{dotted_path!r} is not a dotted path such as 'simulation.runs'")
-    node, i, ptr, done, keys = doc, 0, "", [], []
+    node, i, ptr = doc, 0, ""
+    done: list[str] = []
+    keys: list[object] = []
     while True:
         where = ".".join(done) or "the top level"
         if isinstance(node, list):
             seg = segs[i]
             if not seg.isdigit() or int(seg) >= len(node):
-                raise ValueError(f"unknown path {dotted_path!r}: {where} is a list of {len(node)}, "
-                                 f"{seg!r} is not an index in it")
-            key: object = int(seg)
+                raise ValueError(
+                    f"unknown path {dotted_path!r}: {where} is a list of {len(node)}, {seg!r} is not an index in it"
+                )
+            key: int | str = int(seg)
+            child = node[int(seg)]
             j = i + 1
         elif isinstance(node, dict):
             j = next((j for j in range(len(segs), i, -1) if ".".join(segs[i:j]) in node), 0)
@@ -199,6 +213,7 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
                     raise ValueError(f"unknown path {dotted_path!r}: no key {segs[i]!r} in {where}{hint}")
                 return node, segs[i], ptr + pointer(segs[i])  # a new key; the schema judges it
             key = ".".join(segs[i:j])
+            child = node[key]
         else:
             raise ValueError(f"unknown path {dotted_path!r}: {where} is a value, not a mapping or list")
         ptr += pointer(key)
@@ -206,7 +221,7 @@ def _resolve(doc: object, dotted_path: str) -> tuple[object, object, str]:
         keys.append(key)
         if j == len(segs):
             return node, key, ptr
-        node, i = node[key], j  # type: ignore[index]
+        node, i = child, j
 
 
 def origins(tree: Tree) -> dict[str, str]:

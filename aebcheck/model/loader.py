@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from typing import Mapping
+from collections.abc import Mapping
 
 from aebcheck.model import registry, semantics
 from aebcheck.model.build import BuildError, build_model
@@ -30,8 +30,9 @@ def canonical_sha256(document: object) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-def check_model(path: str | os.PathLike, overrides: Mapping[str, object] | None = None
-                ) -> tuple[Model | None, list[Problem]]:
+def check_model(
+    path: str | os.PathLike[str], overrides: Mapping[str, object] | None = None
+) -> tuple[Model | None, list[Problem]]:
     """Load and check ``path``; return the model (None if any error) and every
     problem, including ``info`` findings such as the budget sums."""
     path = os.fspath(path)
@@ -63,16 +64,18 @@ def check_document(doc: object) -> list[Problem]:
     return [p for p in problems if p.severity == "error"]
 
 
-def _judge(tree: Tree, **info: object) -> tuple[Model | None, list[Problem]]:
-    """Schema, normalisation (``info``: the :func:`build_model` keywords besides the
-    document and its sha256) and semantic checks of a composed tree."""
+def _judge(
+    tree: Tree, source: str = "", sources: tuple[str, ...] = (), origins: dict[str, str] | None = None
+) -> tuple[Model | None, list[Problem]]:
+    """Schema, normalisation (``source``, ``sources``, ``origins``: as for
+    :func:`build_model`) and semantic checks of a composed tree."""
     problems = validate(tree)
     if problems:
         return None, problems
     doc = tree.data
     assert isinstance(doc, dict)  # the schema demands a mapping
     try:
-        model = build_model(doc, sha256=canonical_sha256(doc), **info)  # type: ignore[arg-type]
+        model = build_model(doc, source=source, sha256=canonical_sha256(doc), sources=sources, origins=origins)
     except BuildError as exc:
         return None, [Problem.at(tree.mark(exc.pointer), exc.pointer, exc.message)]
     problems = semantics.check(model, tree)
@@ -81,7 +84,7 @@ def _judge(tree: Tree, **info: object) -> tuple[Model | None, list[Problem]]:
     return model, problems
 
 
-def load_model(path: str | os.PathLike, overrides: Mapping[str, object] | None = None) -> Model:
+def load_model(path: str | os.PathLike[str], overrides: Mapping[str, object] | None = None) -> Model:
     """The checked :class:`Model` of ``path``; raises :class:`ModelError` with every
     error found. ``overrides`` are ``--set`` assignments ``{"a.b.c": "20 Hz"}``."""
     model, problems = check_model(path, overrides)
@@ -90,8 +93,9 @@ def load_model(path: str | os.PathLike, overrides: Mapping[str, object] | None =
     return model
 
 
-def model_from_document(document: Mapping[str, object], *, source: str = "",
-                        origins: Mapping[str, str] | None = None) -> Model:
+def model_from_document(
+    document: Mapping[str, object], *, source: str = "", origins: Mapping[str, str] | None = None
+) -> Model:
     """The :class:`Model` of a composed document given as plain data: the snapshot
     that results.json carries (``model.document``), so that the dossier is drawn
     from a typed model, built once. Normalised and semantically checked as a model

@@ -18,7 +18,8 @@ check and the report layer apply the same rule.
 from __future__ import annotations
 
 import re
-from typing import Any, Iterator, Mapping
+from collections.abc import Iterator, Mapping
+from typing import Any
 
 from aebcheck.model.problems import pointer
 
@@ -50,17 +51,23 @@ def _ids(doc: Mapping[str, Any]) -> Iterator[tuple[str, str, tuple[str, ...]]]:
         yield "function", fid, ("functions", fid)
 
 
-def slug_collisions(doc: Mapping[str, Any]) -> list[tuple[str, str]]:
-    """``(pointer, message)`` for every id whose slug an earlier id of its kind has
-    (steps are one kind across all chains: their anchors share the dossier)."""
+def slug_collisions(doc: object) -> list[tuple[str, str]]:
+    """``(pointer, message)`` for every id of the document ``doc`` whose slug an earlier
+    id of its kind has (steps are one kind across all chains: their anchors share the
+    dossier); a ``doc`` that is not a mapping has no ids."""
     first: dict[tuple[str, str], str] = {}
     out = []
-    for kind, ident, path in _ids(doc):
+    for kind, ident, path in _ids(_of(doc)):
         key = (kind, slug(ident))
         if key not in first:
             first[key] = str(ident)
         elif first[key] != str(ident):
-            out.append((pointer(*path), f"{kind} id {str(ident)!r} differs from {kind} {first[key]!r} only in "
-                        f"case or punctuation: both would be named {key[1]!r} in the dossier's anchors "
-                        "and file names; rename one"))
+            out.append(
+                (
+                    pointer(*path),
+                    f"{kind} id {str(ident)!r} differs from {kind} {first[key]!r} only in "
+                    f"case or punctuation: both would be named {key[1]!r} in the dossier's anchors "
+                    "and file names; rename one",
+                )
+            )
     return out

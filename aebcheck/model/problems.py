@@ -8,8 +8,9 @@ YAML node, the JSON pointer into the composed document and a one-line message.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass
-from typing import Iterable, Literal
+from typing import Literal
 
 from aebcheck.errors import AebcheckError
 
@@ -48,7 +49,7 @@ class Problem:
         return asdict(self)
 
     @classmethod
-    def at(cls, mark: Mark, pointer: str, message: str, severity: Severity = "error") -> "Problem":
+    def at(cls, mark: Mark, pointer: str, message: str, severity: Severity = "error") -> Problem:
         """A problem at ``mark``; a mark's note (an override) is appended to the message."""
         if mark.note:
             message = f"{message} (from {mark.note})"
@@ -71,8 +72,11 @@ def did_you_mean(word: str, candidates: Iterable[str]) -> str:
     """``"; did you mean 'frequency'?"`` for the closest candidate, or ``""``."""
     word, pool = str(word), [str(c) for c in candidates]
     prefixed = [c for c in pool if word and (c.startswith(word) or word.startswith(c))]  # 'adas' -> 'adas_ecu'
-    close = difflib.get_close_matches(word, prefixed, n=1, cutoff=0.0) if prefixed else \
-        difflib.get_close_matches(word, pool, n=1, cutoff=0.6)
+    close = (
+        difflib.get_close_matches(word, prefixed, n=1, cutoff=0.0)
+        if prefixed
+        else difflib.get_close_matches(word, pool, n=1, cutoff=0.6)
+    )
     return f"; did you mean {close[0]!r}?" if close else ""
 
 

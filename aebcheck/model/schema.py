@@ -8,7 +8,8 @@ their position, together with every other schema error.
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Iterator, Mapping
+from typing import Any, cast
 
 from jsonschema import Draft7Validator, ValidationError, validators
 
@@ -25,7 +26,9 @@ def schema_text() -> str:
     return schemadef.dumps()
 
 
-def _x_dimension(validator, dimension, instance, schema):
+def _x_dimension(
+    validator: Draft7Validator, dimension: str, instance: object, schema: Mapping[str, Any]
+) -> Iterator[ValidationError]:
     if not isinstance(instance, str) or instance in schema.get("x-literals", ()):
         return
     try:
@@ -45,18 +48,35 @@ def _validator() -> Draft7Validator:
     """The validator of the registry in use (built once per registry)."""
     behaviors = registry.current()
     if not _built or _built[0][0] is not behaviors:
-        cls = validators.extend(Draft7Validator, {"x-dimension": _x_dimension})
+        # types-jsonschema leaves validators.extend unannotated
+        cls: type[Draft7Validator] = validators.extend(  # type: ignore[no-untyped-call]
+            Draft7Validator, {"x-dimension": _x_dimension}
+        )
         _built[:] = [(behaviors, cls(schemadef.model_schema(behaviors)))]
     return _built[0][1]
 
 
-_KIND = {"string": "a string", "object": "a mapping", "array": "a list", "number": "a number",
-         "integer": "a whole number", "boolean": "true or false", "null": "empty"}
+_KIND = {
+    "string": "a string",
+    "object": "a mapping",
+    "array": "a list",
+    "number": "a number",
+    "integer": "a whole number",
+    "boolean": "true or false",
+    "null": "empty",
+}
 
 
 #: a value's type in a message, in YAML's words (results.json's reader uses JSON's)
-KINDS = {type(None): "empty", bool: "true/false", str: "a string", dict: "a mapping", list: "a list",
-         int: "a number", float: "a number"}
+KINDS = {
+    type(None): "empty",
+    bool: "true/false",
+    str: "a string",
+    dict: "a mapping",
+    list: "a list",
+    int: "a number",
+    float: "a number",
+}
 
 
 def kind_of(value: object, kinds: Mapping[type, str] = KINDS) -> str:
@@ -65,13 +85,18 @@ def kind_of(value: object, kinds: Mapping[type, str] = KINDS) -> str:
 
 def _message(err: ValidationError, where: str) -> str:
     """One human sentence for errors that concern the node itself."""
-    v, value, inst, schema = err.validator, err.validator_value, err.instance, err.schema
+    # the schema's keyword, its value there, the offending data and the (sub)schema: JSON of any shape
+    v, value, inst, schema = err.validator, cast(Any, err.validator_value), cast(Any, err.instance), err.schema
     hint = schema.get("x-message") if isinstance(schema, dict) else None
     if v == "x-dimension":
         return f"{where}: {err.message}"
     if v == "type":
-        if isinstance(schema, dict) and "x-dimension" in schema and isinstance(inst, (int, float)) \
-                and not isinstance(inst, bool):
+        if (
+            isinstance(schema, dict)
+            and "x-dimension" in schema
+            and isinstance(inst, (int, float))
+            and not isinstance(inst, bool)
+        ):
             dim = schema["x-dimension"]
             try:
                 parse_quantity(inst, dim)
@@ -90,8 +115,12 @@ def _message(err: ValidationError, where: str) -> str:
         if hint:
             return f"{where} {hint}" + (did_you_mean(inst, ["triggered"]) if "triggered" in hint else "")
         return f"{where}: {inst!r} does not match the pattern {value}"
-    bounds = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
-              "exclusiveMaximum": "less than"}
+    bounds = {
+        "minimum": "at least",
+        "maximum": "at most",
+        "exclusiveMinimum": "greater than",
+        "exclusiveMaximum": "less than",
+    }
     if v in bounds:
         return f"{where} must be {bounds[v]} {value} (got {inst!r})"
     if v == "uniqueItems":
@@ -107,7 +136,7 @@ def _message(err: ValidationError, where: str) -> str:
 
 def validate(tree: Tree) -> list[Problem]:
     """Schema problems of ``tree.data``, sorted by position."""
-    found: dict[tuple, Problem] = {}
+    found: dict[tuple[str, int, int, str], Problem] = {}
     suggested: set[tuple[str, str]] = set()  # (pointer, key) an unknown key suggests
     missing: list[tuple[str, str, Problem]] = []
 
@@ -135,11 +164,15 @@ def validate(tree: Tree) -> list[Problem]:
                 msg = f"unknown key {err.instance!r} in {scope}{did_you_mean(err.instance, allowed)}"
                 msg += f" (allowed here: {', '.join(allowed)})"
             elif err.validator == "maxLength":
-                msg = f"id {err.instance[:24]!r}... in {scope} has {len(err.instance)} characters, more than " \
-                      f"the {err.validator_value} allowed (the dossier names files after ids)"
+                msg = (
+                    f"id {err.instance[:24]!r}... in {scope} has {len(err.instance)} characters, more than "
+                    f"the {err.validator_value} allowed (the dossier names files after ids)"
+                )
             else:
-                msg = f"invalid id {err.instance!r} in {scope}: an id starts with a letter or digit " \
-                      "and has only letters, digits, '_', '-', '.' and spaces"
+                msg = (
+                    f"invalid id {err.instance!r} in {scope}: an id starts with a letter or digit "
+                    "and has only letters, digits, '_', '-', '.' and spaces"
+                )
             add(Problem.at(mark, kptr, msg))
         elif err.validator == "required" and isinstance(err.instance, dict):
             for key in err.validator_value:
@@ -152,12 +185,14 @@ def validate(tree: Tree) -> list[Problem]:
             add(Problem.at(tree.mark(ptr), ptr, _message(err, where)))
     hinted = {ptr for ptr, _ in suggested}
     for ptr, key, p in missing:
-        if (ptr, key) not in suggested and not (key == "*" and ptr in hinted):  # "unknown key 'frequncy'; did you mean 'frequency'" says it all
+        if (ptr, key) not in suggested and not (
+            key == "*" and ptr in hinted
+        ):  # "unknown key 'frequncy'; did you mean 'frequency'" says it all
             add(p)
     return sorted(found.values(), key=lambda p: (p.path, p.line, p.col, p.message))
 
 
-def _applicable(schema: object, instance: object) -> list[dict]:
+def _applicable(schema: object, instance: object) -> list[dict[str, Any]]:
     """``schema`` and the subschemas that apply to ``instance`` with it: every ``allOf``
     entry, and an ``if``'s ``then`` or ``else`` as ``instance`` decides (the behavior
     selects its parameters, a constraint's kind its bounds)."""
@@ -178,11 +213,11 @@ def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
     parameters, a constraint kind's bounds, ..., whether ``doc`` sets them or not.
     None when any key is allowed there (a mapping keyed by id) or the schema does
     not say."""
-    schemas = [_validator().schema["definitions"]["complete"]]
-    node = doc
+    schemas = [cast(Mapping[str, Any], _validator().schema)["definitions"]["complete"]]
+    node: Any = doc  # JSON data, which ``path`` indexes
     for key in path:
         below = []
-        for s in (a for s in schemas for a in _applicable(s, node)):
+        for s in (a for schema in schemas for a in _applicable(schema, node)):
             if isinstance(key, int):
                 below.append(s.get("items"))
             elif key in s.get("properties", {}):
@@ -190,9 +225,9 @@ def allowed_keys(doc: object, path: list[object]) -> frozenset[str] | None:
             elif isinstance(s.get("additionalProperties"), dict):
                 below.append(s["additionalProperties"])
         schemas = [s for s in below if isinstance(s, dict)]
-        node = node[key]  # type: ignore[index]
+        node = node[key]
     closed = []  # each applicable schema that closes the mapping: its keys
-    for s in (a for s in schemas for a in _applicable(s, node)):
+    for s in (a for schema in schemas for a in _applicable(schema, node)):
         if s.get("additionalProperties") is False:
             closed.append(frozenset(s.get("properties", {})))
         if "enum" in s.get("propertyNames", {}):

@@ -16,18 +16,16 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal, TypeVar, Union
+from typing import Any, Literal, TypeVar
 
 from aebcheck.errors import AebcheckError
-from aebcheck.model.constraints import (  # noqa: F401 (re-exported)
-    QUANTITIES,
-    QUANTITY_DIMENSIONS,
-    Constraint,
-    DecelerationConstraint,
-    DetectionConstraint,
-    LatencyConstraint,
-    QuantityConstraint,
-)
+from aebcheck.model.constraints import QUANTITIES as QUANTITIES  # re-exported, with the kinds' dataclasses
+from aebcheck.model.constraints import QUANTITY_DIMENSIONS as QUANTITY_DIMENSIONS
+from aebcheck.model.constraints import Constraint as Constraint
+from aebcheck.model.constraints import DecelerationConstraint as DecelerationConstraint
+from aebcheck.model.constraints import DetectionConstraint as DetectionConstraint
+from aebcheck.model.constraints import LatencyConstraint as LatencyConstraint
+from aebcheck.model.constraints import QuantityConstraint as QuantityConstraint
 from aebcheck.model.frozen import FrozenMap, freeze
 from aebcheck.model.problems import did_you_mean
 
@@ -40,6 +38,7 @@ def _tuples(obj: object, *names: str) -> None:
         value = getattr(obj, name)
         if value is not None and not isinstance(value, tuple):
             object.__setattr__(obj, name, tuple(value))
+
 
 # --- ontology -----------------------------------------------------------------
 
@@ -190,7 +189,7 @@ class UniformTime:
     max_ns: int
 
 
-TimeDistribution = Union[Fixed, UniformTime]
+TimeDistribution = Fixed | UniformTime
 
 
 @dataclass(frozen=True)
@@ -210,7 +209,7 @@ class Triggered:
     kind: Literal["triggered"] = "triggered"
 
 
-Activation = Union[Periodic, Triggered]
+Activation = Periodic | Triggered
 
 
 @dataclass(frozen=True)
@@ -286,7 +285,7 @@ class Choice:
         _tuples(self, "values", "weights")
 
 
-ValueDistribution = Union[FixedValue, Uniform, Normal, Choice]
+ValueDistribution = FixedValue | Uniform | Normal | Choice
 
 
 @dataclass(frozen=True)
@@ -385,11 +384,21 @@ class Index:
         for chain in m.chains:
             for bb, wb in chain.realizes:
                 realizes.setdefault(bb, wb)
-        return cls(functions=_by_id(m.functions), components=_by_id(m.components), links=_by_id(m.links),
-                   links_between=FrozenMap(between), chains=_by_id(m.chains), steps=_by_id(steps),
-                   requirements=_by_id(m.requirements), regulations=_by_id(m.regulations),
-                   paragraphs=_by_id(paragraphs), realizes=FrozenMap(realizes), all_steps=steps,
-                   all_paragraphs=paragraphs, constrained=tuple(r for r in m.requirements if r.constraint is not None))
+        return cls(
+            functions=_by_id(m.functions),
+            components=_by_id(m.components),
+            links=_by_id(m.links),
+            links_between=FrozenMap(between),
+            chains=_by_id(m.chains),
+            steps=_by_id(steps),
+            requirements=_by_id(m.requirements),
+            regulations=_by_id(m.regulations),
+            paragraphs=_by_id(paragraphs),
+            realizes=FrozenMap(realizes),
+            all_steps=steps,
+            all_paragraphs=paragraphs,
+            constrained=tuple(r for r in m.requirements if r.constraint is not None),
+        )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -419,7 +428,7 @@ class Model:
     #: the composed document as plain data (after ``extends`` and ``--set``), read-only
     #: (nested :class:`FrozenMap` and tuples; :func:`~aebcheck.model.frozen.thaw` for JSON):
     #: the snapshot that results.json carries so a dossier can be re-rendered
-    document: Mapping[str, object] = field(default_factory=FrozenMap, compare=False, repr=False)
+    document: Mapping[str, Any] = field(default_factory=FrozenMap, compare=False, repr=False)
     #: where each scalar of ``document`` was written: JSON pointer -> ``"file:line"``,
     #: or the ``--set`` assignment that supplied it
     origins: Mapping[str, str] = field(default_factory=FrozenMap, compare=False, repr=False)

@@ -86,15 +86,18 @@ class _BoundedLoader(yaml.SafeLoader):
         self._nodes = 0
         self._path = path
 
-    def compose_node(self, parent, index):  # noqa: D401 (PyYAML API)
+    def compose_node(self, parent: Node | None, index: int) -> Node | None:  # PyYAML's API
         self._depth += 1
         self._nodes += 1
         try:
             if self._depth > MAX_DEPTH or self._nodes > MAX_NODES:
-                m = self.peek_event().start_mark
-                raise _Fatal(Mark(self._path, m.line + 1, m.column + 1),
-                             f"nesting deeper than {MAX_DEPTH} levels" if self._depth > MAX_DEPTH else
-                             f"more than {MAX_NODES} nodes: too large for a model (a model has about 1000)")
+                m = self.peek_event().start_mark  # type: ignore[no-untyped-call]  # unannotated in types-PyYAML
+                raise _Fatal(
+                    Mark(self._path, m.line + 1, m.column + 1),
+                    f"nesting deeper than {MAX_DEPTH} levels"
+                    if self._depth > MAX_DEPTH
+                    else f"more than {MAX_NODES} nodes: too large for a model (a model has about 1000)",
+                )
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
@@ -107,6 +110,7 @@ def _position(text: str, index: int) -> tuple[int, int]:
 
 def read_text(path: str) -> str:
     """The UTF-8 text of a regular file of at most :data:`MAX_BYTES` bytes."""
+
     def fail(message: str, line: int = 0, col: int = 0) -> ModelError:
         return ModelError([Problem(path, line, col, "", message)])
 
@@ -131,8 +135,13 @@ def parse_text(text: str, path: str, base: str = "", require_mapping: bool = Tru
     bad = _CONTROL.search(text)
     if bad:
         line, col = _position(text, bad.start())
-        raise ModelError([Problem(path, line, col, "",
-                                  f"control character U+{ord(bad.group()):04X}: not a YAML text file (binary?)")])
+        raise ModelError(
+            [
+                Problem(
+                    path, line, col, "", f"control character U+{ord(bad.group()):04X}: not a YAML text file (binary?)"
+                )
+            ]
+        )
     loader = _BoundedLoader(text, path)
     try:
         node = loader.get_single_node()
@@ -147,13 +156,24 @@ def parse_text(text: str, path: str, base: str = "", require_mapping: bool = Tru
         loader.dispose()
     if node is None:
         if require_mapping:
-            raise ModelError([Problem(path, 1, 1, "", "the file is empty: a model is a mapping starting with 'aebcheck: 1'")])
+            raise ModelError(
+                [Problem(path, 1, 1, "", "the file is empty: a model is a mapping starting with 'aebcheck: 1'")]
+            )
         return Tree(None, {base: Mark(path, 1, 1)})
     if require_mapping and not isinstance(node, MappingNode):
         kind = "a list" if isinstance(node, SequenceNode) else "a single value"
         m = node.start_mark
-        raise ModelError([Problem(path, m.line + 1, m.column + 1, "",
-                                  f"the model must be a mapping of keys (aebcheck: 1, name: ...), not {kind}")])
+        raise ModelError(
+            [
+                Problem(
+                    path,
+                    m.line + 1,
+                    m.column + 1,
+                    "",
+                    f"the model must be a mapping of keys (aebcheck: 1, name: ...), not {kind}",
+                )
+            ]
+        )
     builder = _Builder(path)
     try:
         data = builder.build(node, base, 0, ())
@@ -207,8 +227,11 @@ class _Builder:
         self.count += 1
         if self.count > MAX_NODES:
             # the composer counted at most MAX_NODES as written: the excess comes from aliases
-            raise _Fatal(self._mark(node), f"the document expands to more than {MAX_NODES} nodes "
-                                          "through its aliases (anchors repeated exponentially?)")
+            raise _Fatal(
+                self._mark(node),
+                f"the document expands to more than {MAX_NODES} nodes "
+                "through its aliases (anchors repeated exponentially?)",
+            )
         if id(node) in stack:
             raise _Fatal(self._mark(node), "recursive alias: a node contains itself")
         if depth > MAX_DEPTH:
@@ -216,7 +239,7 @@ class _Builder:
         self.marks[ptr] = self._mark(node)
         if isinstance(node, ScalarNode):
             return self._scalar(node, ptr)
-        inner = stack + (id(node),)
+        inner = (*stack, id(node))
         if isinstance(node, SequenceNode):
             if node.tag != _T + "seq":
                 self._error(node, ptr, f"unsupported YAML tag {node.tag!r}")
@@ -265,11 +288,11 @@ class _Builder:
                 self._error(node, ptr, f"number {text} is too large (at most {MAX_INT})")
             return value
         if tag == _T + "float":
-            value = _CONSTRUCTOR.construct_yaml_float(node)
-            if math.isnan(value) or (math.isinf(value) and "inf" in text.lower()):
+            real = _CONSTRUCTOR.construct_yaml_float(node)
+            if math.isnan(real) or (math.isinf(real) and "inf" in text.lower()):
                 self._error(node, ptr, f"{text} is not allowed: numbers must be finite")
-            elif not abs(value) <= MAX_FLOAT:
+            elif not abs(real) <= MAX_FLOAT:
                 self._error(node, ptr, f"number {text[:24]} is too large (at most {MAX_FLOAT:g})")
-            return value
+            return real
         self._error(node, ptr, f"unsupported YAML tag {tag!r}")
         return text

@@ -30,7 +30,7 @@ Mapping (aebcheck semantics, docs/semantics.md):
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 from aebcheck import __version__
 from aebcheck.errors import AebcheckError
@@ -94,8 +94,8 @@ def btf_lines(model: t.Model, timeline: Timeline) -> list[tuple[tuple[object, ..
             out.append(((a, 1, n, 2), f"{a},{core},0,T,{task},{k},start"))
             at_end = (a, 1, n) if end == a else (end, 0, n)
             if job.published:
-                out.append((at_end + (3,), f"{end},{task},{k},SIG,{task}_out,0,write"))
-            out.append((at_end + (4,), f"{end},{core},0,T,{task},{k},terminate"))
+                out.append(((*at_end, 3), f"{end},{task},{k},SIG,{task}_out,0,write"))
+            out.append(((*at_end, 4), f"{end},{core},0,T,{task},{k},terminate"))
     steps = _names(timeline.steps, "step")
     for sid, at in timeline.steps.items():
         if at != NEVER:
@@ -105,10 +105,15 @@ def btf_lines(model: t.Model, timeline: Timeline) -> list[tuple[tuple[object, ..
 
 def btf_text(model: t.Model, timeline: Timeline, *, created: str) -> str:
     """The whole ``.btf`` file: header, then the body sorted by time."""
-    head = ["#version 2.1.3", f"#creator aebcheck {__version__}", f"#creationDate {created}",
-            f"#inputFile {model.source or model.name}", "#timeScale ns",
-            f"#- model {model.name}, sha256 {model.sha256}",
-            f"#- run {timeline.run_index} of seed {timeline.seed}, ego speed {timeline.v0!r} m/s"]
+    head = [
+        "#version 2.1.3",
+        f"#creator aebcheck {__version__}",
+        f"#creationDate {created}",
+        f"#inputFile {model.source or model.name}",
+        "#timeScale ns",
+        f"#- model {model.name}, sha256 {model.sha256}",
+        f"#- run {timeline.run_index} of seed {timeline.seed}, ego speed {timeline.v0!r} m/s",
+    ]
     body = sorted(btf_lines(model, timeline), key=lambda x: x[0])  # stable: steps keep their order
     return "\n".join(head + [line for _, line in body]) + "\n"
 

@@ -11,8 +11,9 @@ extends, or the ``--set`` assignment), its unit and its SI value.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any, Iterator, Mapping
+from typing import Any
 
 from aebcheck.model import registry
 from aebcheck.model.types import Model
@@ -23,8 +24,12 @@ _DIMENSIONS = tuple(UNITS)
 _NOT_PARAMETERS = {"aebcheck", "title", "text", "description", "series", "name", "extends"}
 #: top-level sections in the order a reader expects them, with a heading each
 SECTIONS = {
-    "scenario": "Scenario", "vehicle": "Vehicle", "functions": "Functions", "links": "Links",
-    "requirements": "Requirements and acceptance", "simulation": "Simulation",
+    "scenario": "Scenario",
+    "vehicle": "Vehicle",
+    "functions": "Functions",
+    "links": "Links",
+    "requirements": "Requirements and acceptance",
+    "simulation": "Simulation",
 }
 
 
@@ -55,10 +60,10 @@ def _leaves(node: Any, path: tuple[str, ...]) -> Iterator[tuple[tuple[str, ...],
         for key, value in node.items():
             if str(key) in _NOT_PARAMETERS:
                 continue
-            yield from _leaves(value, path + (str(key),))
+            yield from _leaves(value, (*path, str(key)))
     elif isinstance(node, (list, tuple)):  # the model's document is frozen: its lists are tuples
         for i, value in enumerate(node):
-            yield from _leaves(value, path + (str(i),))
+            yield from _leaves(value, (*path, str(i)))
     else:
         yield path, node
 
@@ -95,8 +100,20 @@ def parameters(model: Model) -> list[Parameter]:
             owner = path[1] if has_owner else ""
             name = "/".join(path[2:] if has_owner else path[1:])
             ptr = "/" + "/".join(_escape(p) for p in path)
-            found.append(Parameter(ptr, section, owner, name, str(value), kind[0], kind[1], kind[2],
-                                   description=_describe(model, path), written_at=origins.get(ptr, "")))
+            found.append(
+                Parameter(
+                    ptr,
+                    section,
+                    owner,
+                    name,
+                    str(value),
+                    kind[0],
+                    kind[1],
+                    kind[2],
+                    description=_describe(model, path),
+                    written_at=origins.get(ptr, ""),
+                )
+            )
         if section == "functions":
             found.extend(_defaults(model))
     return found
@@ -115,7 +132,7 @@ def _describe(model: Model, path: tuple[str, ...]) -> str:
 def _defaults(model: Model) -> list[Parameter]:
     """Behavior parameters that the model leaves at the behavior's default (a list
     default: one parameter per element, as written ones)."""
-    functions: Mapping[str, Mapping[str, Any]] = model.document["functions"]  # type: ignore[assignment]
+    functions: Mapping[str, Mapping[str, Any]] = model.document["functions"]
     out = []
     for fn in model.functions:
         behavior = registry.current()[fn.behavior]
@@ -129,10 +146,20 @@ def _defaults(model: Model) -> list[Parameter]:
                 assert isinstance(value, (int, float))
                 si_value = value / 1e9 if param.dimension == "time" else float(value)
                 unit = "s" if param.dimension == "time" else SI_UNIT.get(param.dimension, "")
-                out.append(Parameter(f"/functions/{_escape(fn.id)}/params/{_escape(param.name)}{suffix}", "functions",
-                                     fn.id, f"params/{param.name}{suffix}", format_value(value, param.dimension),
-                                     param.dimension, si_value, unit, origin=f"default of {behavior.name}",
-                                     description=param.description))
+                out.append(
+                    Parameter(
+                        f"/functions/{_escape(fn.id)}/params/{_escape(param.name)}{suffix}",
+                        "functions",
+                        fn.id,
+                        f"params/{param.name}{suffix}",
+                        format_value(value, param.dimension),
+                        param.dimension,
+                        si_value,
+                        unit,
+                        origin=f"default of {behavior.name}",
+                        description=param.description,
+                    )
+                )
     return out
 
 

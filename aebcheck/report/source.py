@@ -15,8 +15,9 @@ checked against the schema too: :mod:`aebcheck.analysis.resultscheck`).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from aebcheck.analysis.results import Results
 from aebcheck.analysis.resultscheck import ResultsError
@@ -41,8 +42,9 @@ class Source:
         try:
             model = model_from_document(typed.model.document, source=typed.model.path, origins=typed.model.origins)
         except ModelError as exc:  # as the results check words the snapshot's problems
-            raise ResultsError(problems=[("/model/document" + p.pointer, f"the model snapshot: {p.message}")
-                                         for p in exc.problems]) from None
+            raise ResultsError(
+                problems=[("/model/document" + p.pointer, f"the model snapshot: {p.message}") for p in exc.problems]
+            ) from None
         return cls(results=typed, model=model)
 
 

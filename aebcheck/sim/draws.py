@@ -39,6 +39,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+import numpy.typing as npt
 
 from aebcheck.model import types as t
 
@@ -60,8 +61,9 @@ def key(seed: int) -> tuple[int, int]:
 def bits(seed: int, run_index: int, purpose: int, index: int = 0, block: int = 0) -> np.random.Philox:
     """The bit generator of stream ``(purpose, index)`` of run ``run_index``, positioned
     at word ``4 block``."""
-    return np.random.Philox(key=np.array(key(seed), dtype=_U64),
-                            counter=np.array([block, run_index, purpose, index], dtype=_U64))
+    return np.random.Philox(
+        key=np.array(key(seed), dtype=_U64), counter=np.array([block, run_index, purpose, index], dtype=_U64)
+    )
 
 
 def stream(seed: int, run_index: int, purpose: int, index: int = 0) -> np.random.Generator:
@@ -78,7 +80,7 @@ def _mulhilo(a: np.ndarray, m: np.uint64) -> tuple[np.ndarray, np.ndarray]:
     return a_hi * m_hi + (lh >> _S32) + (hl >> _S32) + (mid >> _S32), a * m
 
 
-def philox_blocks(seed: int, c0, c1, c2, c3) -> np.ndarray:
+def philox_blocks(seed: int, c0: npt.ArrayLike, c1: npt.ArrayLike, c2: npt.ArrayLike, c3: npt.ArrayLike) -> np.ndarray:
     """Philox4x64-10 of the counters ``(c0, c1, c2, c3)`` (broadcast uint64 arrays)
     under :func:`key`; returns shape ``(..., 4)``: the block's four words."""
     x = [np.array(np.broadcast_to(c, np.broadcast(c0, c1, c2, c3).shape), dtype=_U64) for c in (c0, c1, c2, c3)]
@@ -87,8 +89,12 @@ def philox_blocks(seed: int, c0, c1, c2, c3) -> np.ndarray:
         for r in range(10):
             hi0, lo0 = _mulhilo(x[0], _M0)
             hi1, lo1 = _mulhilo(x[2], _M1)
-            x = [hi1 ^ x[1] ^ _U64((k0 + r * _W0) & 0xFFFFFFFFFFFFFFFF), lo1,
-                 hi0 ^ x[3] ^ _U64((k1 + r * _W1) & 0xFFFFFFFFFFFFFFFF), lo0]
+            x = [
+                hi1 ^ x[1] ^ _U64((k0 + r * _W0) & 0xFFFFFFFFFFFFFFFF),
+                lo1,
+                hi0 ^ x[3] ^ _U64((k1 + r * _W1) & 0xFFFFFFFFFFFFFFFF),
+                lo0,
+            ]
     return np.stack(x, axis=-1)
 
 
@@ -100,15 +106,22 @@ def words(seed: int, runs: np.ndarray, purpose: int, index: int, n: int) -> np.n
     return out.reshape(len(runs), n)
 
 
-def prefetch(seed: int, start: int, stop: int, n_phases: int, uniform_streams: dict[int, int]):
+#: the hot draws of a chunk of runs: per run its phase words (None without random
+#: phases), and per function its prefetched uniforms per run (:func:`prefetch`)
+Prefetched = tuple[list[list[int]] | None, dict[int, list[list[float]]]]
+
+
+def prefetch(seed: int, start: int, stop: int, n_phases: int, uniform_streams: dict[int, int]) -> Prefetched:
     """The hot draws of runs ``start .. stop - 1`` in one pass: ``(phases, heads)`` with
     ``phases[k]`` the phase words of run ``start + k`` (a list of ``n_phases`` ints;
     None without random phases) and ``heads[f][k]`` its first ``uniform_streams[f]``
     uniforms of behavior ``f`` (a list of floats; the count a multiple of 4)."""
     runs = np.arange(start, stop, dtype=_U64)
     phases = words(seed, runs, PHASES, 0, -(-n_phases // 4) * 4)[:, :n_phases].tolist() if n_phases else None
-    heads = {f: ((words(seed, runs, BEHAVIOR, f, n) >> _U64(11)).astype(np.float64) * _DOUBLE).tolist()
-             for f, n in uniform_streams.items()}
+    heads = {
+        f: ((words(seed, runs, BEHAVIOR, f, n) >> _U64(11)).astype(np.float64) * _DOUBLE).tolist()
+        for f, n in uniform_streams.items()
+    }
     return phases, heads
 
 
@@ -116,15 +129,15 @@ class Stream:
     """Stream ``(purpose, index)`` of one run, created on first use; ``head`` holds
     its first uniforms when prefetched (``len(head)`` a multiple of 4)."""
 
-    __slots__ = ("seed", "run", "purpose", "index", "head")
+    __slots__ = ("head", "index", "purpose", "run", "seed")
 
     def __init__(self, seed: int, run: int, purpose: int, index: int = 0, head: list[float] | None = None):
         self.seed, self.run, self.purpose, self.index, self.head = seed, run, purpose, index, head
 
-    def bits(self, block: int = 0):
+    def bits(self, block: int = 0) -> np.random.Philox:
         return bits(self.seed, self.run, self.purpose, self.index, block)
 
-    def uniforms(self) -> "UniformBlock":
+    def uniforms(self) -> UniformBlock:
         """Its uniform doubles on [0, 1), in order (what a behavior draws)."""
         return UniformBlock(self)
 
@@ -134,10 +147,11 @@ class UniformBlock:
     a bit generator created at the next counter, ``size`` at a time. Each double
     consumes one word in order, so the sequence is that of ``Generator.random``."""
 
-    __slots__ = ("_stream", "_rng", "_buf", "_k", "_size")
+    __slots__ = ("_buf", "_k", "_rng", "_size", "_stream")
 
     def __init__(self, source: Stream, size: int = 16):
-        self._stream, self._rng, self._size = source, None, size
+        self._stream, self._size = source, size
+        self._rng: np.random.Philox | None = None
         self._buf, self._k = source.head or [], 0
 
     def next(self) -> float:
@@ -160,13 +174,18 @@ def draw_time(dist: t.TimeDistribution, rng: np.random.Generator | None) -> int:
     """An integer-ns instant or duration from ``dist`` (``rng`` unused when fixed)."""
     if isinstance(dist, t.Fixed):
         return dist.value_ns
+    if rng is None:
+        raise ValueError("a random time needs a stream")
     return int(rng.integers(dist.min_ns, dist.max_ns, endpoint=True))
 
 
-def draw_value(dist: t.ValueDistribution, rng: np.random.Generator) -> float:
-    """A scalar from a scenario distribution; a truncated normal resamples until in range."""
+def draw_value(dist: t.ValueDistribution, rng: np.random.Generator | None) -> float:
+    """A scalar from a scenario distribution (``rng`` unused when fixed); a truncated
+    normal resamples until in range."""
     if isinstance(dist, t.FixedValue):
         return float(dist.value)
+    if rng is None:
+        raise ValueError("a random value needs a stream")
     if isinstance(dist, t.Uniform):
         return float(rng.uniform(dist.min, dist.max))
     if isinstance(dist, t.Normal):

@@ -62,6 +62,8 @@ ACTIVATION, PUBLICATION, DELIVERY, END = Kind
 Entry = tuple[int, int, int, Kind, int, Any]
 #: a behavior's job: activation instant -> the value to publish, or None
 Job = Callable[[int], Any]
+#: one job in the log: (f, activation, output or None, published)
+JobRecord = tuple[int, int, int | None, bool]
 #: Priority of publications and deliveries; an activation of ``f`` has ``1 + rank(f)``.
 VISIBLE = 0
 #: Pushed once every observed step has been recorded: it comes before everything.
@@ -117,17 +119,17 @@ class Engine:
     obs_out: list[tuple[tuple[int, bool], ...] | None]
     dormant: list[bool]
     next_min: list[int]
-    stamps: list[list[tuple[int, int]]] | None
+    stamps: list[list[tuple[int, int]]]  # per reader and input: (t, seq) of its newest value behind a link
 
     def __init__(
         self,
         plan: Plan,
         behaviors: list[Any],
         phases: list[int | None],
-        exec_time: Callable[[int], int] | None,
-        latency: Callable[[int], int] | None,
+        exec_time: Callable[[int], int],
+        latency: Callable[[int], int],
         shortcuts: bool = True,
-    ):
+    ) -> None:
         self.plan, self.behaviors, self.phases = plan, behaviors, phases
         self.exec_time, self.latency, self.shortcuts = exec_time, latency, shortcuts
         self.times = [NEVER] * plan.columns  # per white-box step column
@@ -136,7 +138,7 @@ class Engine:
         self.events = 0
         self.job_f, self.job_t, self.job_out = -1, 0, None
         #: None, or a list that receives ``(f, activation, output or None, published)`` per job
-        self.log: list[tuple[int, int, int | None, bool]] | None = None
+        self.log: list[JobRecord] | None = None
         self.heap: list[Entry] = []
 
     # -- the running job (what behaviors call) ---------------------------------------
@@ -171,7 +173,7 @@ class Engine:
         ``job_out``). A random execution time is drawn here, so only jobs with an
         effect, or whose behavior asks, draw one."""
         e = self.fixed_exec[f]
-        t_out = self.job_out = t + (e if e is not None else self.exec_time(f))  # type: ignore[misc]
+        t_out = self.job_out = t + (e if e is not None else self.exec_time(f))
         return t_out
 
     # -- the shortcut path of periodic functions --------------------------------------
@@ -193,8 +195,8 @@ class Engine:
 
     def grid(self, f: int, t: int) -> int:
         """First periodic instant of ``f`` at or after ``t``: ``phase + ceil((t - phase)/P) P``."""
-        phase: int = self.phases[f]  # type: ignore[assignment]
-        period = self.plan.period[f]
+        phase, period = self.phases[f], self.plan.period[f]
+        assert phase is not None  # only a periodic function has a grid
         return phase if t <= phase else phase - ((phase - t) // period) * period
 
     # -- the run ----------------------------------------------------------------------
@@ -265,9 +267,9 @@ class Engine:
                 elif kind is delivery:  # the last hop over a link: no latency left
                     slot, value, stamp = value
                     if stamp is not None:
-                        if stamp < stamps[f][slot]:  # type: ignore[index]
+                        if stamp < stamps[f][slot]:
                             continue  # overtaken by a newer value: last-is-best keeps that
-                        stamps[f][slot] = stamp  # type: ignore[index]
+                        stamps[f][slot] = stamp
                     targets = ((f, slot, None, False, period[f] > 0, prio[f]),)
                 else:  # END
                     return True
@@ -276,14 +278,14 @@ class Engine:
                 # register it activates a triggered reader and wakes a dormant periodic one
                 for reader, slot, link, random_link, periodic, reader_prio in targets:
                     if link is not None:
-                        lat = latency(link)  # type: ignore[misc]
+                        lat = latency(link)
                         seq += 1
                         if lat:
                             stamp = (t, seq) if random_link else None  # values may overtake each other
                             push(heap, (t + lat, VISIBLE, seq, delivery, reader, (slot, value, stamp)))
                             continue
                         if random_link:  # arrives now: newer than any value still on the link
-                            stamps[reader][slot] = (t, seq)  # type: ignore[index]
+                            stamps[reader][slot] = (t, seq)
                     slots[reader][slot] = value
                     if periodic:
                         if dormant[reader]:
@@ -296,8 +298,8 @@ class Engine:
                         if wake is None or (not behaviors[reader].retired and wake(t) is not None):
                             seq += 1
                             push(heap, (t, reader_prio, seq, activation, reader, None))
-                        elif obs_act[reader] is not None:  # skipped, but an activation all the same
-                            record(obs_act[reader], t, t)  # type: ignore[arg-type]
+                        elif (obs := obs_act[reader]) is not None:  # skipped, but an activation all the same
+                            record(obs, t, t)
                             obs_act[reader] = None
             done = limit
             nxt = min(heap[0], after) if heap and after else heap[0] if heap else after
@@ -331,7 +333,7 @@ class Engine:
                 if self.log is not None or self.obs_act[f] is not None or self.obs_out[f] is not None:
                     jobs[f] = _watched(self, f, jobs[f])
         self.dormant, self.next_min = [False] * n, [0] * n
-        self.stamps = [[(-1, -1)] * len(s) for s in self.slots] if plan.latent_links else None
+        self.stamps = [[(-1, -1)] * len(s) for s in self.slots] if plan.latent_links else []  # read only behind links
         self.horizon, self.after = horizon_ns, None
         heap = self.heap
         if self.pending <= 0:
@@ -350,6 +352,7 @@ class Engine:
                 self.loop(FLOOD_WINDOW)
                 raise _flood(plan, activations, limit)
         finally:
+            # released (None), so that no reference cycle is left for the collector
             self.behaviors = self.jobs = self.wakes = self.slots = None  # type: ignore[assignment]
         times = self.times
         if max(times, default=NEVER) > horizon_ns:

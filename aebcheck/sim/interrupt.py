@@ -21,7 +21,8 @@ import contextlib
 import os
 import signal
 import threading
-from typing import Iterator
+from collections.abc import Iterator
+from types import FrameType
 
 # A plain flag, not a threading.Event: the handler runs in the main thread between
 # bytecodes, possibly inside Event.clear(), whose lock is not reentrant.
@@ -32,15 +33,13 @@ _depth = 0  # nesting of active contexts in the main thread; the outermost owns 
 NOTICE = b"\nstopping after the running chunks (Ctrl-C again to stop at once)\n"
 
 
-def _on_sigint(signum, frame) -> None:
+def _on_sigint(signum: int, frame: FrameType | None) -> None:
     global _requested
     if _requested:
         raise KeyboardInterrupt
     _requested = True
-    try:
+    with contextlib.suppress(OSError):  # stderr closed: the request still counts
         os.write(2, NOTICE)
-    except OSError:  # stderr closed: the request still counts
-        pass
 
 
 @contextlib.contextmanager

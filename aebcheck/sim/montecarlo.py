@@ -13,8 +13,9 @@ import concurrent.futures as cf
 import dataclasses
 import signal
 import time
+from collections.abc import Callable, Iterator
 from multiprocessing.connection import wait as wait_for_sentinels
-from typing import Callable, Iterator
+from multiprocessing.process import BaseProcess
 
 import numpy as np
 
@@ -24,6 +25,9 @@ from aebcheck.model import types as t
 from aebcheck.sim import draws, interrupt
 from aebcheck.sim.run import plan_for, run_row
 from aebcheck.sim.trace import NEVER, Batch
+
+#: ``progress(completed_runs)``, called in this process as chunks finish
+Progress = Callable[[int], object]
 
 
 class Interrupted(Interruption):
@@ -44,22 +48,36 @@ def simulate_chunk(model: t.Model, seed: int, start: int, stop: int) -> Batch:
     """Runs ``start`` .. ``stop - 1`` as a :class:`Batch` (picklable, for any executor)."""
     plan = plan_for(model)
     phases, heads = draws.prefetch(seed, start, stop, len(plan.random_phases), dict(plan.uniform_heads))
-    rows = [run_row(plan, seed, i, True, (None if phases is None else phases[k], {f: h[k] for f, h in heads.items()}),
-                    expand=False) for k, i in enumerate(range(start, stop))]
+    rows = [
+        run_row(
+            plan,
+            seed,
+            i,
+            True,
+            (None if phases is None else phases[k], {f: h[k] for f, h in heads.items()}),
+            expand=False,
+        )
+        for k, i in enumerate(range(start, stop))
+    ]
     n, c = len(rows), plan.columns
     # white-box columns, plus one that never occurs for steps without a realization (source -1)
     src = np.array(plan.step_source, dtype=np.intp)
 
-    def column(k, dtype, missing):
+    def column(k: int, dtype: type[np.generic], missing: float) -> np.ndarray:
         white = np.empty((n, c + 1), dtype=dtype)
         white[:, :c] = np.array([r[k] for r in rows], dtype=dtype).reshape(n, c)
         white[:, c] = missing
         return white[:, src]
 
-    return Batch(plan.step_ids, np.arange(start, stop, dtype=np.int64),
-                 np.array([r[0] for r in rows], dtype=np.float64), column(1, np.int64, NEVER),
-                 column(2, np.float64, np.nan), column(3, np.float64, np.nan),
-                 np.array([r[4] for r in rows], dtype=np.int64))
+    return Batch(
+        plan.step_ids,
+        np.arange(start, stop, dtype=np.int64),
+        np.array([r[0] for r in rows], dtype=np.float64),
+        column(1, np.int64, NEVER),
+        column(2, np.float64, np.nan),
+        column(3, np.float64, np.nan),
+        np.array([r[4] for r in rows], dtype=np.int64),
+    )
 
 
 def empty_batch(model: t.Model) -> Batch:
@@ -106,13 +124,18 @@ class PendingBatch:
     waits for them. Its first window is queued at once, which lets a caller keep
     the workers busy with the next batch while it judges this one."""
 
-    def __init__(self, model: t.Model, submit: Callable[[int, int], cf.Future],
-                 bounds: Iterator[tuple[int, int]], window: int):
+    def __init__(
+        self,
+        model: t.Model,
+        submit: Callable[[int, int], cf.Future[Batch]],
+        bounds: Iterator[tuple[int, int]],
+        window: int,
+    ):
         self.model = model
         self._submit = submit  # (start, stop) -> the chunk's future
         self._bounds = bounds
         self.window = max(1, window)
-        self.futures: list[cf.Future] = []  # in flight, in submission order
+        self.futures: list[cf.Future[Batch]] = []  # in flight, in submission order
 
     def fill(self) -> None:
         """Hand out chunks until ``window`` are in flight or none is left; a Ctrl-C
@@ -124,7 +147,7 @@ class PendingBatch:
                 return
             self.futures.append(self._submit(*bound))
 
-    def collect(self, progress=None) -> Batch:
+    def collect(self, progress: Progress | None = None) -> Batch:
         """The batch, once every chunk is in; ``progress(completed_runs)`` as they come
         (in submission order among those that complete together). Ctrl-C or a
         KeyboardInterrupt from ``progress``: the chunks in flight are cancelled, no
@@ -157,8 +180,17 @@ class PendingBatch:
             fut.cancel()
 
 
-def submit_batch(model: t.Model, runs: int, seed: int, executor: cf.Executor, *, start: int = 0,
-                 jobs: int | None = None, chunk_size: int | None = None, window: int | None = None) -> PendingBatch:
+def submit_batch(
+    model: t.Model,
+    runs: int,
+    seed: int,
+    executor: cf.Executor,
+    *,
+    start: int = 0,
+    jobs: int | None = None,
+    chunk_size: int | None = None,
+    window: int | None = None,
+) -> PendingBatch:
     """Hand runs ``start .. start + runs - 1`` to ``executor`` in chunks, without waiting:
     the first ``window`` chunks now (default :data:`WINDOW_PER_WORKER` per worker, see
     :func:`workers`), the others as :meth:`PendingBatch.collect` takes results in."""
@@ -167,7 +199,7 @@ def submit_batch(model: t.Model, runs: int, seed: int, executor: cf.Executor, *,
     # the workers need neither the document snapshot nor its origins (10 KB a chunk, not 33 KB)
     work = dataclasses.replace(model, document={}, origins={})
 
-    def submit(a: int, b: int) -> cf.Future:
+    def submit(a: int, b: int) -> cf.Future[Batch]:
         return executor.submit(simulate_chunk, work, seed, a, b)
 
     pending = PendingBatch(model, submit, bounds, window or WINDOW_PER_WORKER * n)
@@ -182,7 +214,7 @@ def submit_batch(model: t.Model, runs: int, seed: int, executor: cf.Executor, *,
 class _Gathered:
     """The batches of completed chunks, their number of runs, and the progress report."""
 
-    def __init__(self, model: t.Model, progress=None):
+    def __init__(self, model: t.Model, progress: Progress | None = None):
         self.model, self.progress = model, progress
         self.batches: list[Batch] = []
         self.runs = 0
@@ -196,12 +228,21 @@ class _Gathered:
     def batch(self) -> Batch:
         return Batch.concat(self.batches) if self.batches else empty_batch(self.model)
 
-    def interrupted(self) -> "Interrupted":
+    def interrupted(self) -> Interrupted:
         return Interrupted(self.batch(), self.runs)
 
 
-def simulate(model: t.Model, runs: int, seed: int, *, start: int = 0, executor: cf.Executor | None = None,
-             jobs: int | None = None, chunk_size: int | None = None, progress=None) -> Batch:
+def simulate(
+    model: t.Model,
+    runs: int,
+    seed: int,
+    *,
+    start: int = 0,
+    executor: cf.Executor | None = None,
+    jobs: int | None = None,
+    chunk_size: int | None = None,
+    progress: Progress | None = None,
+) -> Batch:
     """Simulate runs ``start .. start + runs - 1`` (each as in any other batch, so
     batches of adjacent ranges concatenate to the batch of their union).
 
@@ -226,8 +267,12 @@ def simulate(model: t.Model, runs: int, seed: int, *, start: int = 0, executor: 
                 raise gathered.interrupted() from None
             return gathered.batch()
 
-        own = executor is None
-        pool = cf.ProcessPoolExecutor(max_workers=jobs, initializer=ignore_sigint) if own else executor
+        pool: cf.Executor
+        own: cf.ProcessPoolExecutor | None = None  # a pool of our own, shut down here
+        if executor is None:
+            pool = own = cf.ProcessPoolExecutor(max_workers=jobs, initializer=ignore_sigint)
+        else:
+            pool = executor
         try:
             try:
                 pending = submit_batch(model, runs, seed, pool, start=start, jobs=jobs, chunk_size=chunk_size)
@@ -235,16 +280,16 @@ def simulate(model: t.Model, runs: int, seed: int, *, start: int = 0, executor: 
                 raise Interrupted(empty_batch(model), 0) from None
             return pending.collect(progress)
         except Interrupted:
-            if own:
-                shutdown_pool(pool)
+            if own is not None:
+                shutdown_pool(own)
             raise
         except KeyboardInterrupt:  # a second Ctrl-C while the first was being handled: stop at once
-            if own:
-                terminate_pool(pool)  # type: ignore[arg-type]
+            if own is not None:
+                terminate_pool(own)
             raise Interrupted(empty_batch(model), 0, forced=True) from None
         finally:
-            if own:
-                pool.shutdown(wait=True, cancel_futures=True)
+            if own is not None:
+                own.shutdown(wait=True, cancel_futures=True)
 
 
 #: seconds between looks at the Ctrl-C request while waiting for chunks
@@ -298,7 +343,7 @@ def terminate_pool(pool: cf.ProcessPoolExecutor) -> None:
         proc.join(timeout=JOIN_S)  # marks it exited; at once, since it has exited
 
 
-def _running(processes: list, timeout: float) -> list:
+def _running(processes: list[BaseProcess], timeout: float) -> list[BaseProcess]:
     """The processes that have not exited within ``timeout`` seconds (by their sentinels,
     which do not reap them)."""
     deadline = time.monotonic() + timeout

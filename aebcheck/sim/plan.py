@@ -7,9 +7,9 @@ sent to workers: they receive the model and compile their own).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Mapping
 
 from aebcheck.behaviors.declaration import Declaration, RangeSource
 from aebcheck.behaviors.runtime import Behavior
@@ -20,6 +20,13 @@ from aebcheck.model import types as t
 
 class SimulationError(AebcheckError, ValueError):
     """The model cannot be simulated (a problem the loader's checks did not catch)."""
+
+
+#: a reader of a function's output: (reader index, input slot, link index or None,
+#: random latency, arrivals leave its activations alone, activation priority); see Plan.fanout
+Reader = tuple[int, int, int | None, bool, bool, int]
+#: the white-box step columns that observe one event: ((column, at_activation), ...)
+Observers = tuple[tuple[int, bool], ...]
 
 
 @dataclass(frozen=True)
@@ -45,10 +52,10 @@ class Plan:
     #: latency, whether the link's latency is random, i.e. values may overtake each other,
     #: whether an arrival leaves the reader's activations alone (it is periodic, or the
     #: input does not trigger it), its activation priority)
-    fanout: tuple[tuple[tuple[int, int, int | None, bool, bool, int], ...], ...]
-    observers: dict  # (function index, event) -> ((column, at_activation), ...)
-    obs_activation: tuple  # per function: observers of its generic ``activation`` event (or None)
-    obs_output: tuple  # per function: observers of its generic ``output`` event (or None)
+    fanout: tuple[tuple[Reader, ...], ...]
+    observers: dict[tuple[int, str], Observers]  # (function index, event) -> its observers
+    obs_activation: tuple[Observers | None, ...]  # per function: observers of its generic ``activation`` event
+    obs_output: tuple[Observers | None, ...]  # per function: observers of its generic ``output`` event
     columns: int  # white-box observed steps, one column each
     observed_count: int  # columns a function event fills (scenario columns excluded)
     scenario_columns: tuple[tuple[int, str], ...]  # (column, scenario event)
@@ -63,7 +70,8 @@ def _rank(functions: tuple[t.Function, ...], index: dict[str, int]) -> tuple[int
     functions on a cycle keep model order after the others)."""
     n = len(functions)
     preds = [{index[i] for i in f.inputs} - {k} for k, f in enumerate(functions)]
-    rank, done = [0] * n, set()
+    rank = [0] * n
+    done: set[int] = set()
     while len(done) < n:
         ready = [k for k in range(n) if k not in done and preds[k] <= done]
         if not ready:  # a cycle: take the first remaining function
@@ -87,14 +95,15 @@ def compile_plan(model: t.Model) -> Plan:
             raise SimulationError(f"function {f.id!r}: {exc}") from None
         arity = len(decl.inputs)
         if len(f.inputs) != arity:
-            raise SimulationError(f"function {f.id!r}: behavior {f.behavior!r} takes {arity} input(s), "
-                                  f"got {len(f.inputs)}")
+            raise SimulationError(
+                f"function {f.id!r}: behavior {f.behavior!r} takes {arity} input(s), got {len(f.inputs)}"
+            )
         if isinstance(f.activation, t.Triggered) and not any(i.triggers for i in decl.inputs):
             raise SimulationError(f"function {f.id!r} is triggered but has no input that triggers it")
         decls.append(decl)
     types = [d.simulation for d in decls]
-    links = {(l.source, l.target): k for k, l in enumerate(model.links)}
-    readers: list[list] = [[] for _ in functions]
+    links = {(lk.source, lk.target): k for k, lk in enumerate(model.links)}
+    readers: list[list[tuple[int, int, int | None, bool, bool]]] = [[] for _ in functions]
     for r, f in enumerate(functions):
         for slot, src in enumerate(f.inputs):
             if src not in index:
@@ -104,18 +113,21 @@ def compile_plan(model: t.Model) -> Plan:
             a, b = functions[s].component, f.component
             if a != b:
                 if (a, b) not in links:
-                    raise SimulationError(f"function {f.id!r} reads {src!r} across components {a!r} -> {b!r} "
-                                          "but no link connects them")
+                    raise SimulationError(
+                        f"function {f.id!r} reads {src!r} across components {a!r} -> {b!r} but no link connects them"
+                    )
                 lk = links[(a, b)]
                 lat = model.links[lk].latency
                 link = None if isinstance(lat, t.Fixed) and lat.value_ns == 0 else lk
                 random_link = isinstance(lat, t.UniformTime)
             quiet = isinstance(f.activation, t.Triggered) and not decls[r].inputs[slot].triggers
             if quiet and link is not None:  # the engine activates every reader at the end of a link
-                raise SimulationError(f"function {f.id!r}: its input {src!r} does not trigger it, which the engine "
-                                      "supports only on one component or over a link without latency")
+                raise SimulationError(
+                    f"function {f.id!r}: its input {src!r} does not trigger it, which the engine "
+                    "supports only on one component or over a link without latency"
+                )
             readers[s].append((r, slot, link, random_link, quiet))
-    observers: dict = {}
+    observers: dict[tuple[int, str], list[tuple[int, bool]]] = {}
     scenario_columns, columns, white = [], 0, {}
     for step in model.steps:
         if step.observes is None:
@@ -127,9 +139,18 @@ def compile_plan(model: t.Model) -> Plan:
         else:
             observers.setdefault((index[obs.function], obs.event), []).append((col, obs.at == "activation"))
     periodic = [f.activation for f in functions if isinstance(f.activation, t.Periodic)]
-    t_pre = max((max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
-                 for p in periodic), default=0)
-    ranges = [d.role.profile(f.params).max_range for f, d in zip(functions, decls) if isinstance(d.role, RangeSource)]
+    t_pre = max(
+        (
+            max(p.period_ns, p.phase.max_ns if isinstance(p.phase, t.UniformTime) else p.phase.value_ns)
+            for p in periodic
+        ),
+        default=0,
+    )
+    ranges = [
+        d.role.profile(f.params).max_range
+        for f, d in zip(functions, decls, strict=True)
+        if isinstance(d.role, RangeSource)
+    ]
     if scenario_columns and not ranges:
         raise SimulationError("the scenario event object_in_range needs a range-source function (its maximum range)")
     step_ids = tuple(s.id for s in model.steps)
@@ -137,26 +158,47 @@ def compile_plan(model: t.Model) -> Plan:
     period = tuple(f.activation.period_ns if isinstance(f.activation, t.Periodic) else 0 for f in functions)
     wakes = tuple(c.wake is not Behavior.wake for c in types)  # overridden: may skip activations
     return Plan(
-        model=model, functions=functions, behavior_types=tuple(types),
+        model=model,
+        functions=functions,
+        behavior_types=tuple(types),
         params=tuple(MappingProxyType(dict(f.params)) for f in functions),
         period=period,
-        fixed_phase=tuple(f.activation.phase.value_ns if isinstance(f.activation, t.Periodic)
-                          and isinstance(f.activation.phase, t.Fixed) else None for f in functions),
-        random_phases=tuple((k, f.activation.phase.min_ns, f.activation.phase.max_ns) for k, f in enumerate(functions)
-                            if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.UniformTime)),
+        fixed_phase=tuple(
+            f.activation.phase.value_ns
+            if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.Fixed)
+            else None
+            for f in functions
+        ),
+        random_phases=tuple(
+            (k, f.activation.phase.min_ns, f.activation.phase.max_ns)
+            for k, f in enumerate(functions)
+            if isinstance(f.activation, t.Periodic) and isinstance(f.activation.phase, t.UniformTime)
+        ),
         latent_links=any(r[2] is not None for rs in readers for r in rs),
         fixed_exec=tuple(f.execution.value_ns if isinstance(f.execution, t.Fixed) else None for f in functions),
-        rank=rank, prio=tuple(1 + r for r in rank),
-        fanout=tuple(tuple((r, slot, link, rl, period[r] > 0 or quiet, 1 + rank[r]) for r, slot, link, rl, quiet in rs)
-                     for rs in readers),
-        stays_awake=tuple(c.stays_awake for c in types), random=tuple(c.random for c in types),
+        rank=rank,
+        prio=tuple(1 + r for r in rank),
+        fanout=tuple(
+            tuple((r, slot, link, rl, period[r] > 0 or quiet, 1 + rank[r]) for r, slot, link, rl, quiet in rs)
+            for rs in readers
+        ),
+        stays_awake=tuple(c.stays_awake for c in types),
+        random=tuple(c.random for c in types),
         consult=wakes,
         uniform_heads=tuple((k, c.uniforms_ahead) for k, c in enumerate(types) if c.uniforms_ahead),
-        observers={k: tuple(v) for k, v in observers.items()}, columns=columns,
-        obs_activation=tuple(tuple(observers[(k, "activation")]) if (k, "activation") in observers else None
-                             for k in range(len(functions))),
-        obs_output=tuple(tuple(observers[(k, "output")]) if (k, "output") in observers else None
-                         for k in range(len(functions))),
-        observed_count=columns - len(scenario_columns), scenario_columns=tuple(scenario_columns),
-        step_ids=step_ids, step_source=tuple(white.get(model.realization(s), -1) for s in step_ids),
-        t_pre_ns=t_pre, d0=max(ranges, default=0.0))
+        observers={k: tuple(v) for k, v in observers.items()},
+        columns=columns,
+        obs_activation=tuple(
+            tuple(observers[(k, "activation")]) if (k, "activation") in observers else None
+            for k in range(len(functions))
+        ),
+        obs_output=tuple(
+            tuple(observers[(k, "output")]) if (k, "output") in observers else None for k in range(len(functions))
+        ),
+        observed_count=columns - len(scenario_columns),
+        scenario_columns=tuple(scenario_columns),
+        step_ids=step_ids,
+        step_source=tuple(white.get(model.realization(s), -1) for s in step_ids),
+        t_pre_ns=t_pre,
+        d0=max(ranges, default=0.0),
+    )

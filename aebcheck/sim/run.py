@@ -9,20 +9,33 @@ range of the range sources (step ``object_in_range``).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+
+import numpy as np
 
 from aebcheck import physics
 from aebcheck.model import types as t
 from aebcheck.sim import draws
-from aebcheck.sim.engine import Engine
+from aebcheck.sim.engine import Engine, JobRecord
 from aebcheck.sim.plan import Plan, SimulationError, compile_plan
 from aebcheck.sim.trace import NEVER, StepRecord, Trace
 from aebcheck.sim.world import World
 
 NAN = math.nan
+#: one run's prefetched draws: its phase words (None without random phases) and
+#: per function its prefetched uniforms (:func:`draws.prefetch`)
+Drawn = tuple[list[int] | None, dict[int, list[float]]]
+#: one run: (v0, times, speed, gap, events), one entry per step (or white-box column)
+Row = tuple[float, list[int], list[float], list[float], int]
 
 
-def _exec_sampler(plan: Plan, seed: int, run_index: int):
-    rngs: dict[int, object] = {}
+def _not_drawn(index: int) -> int:
+    """The sampler of a model whose durations are all fixed: the engine never calls it."""
+    raise SimulationError(f"internal error: a fixed duration ({index}) was drawn")
+
+
+def _exec_sampler(plan: Plan, seed: int, run_index: int) -> Callable[[int], int]:
+    rngs: dict[int, np.random.Generator] = {}
 
     def exec_time(f: int) -> int:  # only called for drawn execution times
         if f not in rngs:
@@ -32,8 +45,8 @@ def _exec_sampler(plan: Plan, seed: int, run_index: int):
     return exec_time
 
 
-def _latency_sampler(plan: Plan, seed: int, run_index: int):
-    rngs: dict[int, object] = {}
+def _latency_sampler(plan: Plan, seed: int, run_index: int) -> Callable[[int], int]:
+    rngs: dict[int, np.random.Generator] = {}
 
     def latency(link: int) -> int:
         dist = plan.model.links[link].latency
@@ -46,8 +59,15 @@ def _latency_sampler(plan: Plan, seed: int, run_index: int):
     return latency
 
 
-def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn=None, expand: bool = True,
-            log: list | None = None):
+def run_row(
+    plan: Plan,
+    seed: int,
+    run_index: int,
+    shortcuts: bool = True,
+    drawn: Drawn | None = None,
+    expand: bool = True,
+    log: list[JobRecord] | None = None,
+) -> Row:
     """Simulate run ``run_index``; returns ``(v0, times, speed, gap, events)`` with one
     entry per ``plan.step_ids`` (NEVER / NaN for steps that did not occur), or with
     ``expand=False`` one per white-box column (``plan.step_source`` maps steps to them).
@@ -60,25 +80,32 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     v0 = draws.draw_value(scen, draws.stream(seed, run_index, draws.SCENARIO) if draws.is_random(scen) else None)
     braking = model.vehicle.braking
     if not v0 > physics.min_braking_speed(braking.a_const, braking.t_response_ns / 1e9):
-        raise SimulationError(f"run {run_index}: ego speed {v0:g} m/s is too low for the two-phase braking "
-                              f"profile (the vehicle would stop within t_response; needs v0 > a_const t_response / 2)")
+        raise SimulationError(
+            f"run {run_index}: ego speed {v0:g} m/s is too low for the two-phase braking "
+            f"profile (the vehicle would stop within t_response; needs v0 > a_const t_response / 2)"
+        )
     world = World(plan.t_pre_ns, plan.d0, v0, braking.a_const, braking.t_response_ns)
     phases: list[int | None] = list(plan.fixed_phase)
     if drawn is None:
-        words = draws.bits(seed, run_index, draws.PHASES).random_raw(len(plan.random_phases)).tolist() \
-            if plan.random_phases else None
-        heads: dict = {}
+        words = (
+            draws.bits(seed, run_index, draws.PHASES).random_raw(len(plan.random_phases)).tolist()
+            if plan.random_phases
+            else None
+        )
+        heads: dict[int, list[float]] = {}
     else:
         words, heads = drawn
     if words:  # one word per random phase, in function order
-        for (f, lo, hi), word in zip(plan.random_phases, words):
+        for (f, lo, hi), word in zip(plan.random_phases, words, strict=True):
             phases[f] = lo + ((word * (hi - lo + 1)) >> 64)  # draws.phase_from_word, inline
-    Stream = draws.Stream  # noqa: N806
-    behaviors = [cls(params, world, Stream(seed, run_index, draws.BEHAVIOR, k, heads.get(k)) if random else None)
-                 for k, (params, cls, random) in enumerate(zip(plan.params, plan.behavior_types, plan.random))]
+    Stream = draws.Stream  # looked up once, not once per function
+    behaviors = [
+        cls(params, world, Stream(seed, run_index, draws.BEHAVIOR, k, heads.get(k)) if random else None)
+        for k, (params, cls, random) in enumerate(zip(plan.params, plan.behavior_types, plan.random, strict=True))
+    ]
     # samplers only where something is random (fixed times never reach them)
-    exec_time = _exec_sampler(plan, seed, run_index) if None in plan.fixed_exec else None
-    latency = _latency_sampler(plan, seed, run_index) if plan.latent_links else None
+    exec_time = _exec_sampler(plan, seed, run_index) if None in plan.fixed_exec else _not_drawn
+    latency = _latency_sampler(plan, seed, run_index) if plan.latent_links else _not_drawn
     engine = Engine(plan, behaviors, phases, exec_time, latency, shortcuts)
     engine.log = log
     for col, event in plan.scenario_columns:
@@ -95,7 +122,7 @@ def run_row(plan: Plan, seed: int, run_index: int, shortcuts: bool = True, drawn
     if not expand:
         return v0, white, speed, gap, engine.events
     # black-box steps repeat their realization's record; step_source -1 (none) reads the extra NEVER
-    white, speed, gap = white + [NEVER], speed + [NAN], gap + [NAN]
+    white, speed, gap = [*white, NEVER], [*speed, NAN], [*gap, NAN]
     src = plan.step_source
     return v0, [white[k] for k in src], [speed[k] for k in src], [gap[k] for k in src], engine.events
 
@@ -118,8 +145,12 @@ def simulate_run(model: t.Model, run_index: int, seed: int, *, shortcuts: bool =
     per step (black-box steps carry their realization's values)."""
     plan = plan_for(model)
     v0, times, speed, gap, events = run_row(plan, seed, run_index, shortcuts)
-    return Trace(run_index, v0, {sid: StepRecord(tm, v, d) for sid, tm, v, d in
-                                 zip(plan.step_ids, times, speed, gap)}, events)
+    return Trace(
+        run_index,
+        v0,
+        {sid: StepRecord(tm, v, d) for sid, tm, v, d in zip(plan.step_ids, times, speed, gap, strict=True)},
+        events,
+    )
 
 
-__all__ = ["simulate_run", "run_row", "plan_for", "SimulationError"]
+__all__ = ["SimulationError", "plan_for", "run_row", "simulate_run"]

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from aebcheck.model import types as t
+from aebcheck.sim.engine import JobRecord
 from aebcheck.sim.run import plan_for, run_row
 from aebcheck.sim.trace import NEVER
 
@@ -39,20 +40,21 @@ class Timeline:
     steps: dict[str, int]
     jobs: dict[str, tuple[Job, ...]]
 
-    def window(self, start_ns: int, stop_ns: int) -> "Timeline":
+    def window(self, start_ns: int, stop_ns: int) -> Timeline:
         """The same timeline with only the jobs activated in ``[start_ns, stop_ns]``."""
-        kept = {fid: tuple(j for j in jobs if start_ns <= j.activation_ns <= stop_ns)
-                for fid, jobs in self.jobs.items()}
+        kept = {
+            fid: tuple(j for j in jobs if start_ns <= j.activation_ns <= stop_ns) for fid, jobs in self.jobs.items()
+        }
         return Timeline(self.run_index, self.seed, self.v0, self.steps, kept)
 
 
 def replay(model: t.Model, run_index: int, seed: int) -> Timeline:
     """Run ``run_index`` of ``seed`` with every job recorded."""
     plan = plan_for(model)
-    log: list = []
+    log: list[JobRecord] = []
     v0, times, _, _, _ = run_row(plan, seed, run_index, shortcuts=False, log=log)
     per_function: dict[str, list[Job]] = {f.id: [] for f in plan.functions}
     for k, (f, activation, output, published) in enumerate(log):
         per_function[plan.functions[f].id].append(Job(activation, output, published, k))
-    steps = {sid: int(tm) if tm != NEVER else NEVER for sid, tm in zip(plan.step_ids, times)}
+    steps = {sid: int(tm) if tm != NEVER else NEVER for sid, tm in zip(plan.step_ids, times, strict=True)}
     return Timeline(run_index, seed, float(v0), steps, {fid: tuple(js) for fid, js in per_function.items()})

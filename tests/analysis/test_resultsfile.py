@@ -58,15 +58,18 @@ def test_not_json_huge_integers_and_unreadable_files_are_results_errors(tmp_path
     with pytest.raises(ResultsError, match="not UTF-8"):
         rf.read_results_json(tmp_path / "x.json")
     for path in (tmp_path / "missing.json", tmp_path):
-        with pytest.raises(FileRefused, match="no such file|is a directory"):
+        with pytest.raises(FileRefused, match=r"no such file|is a directory"):
             rf.read_results_json(path)
 
 
-@pytest.mark.parametrize("text, message", [
-    (nested(rf.MAX_DEPTH + 1), f"nested deeper than {rf.MAX_DEPTH} levels"),
-    (nested(100_000), "nested too deeply"),
-    ("[" + ",".join(["1"] * (rf.MAX_NODES + 5)) + "]", "values: too large"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (nested(rf.MAX_DEPTH + 1), f"nested deeper than {rf.MAX_DEPTH} levels"),
+        (nested(100_000), "nested too deeply"),
+        ("[" + ",".join(["1"] * (rf.MAX_NODES + 5)) + "]", "values: too large"),
+    ],
+)
 def test_report_refuses_an_oversized_results_json_with_exit_2(tmp_path, text, message):
     src = tmp_path / "results.json"
     src.write_text(text)

@@ -11,13 +11,13 @@ import pytest
 from aebcheck.levers.executors import ExecutorError, dask_executor, make_executor
 
 if os.environ.get("AEBCHECK_REQUIRE_DASK"):  # CI installs the extra: a missing one must fail
-    import distributed  # noqa: F401
+    import distributed
 else:
     distributed = pytest.importorskip("distributed")
-import cloudpickle  # noqa: E402  (a dependency of distributed)
+import cloudpickle  # a dependency of distributed
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
-import dask_faults  # noqa: E402
+import dask_faults
 
 cloudpickle.register_pickle_by_value(dask_faults)
 
@@ -55,9 +55,11 @@ def test_a_chunk_that_keeps_failing_reports_its_error(dask_ex):
 
 def test_lost_worker_is_rescheduled_without_double_counting(dask_ex, tmp_path):
     marker = str(tmp_path / "kill")
-    futures = [dask_ex.submit(np.arange, 0, 10),
-               dask_ex.submit(dask_faults.die_once, marker, np.arange, 10, 20),
-               dask_ex.submit(np.arange, 20, 30)]
+    futures = [
+        dask_ex.submit(np.arange, 0, 10),
+        dask_ex.submit(dask_faults.die_once, marker, np.arange, 10, 20),
+        dask_ex.submit(np.arange, 20, 30),
+    ]
     got = np.concatenate([f.result(timeout=60) for f in futures])
     assert np.array_equal(got, np.arange(30))
     assert os.path.exists(marker)  # the first attempt ran, and took its worker down

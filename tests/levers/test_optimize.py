@@ -9,7 +9,7 @@ import jsonschema
 import pytest
 
 from aebcheck.levers.document import dumps, optimize_document
-from aebcheck.levers.grid import LeverError
+from aebcheck.levers.grid import LeverError, Value
 from aebcheck.levers.optimize import candidates, optimize
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -28,23 +28,35 @@ def test_candidates():
     assert default[1].text == "10.15625 Hz"
 
 
-@pytest.mark.parametrize("text, tol, message", [
-    ("10Hz", None, "LO..HI"),
-    ("20Hz..10Hz", None, "greater than LO"),
-    ("10Hz..20ms", None, "one dimension"),
-    ("10Hz..20Hz:1Hz", "1Hz", "not both"),
-    ("10Hz..20Hz", "-1Hz", "never reaches"),
-    ("10Hz..20Hz", "0Hz", "zero"),
-])
+@pytest.mark.parametrize(
+    "text, tol, message",
+    [
+        ("10Hz", None, "LO..HI"),
+        ("20Hz..10Hz", None, "greater than LO"),
+        ("10Hz..20ms", None, "one dimension"),
+        ("10Hz..20Hz:1Hz", "1Hz", "not both"),
+        ("10Hz..20Hz", "-1Hz", "never reaches"),
+        ("10Hz..20Hz", "0Hz", "zero"),
+    ],
+)
 def test_bad_candidates(text, tol, message):
     with pytest.raises(LeverError, match=message):
         candidates(text, tol)
 
 
+def test_candidate_values_must_be_ascending_numbers():
+    ten, twenty = candidates("10Hz..20Hz:10Hz")
+    with pytest.raises(LeverError, match="strictly ascending"):
+        optimize(BASELINE, FREQ, (twenty, ten), runs=10, max_runs=10, jobs=1)
+    with pytest.raises(LeverError, match="numbers with a unit"):  # was a TypeError comparing None
+        optimize(BASELINE, FREQ, (ten, Value("random", None, None), twenty), runs=10, max_runs=10, jobs=1)
+
+
 @pytest.fixture(scope="module")
 def baseline_optimum():
-    return optimize(BASELINE, FREQ, candidates("10Hz..20Hz", "2.5Hz"), goal="min", runs=1000,
-                    max_runs=4000, seed=20251001, jobs=1)
+    return optimize(
+        BASELINE, FREQ, candidates("10Hz..20Hz", "2.5Hz"), goal="min", runs=1000, max_runs=4000, seed=20251001, jobs=1
+    )
 
 
 def test_least_compliant_sensor_frequency_lies_between_10_and_20_hz(baseline_optimum):
@@ -57,7 +69,7 @@ def test_least_compliant_sensor_frequency_lies_between_10_and_20_hz(baseline_opt
     assert opt.evidence[0].verdict == "fail"  # 10 Hz: the paper's finding
     assert max(p.runs for p in opt.boundary.points) <= 4000
     statement = opt.statement()
-    assert opt.found.text in statement and "between 10 Hz and 20 Hz" in statement or "between" in statement
+    assert (opt.found.text in statement and "between 10 Hz and 20 Hz" in statement) or "between" in statement
 
 
 def test_optimize_document_is_valid(baseline_optimum, monkeypatch):
@@ -71,14 +83,23 @@ def test_optimize_document_is_valid(baseline_optimum, monkeypatch):
 def test_goal_max_on_a_lever_that_hurts_as_it_grows():
     # object detection's execution time delays the warning: with a 25 Hz sensor the
     # largest tolerable value is searched from the small end
-    opt = optimize(BASELINE, "functions.object_detection.execution", candidates("0ms..300ms", "100ms"),
-                   goal="max", runs=1000, max_runs=2000, jobs=1, base_overrides={FREQ: "25Hz"})
+    opt = optimize(
+        BASELINE,
+        "functions.object_detection.execution",
+        candidates("0ms..300ms", "100ms"),
+        goal="max",
+        runs=1000,
+        max_runs=2000,
+        jobs=1,
+        base_overrides={FREQ: "25Hz"},
+    )
     assert opt.boundary.points[0].index == 0  # the end that should pass is judged first
     assert opt.evidence[3].verdict == "fail"  # 300 ms
     assert (opt.found.text, opt.neighbour.text, opt.last_fail.text) == ("0 ms", "100 ms", "200 ms")
     assert not opt.boundary.narrowed  # 100 ms stays inconclusive at the cap
-    assert opt.statement().endswith("between 0 ms (passes) and 200 ms (fails); "
-                                    "0 ms is the largest value proven to pass")
+    assert opt.statement().endswith(
+        "between 0 ms (passes) and 200 ms (fails); 0 ms is the largest value proven to pass"
+    )
 
 
 def test_nothing_proven_to_pass_says_so():

@@ -7,12 +7,11 @@ from html.parser import HTMLParser
 
 import pytest
 
-from aebcheck.report import write_dossier
-from aebcheck.report import writers
+from aebcheck.report import write_dossier, writers
 from aebcheck.report.context import SECTIONS
 from aebcheck.report.write import ReportError, parse_formats, render_dossier
-from synthetic import HOSTILE, mask_date
-from synthetic import synthetic_results
+
+from synthetic import HOSTILE, mask_date, synthetic_results
 
 VOID = {"meta", "link", "br", "hr", "img", "input", "wbr", "source", "col", "area", "base", "embed", "track", "param"}
 SVG_VOID_OK = True  # self-closing SVG children (<rect/>) are allowed in HTML5 foreign content
@@ -58,7 +57,7 @@ def parse(html: str) -> Structure:
 
 def test_html_sections_anchors_and_structure(dossier_dir):
     html = (dossier_dir / "dossier.html").read_text()
-    assert html.startswith("<!DOCTYPE html>\n<html lang=\"en\">")
+    assert html.startswith('<!DOCTYPE html>\n<html lang="en">')
     s = parse(html)
     assert not s.errors and not s.stack
     for sid, title in SECTIONS:
@@ -74,8 +73,8 @@ def test_html_sections_anchors_and_structure(dossier_dir):
 
 def test_evidence_shows_verdict_interval_and_root_cause(results, dossier_dir):
     html = (dossier_dir / "dossier.html").read_text()
-    ev = html[html.index('id="req-ecreq-2"'):]
-    ev = ev[:ev.index("</article>")]
+    ev = html[html.index('id="req-ecreq-2"') :]
+    ev = ev[: ev.index("</article>")]
     entry = next(r for r in results.requirements if r.id == "ECREQ-2")
     assert f"{entry.violations} of {entry.runs:,}".replace(",", "\u202f") in ev
     assert "Root cause" in ev and 'href="#req-acq-budget"' in ev and "<svg" in ev
@@ -89,7 +88,7 @@ def test_markdown_links_images_and_tables(dossier_dir):
     assert links and links <= targets, sorted(links - targets)
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", md)
     assert len(images) >= 12 and all((dossier_dir / i).is_file() for i in images)
-    for sid, title in SECTIONS:
+    for _sid, title in SECTIONS:
         assert f"\n## {title}\n" in md
     for table in re.findall(r"(?:^\|.*\|\n)+", md, re.M):  # every table row has the header's column count
         rows = [r for r in table.splitlines()]
@@ -158,8 +157,10 @@ def test_figures_are_anchored_and_reproduce_names_the_overrides(tmp_path):
     files = render_dossier(r, tmp_path, ("html", "md"), shown_out="out dir")
     html, md = files["dossier.html"].decode(), files["dossier.md"].decode()
     assert 'id="fig-req-ecreq-2-histogram"' in html and '<a id="fig-req-ecreq-2-histogram"></a>' in md
-    cmd = ("SOURCE_DATE_EPOCH=1759276800 aebcheck run models/aeb_highway_baseline.yaml --runs 200 --seed 7 "
-           "--set functions.data_acquisition.params.p_at_max=0.2 --out 'out dir' --format html,md")
+    cmd = (
+        "SOURCE_DATE_EPOCH=1759276800 aebcheck run models/aeb_highway_baseline.yaml --runs 200 --seed 7 "
+        "--set functions.data_acquisition.params.p_at_max=0.2 --out 'out dir' --format html,md"
+    )
     assert cmd in md and cmd.replace("'", "&#39;") in html
     assert "aebcheck report 'out dir/results.json' --out 'out dir'" in md
 

@@ -16,7 +16,7 @@ from aebcheck.analysis.results import Results, ResultsError
 from aebcheck.report.write import FORMATS, render_dossier
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from fuzz import mutated, paths  # noqa: E402
+from fuzz import mutated, paths
 
 ROOT = Path(__file__).resolve().parents[2]
 TEXT = (ROOT / "reports" / "aeb_highway_baseline" / "results.json").read_text(encoding="utf-8")
@@ -26,7 +26,7 @@ PATHS = paths(BASE)
 TEXT_DAMAGE = [
     lambda t: t.replace('"runs": ', '"runs": NaN, "x": ', 1),
     lambda t: t.replace('"seed": ', '"seed": ' + "7" * 5000 + ', "x": ', 1),
-    lambda t: t.replace('"analytic": ', '"analytic": ' + "{\"a\": " * 5000 + "1" + "}" * 5000 + ', "x": ', 1),
+    lambda t: t.replace('"analytic": ', '"analytic": ' + '{"a": ' * 5000 + "1" + "}" * 5000 + ', "x": ', 1),
     lambda t: t.replace('"title": "', '"title": "\\udc80', 1),
     lambda t: t.replace('"title": "', '"title": "\x07', 1),  # a raw control character: not JSON
     lambda t: t[: len(t) // 2],

@@ -12,7 +12,7 @@ from aebcheck.sim.run import plan_for, run_row
 def test_the_plan_copies_the_parameters_once_into_read_only_plain_dicts(baseline):
     plan = plan_for(baseline)
     assert len(plan.params) == len(baseline.functions)
-    for params, f in zip(plan.params, baseline.functions):
+    for params, f in zip(plan.params, baseline.functions, strict=True):
         assert type(params) is MappingProxyType and params == dict(f.params)
         with pytest.raises(TypeError):
             params["x"] = 1  # type: ignore[index]

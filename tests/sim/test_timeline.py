@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 from aebcheck.sim import simulate
@@ -27,7 +29,7 @@ def test_jobs_follow_the_activation_grid_and_explain_the_steps(baseline):
         assert acts == sorted(acts)
         period = getattr(f.activation, "period_ns", None)
         if period:  # periodic: one job per period, none skipped on the plain path
-            assert {b - a for a, b in zip(acts, acts[1:])} == {period}
+            assert {b - a for a, b in itertools.pairwise(acts)} == {period}
         for j in jobs:
             assert j.output_ns is None or j.output_ns >= j.activation_ns
             assert not j.published or j.output_ns is not None
@@ -35,7 +37,9 @@ def test_jobs_follow_the_activation_grid_and_explain_the_steps(baseline):
     hits = [j for j in timeline.jobs["data_acquisition"] if j.published]
     assert hits and hits[0].activation_ns == timeline.steps["acquired"]
     # before t0 the object is beyond r_max: no sample can detect it
-    assert not any(j.published for j in timeline.jobs["data_acquisition"] if j.activation_ns < timeline.steps["in_range"])
+    assert not any(
+        j.published for j in timeline.jobs["data_acquisition"] if j.activation_ns < timeline.steps["in_range"]
+    )
     # the warning is the output of the one warning job that published
     (warning,) = [j for j in timeline.jobs["warning_assessment"] if j.published]
     assert warning.output_ns == timeline.steps["warned"] == timeline.steps["t1"]

@@ -6,9 +6,9 @@ The reference structure, found in the model by the roles its behaviors declare
 exponential sensor; its detection profile must have a range of certain
 detection) feeds, through triggered functions only, a periodic predictor (the
 prediction, horizon ``h``) whose output triggers the warning and brake-request
-decisions; the brake request reaches the actuation through any stages. Every periodic phase is uniform over its period and independent; the ego
-speed is fixed or a discrete choice; execution and link times on these paths are
-fixed.
+decisions; the brake request reaches the actuation through any stages. Every
+periodic phase is uniform over its period and independent; the ego speed is
+fixed or a discrete choice; execution and link times on these paths are fixed.
 
 With relative time ``x`` (0 at t0, the object at the sampler's maximum range
 ``r_max``) the predictor's activation at ``x`` sees
@@ -22,7 +22,9 @@ sample-to-register delay and ``F`` :func:`~.quadrature.no_detection`.
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -30,16 +32,28 @@ import numpy as np
 
 from aebcheck import physics
 from aebcheck.analysis.analytic.paths import bounds_of, data_paths, find_link
-from aebcheck.analysis.analytic.quadrature import (Sampler, kink_count, no_detection, no_detection_kinks, pieces,
-                                                   piecewise_gauss, uniform_sum_cdf, value_points)
+from aebcheck.analysis.analytic.quadrature import (
+    Sampler,
+    kink_count,
+    no_detection,
+    no_detection_kinks,
+    pieces,
+    piecewise_gauss,
+    uniform_sum_cdf,
+    value_points,
+)
 from aebcheck.analysis.analytic.roles import roles, triggers_on
-from aebcheck.behaviors.declaration import Decides, DetectionProfile
-from aebcheck.model.types import Choice, FixedValue, Function, Model, Periodic
+from aebcheck.behaviors.declaration import Decides, DetectionProfile, FloatArray
+from aebcheck.model.types import Choice, FixedValue, Function, Model, Periodic, TimeDistribution
 
 NS = 1e-9
 R = TypeVar("R")
 #: Gauss-Legendre points per piece: the result uses FINE, the error bound compares with COARSE
 COARSE, FINE = 16, 32
+#: ``g(k, u, x_w, v)``: what a warning ``k`` periods late at phase offsets ``u`` contributes
+Weight = Callable[[int, FloatArray, float, float], FloatArray]
+#: ``(x_w, kmax, v)`` -> the offsets ``u`` at which ``g`` jumps
+WeightBreaks = Callable[[float, int, float], list[float]]
 
 
 #: most points (detection probabilities, the candidate kinks of F, the terms of the brake
@@ -114,7 +128,7 @@ class ReferenceChain:
         return (self.profile.max_range - d_theta) / v - self.horizon
 
 
-def _fixed(dist, what: str) -> float:
+def _fixed(dist: TimeDistribution, what: str) -> float:
     lo, hi = bounds_of(dist)
     if lo != hi:
         raise NotExact(f"{what} must be fixed for the exact integration")
@@ -146,7 +160,7 @@ def _delay(model: Model, path: tuple[str, ...], allow_periodic: bool) -> tuple[f
     """Fixed delay from the output of ``path[0]`` to the output of ``path[-1]``, and
     the periods of the periodic stages on the way (uniform waits)."""
     delay, waits = 0.0, []
-    for prev, fid in zip(path, path[1:]):
+    for prev, fid in itertools.pairwise(path):
         fn = model.function(fid)
         delay += _link(model, prev, fid)
         if isinstance(fn.activation, Periodic):
@@ -176,11 +190,12 @@ def reference_chain(model: Model) -> ReferenceChain:
     pred, prediction = predicting
     sampler, predictor = s.id, pred.id
     sp = model.scenario.ego_speed
+    speeds: tuple[tuple[float, float], ...]
     if isinstance(sp, FixedValue):
         speeds = ((sp.value, 1.0),)
     elif isinstance(sp, Choice):
         w = sp.weights or (1.0,) * len(sp.values)
-        speeds = tuple((v, wi / sum(w)) for v, wi in zip(sp.values, w))
+        speeds = tuple((v, wi / sum(w)) for v, wi in zip(sp.values, w, strict=True))
     else:
         raise NotExact("the ego speed must be fixed or a discrete choice")
     profile = source.profile(s.params)
@@ -195,25 +210,42 @@ def reference_chain(model: Model) -> ReferenceChain:
     warner, collider = (warning[0].id if warning else None), (request[0].id if request else None)
     brake = actuation[0].id if actuation else None
     for fid in (warner, collider):
-        if fid is not None and (predictor not in model.function(fid).inputs or
-                                isinstance(model.function(fid).activation, Periodic)
-                                or not triggers_on(model, predictor, fid)):
+        if fid is not None and (
+            predictor not in model.function(fid).inputs
+            or isinstance(model.function(fid).activation, Periodic)
+            or not triggers_on(model, predictor, fid)
+        ):
             raise NotExact(f"{fid} must be triggered by the predictor")
     wd = _delay(model, (predictor, warner), False)[0] if warner else 0.0
-    bd, bw = (0.0, ())
+    bd: float = 0.0
+    bw: tuple[float, ...] = ()
     if collider and brake:
         bd, bw = _delay(model, _path(model, predictor, brake), allow_periodic=True)
     b = model.vehicle.braking
     return ReferenceChain(
-        sampler, predictor, warner, collider, brake, source.detection_event,
-        warning[1].event if warning else None, actuation[1].onset_event if actuation else None,
-        _period(model, sampler), _period(model, predictor), speeds,
-        profile, b.a_const, b.t_response_ns * NS, prediction.horizon_ns(pred.params) * NS,
-        _fixed(s.execution, f"execution time of {sampler}"), _fixed(s.execution, "") + avail + into_pred,
+        sampler,
+        predictor,
+        warner,
+        collider,
+        brake,
+        source.detection_event,
+        warning[1].event if warning else None,
+        actuation[1].onset_event if actuation else None,
+        _period(model, sampler),
+        _period(model, predictor),
+        speeds,
+        profile,
+        b.a_const,
+        b.t_response_ns * NS,
+        prediction.horizon_ns(pred.params) * NS,
+        _fixed(s.execution, f"execution time of {sampler}"),
+        _fixed(s.execution, "") + avail + into_pred,
         warning[1].threshold_ns(warning[0].params) * NS if warning else math.nan,
         _fixed(pred.execution, f"execution time of {predictor}") + wd,
         request[1].threshold_ns(request[0].params) * NS if request else math.nan,
-        _fixed(pred.execution, "") + bd, bw)
+        _fixed(pred.execution, "") + bd,
+        bw,
+    )
 
 
 def conditions(ref: ReferenceChain) -> tuple[str, ...]:
@@ -234,7 +266,9 @@ def _bounded(points: float) -> None:
         raise TooLarge(points)
 
 
-def _estimate(ref: ReferenceChain, compute, method: str, extra: tuple[str, ...] = ()) -> ExactProbability:
+def _estimate(
+    ref: ReferenceChain, compute: Callable[[int], float], method: str, extra: tuple[str, ...] = ()
+) -> ExactProbability:
     fine, coarse = compute(FINE), compute(COARSE)
     return ExactProbability(float(fine), float(max(abs(fine - coarse), 1e-15)), method, conditions(ref) + extra)
 
@@ -246,6 +280,7 @@ def acquisition_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
 
     def compute(n: int) -> float:
         return sum(w * float(no_detection(ref.sampler_at(v), np.array([c]), n)[0]) for v, w in ref.speeds)
+
     return _estimate(ref, compute, "F(deadline), Gauss-Legendre over the sampler phase")
 
 
@@ -269,18 +304,19 @@ class _Grid:
         return self.kmax * nodes * value_points(self.sampler, c_max, n) + (self.kmax + 1) * nodes * g_terms
 
 
-def _grids(ref: ReferenceChain, g_breaks, g_terms: float) -> list[_Grid]:
+def _grids(ref: ReferenceChain, g_breaks: WeightBreaks, g_terms: float) -> list[_Grid]:
     """Every speed's :class:`_Grid`, once the work is known to be within :data:`MAX_POINTS`:
     first what the breaks cost (and the least the integration can), from the model
     alone; then, from the breaks, the exact count of the integration's points."""
-    T, first = ref.predictor_period, []
+    T = ref.predictor_period
+    first: list[tuple[float, float, Sampler, float, float]] = []  # (v, w, sampler, xw, kmax or inf)
     for v, w in ref.speeds:
         s, xw = ref.sampler_at(v), ref.crossing(ref.warn_threshold, v)
         x = (s.x_g + s.period + ref.avail_delay - xw) / T  # periods until a detection is certain
         first.append((v, w, s, xw, max(1, math.ceil(x) + 1) if math.isfinite(x) else math.inf))
     # the kinks of F in every period (no_detection_kinks), and at least one piece of n nodes per lateness
     _bounded(sum(kmax * (kink_count(s, T) + FINE * value_points(s, 0.0, FINE)) for _, _, s, _, kmax in first))
-    grids = []
+    grids: list[_Grid] = []
     for v, w, s, xw, kmax in first:
         breaks = list(g_breaks(xw, int(kmax), v))
         for k in range(1, int(kmax) + 1):
@@ -291,19 +327,20 @@ def _grids(ref: ReferenceChain, g_breaks, g_terms: float) -> list[_Grid]:
     return grids
 
 
-def _lateness_integral(ref: ReferenceChain, grid: _Grid, n: int, g) -> float:
+def _lateness_integral(ref: ReferenceChain, grid: _Grid, n: int, g: Weight) -> float:
     """``(1/T) int_0^T sum_k P(K = k | u) g(k, u) du`` at the grid's speed."""
     s, T, xw, kmax, v = grid.sampler, ref.predictor_period, grid.xw, grid.kmax, grid.v
 
-    def integrand(u: np.ndarray) -> np.ndarray:
+    def integrand(u: FloatArray) -> FloatArray:
         c = np.concatenate([xw + u + (k - 1) * T - ref.avail_delay for k in range(1, kmax + 1)])
         surv = np.vstack([np.ones_like(u), no_detection(s, c, n).reshape(kmax, u.size), np.zeros_like(u)])
-        return sum((surv[k] - surv[k + 1]) * g(k, u, xw, v) for k in range(kmax + 1))
+        total: FloatArray = sum((surv[k] - surv[k + 1]) * g(k, u, xw, v) for k in range(kmax + 1))
+        return total
 
     return piecewise_gauss(integrand, 0.0, T, list(grid.breaks), n) / T
 
 
-def _lateness_sum(ref: ReferenceChain, g, g_breaks, g_terms: float):
+def _lateness_sum(ref: ReferenceChain, g: Weight, g_breaks: WeightBreaks, g_terms: float) -> Callable[[int], float]:
     """``compute(n)``: the lateness integral summed over the speeds (weighted)."""
     grids = _grids(ref, g_breaks, g_terms)
     return lambda n: sum(grid.w * _lateness_integral(ref, grid, n, g) for grid in grids)
@@ -313,14 +350,17 @@ def warning_late(ref: ReferenceChain, deadline: float) -> ExactProbability:
     """``P(warning - t0 > deadline)``."""
     T = ref.predictor_period
 
-    def g(k, u, xw, v):
+    def g(k: int, u: FloatArray, xw: float, v: float) -> FloatArray:
         return (xw + u + k * T + ref.warn_delay > deadline).astype(float)
 
-    def g_breaks(xw, kmax, v):
+    def g_breaks(xw: float, kmax: int, v: float) -> list[float]:
         return [deadline - ref.warn_delay - xw - k * T for k in range(kmax + 1)]
 
-    return _estimate(ref, _lateness_sum(ref, g, g_breaks, 1),
-                     "sum over the warning's lateness K, Gauss-Legendre over the predictor phase")
+    return _estimate(
+        ref,
+        _lateness_sum(ref, g, g_breaks, 1),
+        "sum over the warning's lateness K, Gauss-Legendre over the predictor phase",
+    )
 
 
 def _brake_periods(ref: ReferenceChain, u: np.ndarray, xw: float, v: float) -> np.ndarray:
@@ -338,20 +378,22 @@ def lead_short(ref: ReferenceChain, minimum: float) -> ExactProbability:
         if ref.crossing(ref.brake_threshold, v) < s.x_g + s.period + ref.avail_delay:
             raise NotExact("the brake decision may itself wait for a detection")
 
-    def g(k, u, xw, v):
+    def g(k: int, u: FloatArray, xw: float, v: float) -> FloatArray:
         lead0 = (_brake_periods(ref, u, xw, v) - k) * T + ref.brake_delay - ref.warn_delay
         # P(waits < minimum - lead0); constant in u between the jumps of n(u), so no extra breaks
         return uniform_sum_cdf(minimum - lead0, ref.brake_waits)
 
-    def g_breaks(xw, kmax, v):
+    def g_breaks(xw: float, kmax: int, v: float) -> list[float]:
         delta = ref.crossing(ref.brake_threshold, v) - xw
         return [delta - j * T for j in range(-1, int(delta / T) + 2)]
 
     terms = 2 ** sum(1 for w in ref.brake_waits if w > 0)  # of uniform_sum_cdf, per value
-    return _estimate(ref, _lateness_sum(ref, g, g_breaks, terms),
-                     "sum over the warning's lateness K, brake waits in closed form, "
-                     "Gauss-Legendre over the predictor phase",
-                     ("the brake decision's activation always has a detection (checked)",))
+    return _estimate(
+        ref,
+        _lateness_sum(ref, g, g_breaks, terms),
+        "sum over the warning's lateness K, brake waits in closed form, Gauss-Legendre over the predictor phase",
+        ("the brake decision's activation always has a detection (checked)",),
+    )
 
 
 def lead_conditional_bounds(ref: ReferenceChain) -> tuple[float, float]:
@@ -376,6 +418,11 @@ def warning_bounds(ref: ReferenceChain) -> tuple[float, float]:
     """``(best, worst]`` of warning - t0 over phases and detections."""
     T = ref.predictor_period
     best = min(ref.crossing(ref.warn_threshold, v) for v, _ in ref.speeds) + ref.warn_delay
-    worst = max(max(ref.crossing(ref.warn_threshold, v), ref.sampler_at(v).x_g + ref.sample_period + ref.avail_delay)
-                + T for v, _ in ref.speeds) + ref.warn_delay
+    worst = (
+        max(
+            max(ref.crossing(ref.warn_threshold, v), ref.sampler_at(v).x_g + ref.sample_period + ref.avail_delay) + T
+            for v, _ in ref.speeds
+        )
+        + ref.warn_delay
+    )
     return best, worst

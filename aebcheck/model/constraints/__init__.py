@@ -19,7 +19,7 @@ the union) takes part in neither. Design: ``docs/architecture.md``.
 
 from __future__ import annotations
 
-from typing import Any, Union, assert_never, get_args
+from typing import Any, assert_never, get_args
 
 from aebcheck.errors import AebcheckError
 from aebcheck.model.constraints import deceleration, detection, latency, quantity
@@ -32,7 +32,7 @@ from aebcheck.model.problems import did_you_mean
 
 #: the shipped kinds' constraints; a new shipped kind adds its dataclass here and
 #: its module's KIND to _SHIPPED
-Constraint = Union[LatencyConstraint, DecelerationConstraint, QuantityConstraint, DetectionConstraint]
+Constraint = LatencyConstraint | DecelerationConstraint | QuantityConstraint | DetectionConstraint
 _SHIPPED: tuple[ConstraintKind[Any], ...] = (latency.KIND, deceleration.KIND, quantity.KIND, detection.KIND)
 
 _BY_NAME: dict[str, ConstraintKind[Any]] = {}
@@ -67,8 +67,9 @@ def kind(name: str) -> ConstraintKind[Any]:
     try:
         return _BY_NAME[name]
     except KeyError:
-        raise UnknownKind(f"unknown constraint kind {name!r}{did_you_mean(name, list(_BY_NAME))}; "
-                          f"known: {', '.join(_BY_NAME)}") from None
+        raise UnknownKind(
+            f"unknown constraint kind {name!r}{did_you_mean(name, list(_BY_NAME))}; known: {', '.join(_BY_NAME)}"
+        ) from None
 
 
 def kind_of(c: object) -> ConstraintKind[Any]:
@@ -122,7 +123,22 @@ for _k in _SHIPPED:
     register(_k)
 
 __all__ = [
-    "Constraint", "ConstraintKind", "DecelerationConstraint", "DetectionConstraint", "LatencyConstraint",
-    "MeasuredQuantity", "QUANTITIES", "QUANTITY_DIMENSIONS", "QuantityConstraint", "Span", "UnknownKind", "kind",
-    "kind_of", "kinds", "latency_span", "register", "timing_span", "unregister",
+    "QUANTITIES",
+    "QUANTITY_DIMENSIONS",
+    "Constraint",
+    "ConstraintKind",
+    "DecelerationConstraint",
+    "DetectionConstraint",
+    "LatencyConstraint",
+    "MeasuredQuantity",
+    "QuantityConstraint",
+    "Span",
+    "UnknownKind",
+    "kind",
+    "kind_of",
+    "kinds",
+    "latency_span",
+    "register",
+    "timing_span",
+    "unregister",
 ]

@@ -12,8 +12,9 @@ only when a kind evaluates, so that loading a model stays light.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Generic, Literal, Mapping, Protocol, Sequence, TypedDict, TypeVar
+from typing import TYPE_CHECKING, Any, Generic, Literal, Protocol, TypedDict, TypeVar
 
 from aebcheck.physics import TOLERANCE
 
@@ -71,10 +72,12 @@ class Refinement:
 
 
 #: the two fields of every kind that measures between two steps
-FROM = Field(name="from", role="step", phrase="the step where the measured interval starts", value=Value("step"),
-             required=True)
-TO = Field(name="to", role="step", phrase="the step where the measured interval ends", value=Value("step"),
-           required=True)
+FROM = Field(
+    name="from", role="step", phrase="the step where the measured interval starts", value=Value("step"), required=True
+)
+TO = Field(
+    name="to", role="step", phrase="the step where the measured interval ends", value=Value("step"), required=True
+)
 
 
 class Reader(Protocol):

@@ -6,8 +6,9 @@ an interval of zero or negative length is not measurable (missing).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Literal
 
 from aebcheck.model.constraints.base import (
     FROM,
@@ -43,9 +44,14 @@ class Deceleration(ConstraintKind[DecelerationConstraint]):
     fields = (
         FROM,
         TO,
-        Field(name="min", role="bound", phrase="lower bound",
-              value=Value("least mean deceleration", "acceleration", "4 m/s^2"), required=True,
-              detail="an acceleration"),
+        Field(
+            name="min",
+            role="bound",
+            phrase="lower bound",
+            value=Value("least mean deceleration", "acceleration", "4 m/s^2"),
+            required=True,
+            detail="an acceleration",
+        ),
     )
 
     def build(self, fields: Reader) -> DecelerationConstraint:

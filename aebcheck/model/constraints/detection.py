@@ -8,8 +8,9 @@ occurred (never detected) has the value +inf.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal, Mapping, Sequence
+from typing import Any, Literal
 
 from aebcheck.model.constraints.base import (
     FROM,
@@ -44,8 +45,13 @@ class Detection(ConstraintKind[DetectionConstraint]):
     fields = (
         FROM,
         TO,
-        Field(name="within", role="bound", phrase="the time within which 'to' must follow 'from'",
-              value=Value("to must occur no later than this after from", "time", "800 ms"), required=True),
+        Field(
+            name="within",
+            role="bound",
+            phrase="the time within which 'to' must follow 'from'",
+            value=Value("to must occur no later than this after from", "time", "800 ms"),
+            required=True,
+        ),
     )
 
     def build(self, fields: Reader) -> DetectionConstraint:

@@ -3,7 +3,7 @@ inline, no script, no network resource; print it to PDF for a submission)."""
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from aebcheck.report.writers.base import Request, Writer
 

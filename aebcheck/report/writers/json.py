@@ -4,7 +4,7 @@ again without simulating."""
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from aebcheck.report.writers.base import Request, Writer
 

@@ -4,7 +4,8 @@ figures as SVG files beside it (``figures/*.svg``, named from ids:
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from aebcheck.report.writers.base import ReportError, Request, Writer
 
@@ -20,15 +21,16 @@ class Markdown(Writer):
         out = {"dossier.md": render("md", request.context).encode("utf-8")}
         for fig in figures(request.context):
             if fig["file"] in out:
-                raise ReportError(f"two figures would be written to {fig['file']}: ids that differ only in "
-                                  "case or punctuation")
+                raise ReportError(
+                    f"two figures would be written to {fig['file']}: ids that differ only in case or punctuation"
+                )
             out[fig["file"]] = fig["svg"].encode("utf-8")
         return out
 
 
 def figures(ctx: Mapping[str, Any]) -> list[dict[str, str]]:
     """Every figure of the context, in dossier order."""
-    figs = list(ctx["chain_figures"]) + [ctx["swimlanes"]]
+    figs = [*ctx["chain_figures"], ctx["swimlanes"]]
     if ctx["rates"]:
         figs.append(ctx["rates"])
     figs += [b["histogram"] for b in ctx["budgets"]["rows"] if b["histogram"]]

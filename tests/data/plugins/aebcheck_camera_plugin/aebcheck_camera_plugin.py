@@ -12,13 +12,26 @@ analysis integrates over its table (kinks at the table's distances).
 
 from __future__ import annotations
 
+import itertools
 from bisect import bisect_right
 from collections.abc import Iterable, Mapping
 
 import numpy as np
 
-from aebcheck.behaviors import (POSITIVE, UNIT_INTERVAL, Behavior, Declaration, DetectionProfile, Event, Param,
-                                Params, RangeSource, Stream, Timing, World)
+from aebcheck.behaviors import (
+    POSITIVE,
+    UNIT_INTERVAL,
+    Behavior,
+    Declaration,
+    DetectionProfile,
+    Event,
+    Param,
+    Params,
+    RangeSource,
+    Stream,
+    Timing,
+    World,
+)
 
 
 def _table(params: Params) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -78,7 +91,7 @@ def profile(params: Params) -> DetectionProfile:
     """The table for the analysis: certain up to the last of the leading 1s."""
     distances, probabilities = _table(params)
     certain = None
-    for d, p in zip(distances, probabilities):
+    for d, p in zip(distances, probabilities, strict=True):
         if p < 1.0:
             break
         certain = d
@@ -87,9 +100,14 @@ def profile(params: Params) -> DetectionProfile:
         inside = np.interp(d, distances, probabilities)
         return np.where(d > distances[-1], 0.0, inside)
 
-    return DetectionProfile(max_range=distances[-1], certain_range=certain, kinks=distances[:-1],
-                            probability=vectorised, labels=("d_certain", "d_max"),
-                            formula="the table of sensor.camera_table")
+    return DetectionProfile(
+        max_range=distances[-1],
+        certain_range=certain,
+        kinks=distances[:-1],
+        probability=vectorised,
+        labels=("d_certain", "d_max"),
+        formula="the table of sensor.camera_table",
+    )
 
 
 def check(params: Params) -> Iterable[tuple[str, str]]:
@@ -97,19 +115,23 @@ def check(params: Params) -> Iterable[tuple[str, str]]:
     distances, probabilities = _table(params)
     if len(distances) != len(probabilities):
         yield "probabilities", f"{len(probabilities)} probabilities for {len(distances)} distances"
-    if any(b <= a for a, b in zip(distances, distances[1:])):
+    if any(b <= a for a, b in itertools.pairwise(distances)):
         yield "distances", "the distances must increase strictly"
 
 
 DECLARATION = Declaration(
     name="sensor.camera_table",
     description="Camera: one Bernoulli detection draw per sample with a detection probability "
-                "tabulated over distance (linear between the points, 0 beyond the last).",
+    "tabulated over distance (linear between the points, 0 beyond the last).",
     params=(
-        Param("distances", "length", "table distances, increasing; the last is the maximum range",
-              range=POSITIVE, many=True),
-        Param("probabilities", "probability", "detection probability at each distance",
-              range=UNIT_INTERVAL, many=True),
+        Param(
+            "distances",
+            "length",
+            "table distances, increasing; the last is the maximum range",
+            range=POSITIVE,
+            many=True,
+        ),
+        Param("probabilities", "probability", "detection probability at each distance", range=UNIT_INTERVAL, many=True),
     ),
     inputs=(),  # a source: it samples the scenario
     publishes="detection",
