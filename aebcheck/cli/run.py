@@ -311,16 +311,18 @@ def print_results(results: Results, console: Console) -> None:
     head = f"{results.model.name}: {results.runs} runs, seed {results.seed}"
     console.print(_table(f"Requirements ({head})", results.requirements))
     console.print(_table("Budgets (white-box diagnostics; they do not decide compliance)", results.budgets))
+    # Lines below the tables are never wrapped (soft_wrap): a reader greps them and copies
+    # the replay command, whatever the terminal's width or the checkout's path.
     for p in results.paragraphs:
         ids = ", ".join(p.requirements) or "no ECREQ beneath it"
-        console.print(f"{p.id}: {verdict_cell(p.verdict)} ({ids})", highlight=False)
+        console.print(f"{p.id}: {verdict_cell(p.verdict)} ({ids})", highlight=False, soft_wrap=True)
     lines = root_cause_lines(results)
     if lines:
         console.print("Root cause (budgets whose violations go with the requirement's):")
         for line in lines:
-            console.print("  " + line, markup=False, highlight=False)
+            console.print("  " + line, markup=False, highlight=False, soft_wrap=True)
     for line in crosscheck_lines(results):
-        console.print(line, highlight=False)
+        console.print(line, highlight=False, soft_wrap=True)
     for cx in results.counterexamples:
         value = "a step never occurred" if cx.value is None else f"{cx.value:.6g} {cx.unit}"
         command = replay_command(results.model.path, cx.run, results.seed, results.model.overrides)
@@ -328,6 +330,7 @@ def print_results(results: Results, console: Console) -> None:
             f"Counterexample: {cx.requirement} is violated worst in run {cx.run} ({value}); {command}",
             markup=False,
             highlight=False,
+            soft_wrap=True,
         )
     failing = [r.id for r in results.requirements if r.verdict != "pass"]
     tag = "PARTIAL, " if results.partial else ""
