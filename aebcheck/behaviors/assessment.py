@@ -6,7 +6,18 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from aebcheck.behaviors.declaration import Decides, Decision, Declaration, Event, Input, Param, Params, Timing
+from aebcheck.behaviors.declaration import (
+    HOUR_NS,
+    Decides,
+    Decision,
+    Declaration,
+    Event,
+    Input,
+    Param,
+    Params,
+    Range,
+    Timing,
+)
 from aebcheck.behaviors.runtime import Behavior, Stream, World
 
 
@@ -54,7 +65,7 @@ def _declare(
     return Declaration(
         name=name,
         description=description,
-        params=(Param("threshold", "time", threshold, default_ns),),
+        params=(Param("threshold", "time", threshold, default_ns, range=Range(-HOUR_NS, HOUR_NS)),),
         inputs=(Input("track", "the prediction's track (tau, TTR)"),),
         publishes="signal",
         events=(Event(cls.event, f"the job that {issues} (first TTR < threshold)", Timing.CONDITION),),

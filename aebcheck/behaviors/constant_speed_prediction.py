@@ -7,7 +7,7 @@ import math
 from collections.abc import Mapping
 
 from aebcheck import physics
-from aebcheck.behaviors.declaration import NON_NEGATIVE, Declaration, Event, Input, Param, Params, Prediction, Timing
+from aebcheck.behaviors.declaration import HOUR_NS, Declaration, Event, Input, Param, Params, Prediction, Range, Timing
 from aebcheck.behaviors.runtime import Behavior, Stream, World
 
 
@@ -63,7 +63,7 @@ DECLARATION = Declaration(
     name="prediction.constant_speed",
     description="Trajectory prediction at constant ego speed: predicts the object distance at "
     "activation + horizon and the Time-To-React TTR = (d_pred - s_stop(v)) / v.",
-    params=(Param("horizon", "time", "prediction horizon h", 0, range=NON_NEGATIVE),),
+    params=(Param("horizon", "time", "prediction horizon h", 0, range=Range(0.0, HOUR_NS)),),
     inputs=(Input("detection", "the last detection (t_meas, d_meas)"),),
     publishes="track",
     events=(Event("track", "the first job with a track (a detection to predict from)", Timing.DATA),),

@@ -85,6 +85,8 @@ UNIT_INTERVAL = Range(0.0, 1.0)
 #: quantities that must be positive, or not negative
 POSITIVE = Range(0.0, min_open=True)
 NON_NEGATIVE = Range(0.0)
+#: an hour in ns: no step of a driver-assistance function takes longer
+HOUR_NS = 3_600_000_000_000
 
 
 @dataclass(frozen=True)

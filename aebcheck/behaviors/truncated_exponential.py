@@ -14,8 +14,6 @@ from collections.abc import Iterable, Mapping
 
 from aebcheck import physics
 from aebcheck.behaviors.declaration import (
-    NON_NEGATIVE,
-    POSITIVE,
     PROBABILITY,
     Declaration,
     DetectionProfile,
@@ -23,6 +21,7 @@ from aebcheck.behaviors.declaration import (
     FloatArray,
     Param,
     Params,
+    Range,
     RangeSource,
     Timing,
 )
@@ -107,8 +106,9 @@ DECLARATION = Declaration(
     description="Environment sensor: one Bernoulli detection draw per sample with the truncated "
     "exponential detection probability of the paper (section IV, Object Detection).",
     params=(
-        Param("r_g", "length", "guaranteed detection range: p = 1 at or below it", range=NON_NEGATIVE),
-        Param("r_max", "length", "maximum range: p = 0 beyond it", range=POSITIVE),
+        # at most 10 km: no vehicle sensor sees farther
+        Param("r_g", "length", "guaranteed detection range: p = 1 at or below it", range=Range(0.0, 10_000.0)),
+        Param("r_max", "length", "maximum range: p = 0 beyond it", range=Range(0.0, 10_000.0, min_open=True)),
         Param(
             "p_at_max",
             "probability",

@@ -53,16 +53,6 @@ RANGES: tuple[Range, ...] = (
         ("/functions/*/activation/periodic/period", "/functions/*/activation/periodic/frequency"),
         "1 MHz down to once an hour",
     ),
-    Range("a prediction horizon", "time", "-1 h", "1 h", ("/functions/*/params/horizon",), _STEP),
-    Range("a TTR threshold", "time", "-1 h", "1 h", ("/functions/*/params/threshold",), _STEP),
-    Range(
-        "a sensor range",
-        "length",
-        None,
-        "10 km",
-        ("/functions/*/params/r_g", "/functions/*/params/r_max"),
-        "no vehicle sensor sees 10 km",
-    ),
     Range(
         "the ego speed",
         "speed",

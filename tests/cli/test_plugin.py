@@ -172,7 +172,7 @@ def test_the_listing_of_one_built_in_and_of_an_unknown_name():
         "  inputs: detection -> publishes: track",
         "  events: track (and activation, output)",
         "  parameters:",
-        "    horizon: time [s], default 0 ns, in [0 ns, inf): prediction horizon h",
+        "    horizon: time [s], default 0 ns, in [0 ns, 3600 s]: prediction horizon h",
     ]
     res = invoke("behaviors", "prediction.constant_sped")
     assert res.exit_code == 2

@@ -38,18 +38,11 @@ ABSURD = [
     ("braking: {a_const: 4 m/s^2", "braking: {a_const: 1e-12 m/s^2", "'1e-12 m/s^2'", "a_const: 0.1 m/s^2 to 50 m/s^2"),
     ("ego: {speed: 30 m/s}", "ego: {speed: 3e8 m/s}", "'3e8 m/s'", "ego speed: at most 150 m/s"),
     ("ego: {speed: 30 m/s}", "ego: {speed: {choice: {values: [30 m/s, 200 m/s]}}}", "'200 m/s'", "at most 150 m/s"),
-    ("params: {horizon: 90 ms}", "params: {horizon: 1e9 s}", "'1e9 s'", "prediction horizon: -1 h to 1 h"),
     (
         "constraint: {kind: detection, from: in_range, to: acquired, within: 450 ms}",
         "constraint: {kind: detection, from: in_range, to: acquired, within: 2 h}",
         "'2 h'",
         "time limit: -1 h to 1 h",
-    ),
-    (
-        "params: {r_g: 136.44 m, r_max: 160.44 m}",
-        "params: {r_g: 136.44 m, r_max: 20 km}",
-        "'20 km'",
-        "sensor range: at most 10 km",
     ),
 ]
 
@@ -72,7 +65,7 @@ def test_an_absurd_value_is_an_error_at_its_position_with_the_range(variant, old
         (ACQ, "activation: {periodic: {frequency: 1000 kHz, phase: random}}"),
         ("braking: {a_const: 4 m/s^2", "braking: {a_const: 0.1 m/s^2"),
         ("ego: {speed: 30 m/s}", "ego: {speed: 150 m/s}"),
-        ("params: {horizon: 90 ms}", "params: {horizon: -1 h}"),
+        ("params: {horizon: 90 ms}", "params: {horizon: 1 h}"),
     ],
 )
 def test_the_limits_themselves_are_accepted(variant, old, new):
@@ -100,3 +93,20 @@ def test_every_range_reads_and_its_bounds_are_ordered():
             "link latency: at most 1 h (no step of a driver-assistance function takes an hour)",
         )
     ]
+
+
+@pytest.mark.parametrize(
+    "old, new, pointer",
+    [
+        ("params: {horizon: 90 ms}", "params: {horizon: 1e9 s}", "/params/horizon"),
+        ("params: {r_g: 136.44 m, r_max: 160.44 m}", "params: {r_g: 136.44 m, r_max: 20 km}", "/params/r_max"),
+        ("params: {threshold: 0.8 s}", "params: {threshold: 2 h}", "/params/threshold"),
+    ],
+)
+def test_a_behavior_parameter_out_of_its_declared_range_is_an_error_at_it(variant, old, new, pointer):
+    # a behavior's parameters are bounded by its own declaration (aebcheck/behaviors/),
+    # not by the model-wide table, so a plugin's parameters get the same check
+    _, _, model, problems = variant(old, new)
+    assert model is None
+    (problem,) = [p for p in problems if "must lie in" in p.message]
+    assert problem.pointer.endswith(pointer), str(problem)

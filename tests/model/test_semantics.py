@@ -157,9 +157,9 @@ WB_RANGE = "      in_range:\n        description: The object is at r_max, the se
             "{r_g: 136.44 m, r_max: 160.44 m}",
             "{r_g: -1 m, r_max: 160.44 m}",
             "r_g: -1 m",
-            "r_g must lie in [0 m, inf), got -1 m",
+            "r_g must lie in [0 m, 10000 m], got -1 m",
         ),  # a declared range; the behavior's own check then waits
-        ("{horizon: 90 ms}", "{horizon: -10 ms}", "horizon: -10 ms", "horizon must lie in [0 ns, inf), got -10 ms"),
+        ("{horizon: 90 ms}", "{horizon: -10 ms}", "horizon: -10 ms", "horizon must lie in [0 ns, 3600 s], got -10 ms"),
         (
             "ego: {speed: 30 m/s}",
             "ego: {speed: {uniform: {min: 30 m/s, max: 20 m/s}}}",
