@@ -4,6 +4,7 @@ byte-identical JSON across --jobs, atomic output, interruption."""
 from __future__ import annotations
 
 import json
+import shlex
 import subprocess
 import sys
 from pathlib import Path
@@ -53,7 +54,7 @@ def test_baseline_fails_on_the_warning_lead_time(baseline_json):
     assert cx["requirement"] == "ECREQ-2" and cx["value"] < 800
     assert (
         f"Counterexample: ECREQ-2 is violated worst in run {cx['run']} "
-        f"({cx['value']:.6g} ms); aebcheck replay {BASELINE} --run {cx['run']} --seed 20251001"
+        f"({cx['value']:.6g} ms); aebcheck replay {shlex.quote(BASELINE)} --run {cx['run']} --seed 20251001"
     ) in stdout
 
 
@@ -215,7 +216,7 @@ def test_out_writes_the_dossier_with_analytic_and_reproduce(tmp_path, monkeypatc
     assert all(c["agrees"] and c["confidence"] == 0.999 for c in data["crosscheck"])
     md = (tmp_path / "d" / "dossier.md").read_text(encoding="utf-8")
     assert (
-        f"SOURCE_DATE_EPOCH=1759276800 aebcheck run {BASELINE} --runs 600 --seed 20251001 "
+        f"SOURCE_DATE_EPOCH=1759276800 aebcheck run {shlex.quote(BASELINE)} --runs 600 --seed 20251001 "
         "--set simulation.runs=600 --set 'scenario.description=a b' --out d\n"
     ) in md
     assert "never a number" in md and "## Analytic vs simulated" in md
