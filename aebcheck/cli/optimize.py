@@ -1,5 +1,6 @@
 """``aebcheck optimize MODEL --lever PATH --range LO..HI``: the least (or most) a lever
-may be for every ECREQ to pass, by bisection with adaptive runs.
+may be for every ECREQ (and every test case of a model with a test matrix) to pass, by
+bisection with adaptive runs.
 
 Prints each evaluated point, the evidence at the found value and at its
 neighbour, the monotonicity check and one sentence with the answer; with
@@ -53,17 +54,28 @@ def evidence_table(opt, title: str):
     for rid, level in ids:
         cells = [rid + (" (budget)" if level == "budget" else "")]
         for _, result in columns:
-            o = next((o for o in result.outcomes if o.id == rid), None)
-            if o is None:  # decided without it: an exact ECREQ failed there
-                cells.append("-")
-                continue
-            d = o.decision
-            lo, hi = d.interval
-            count = "exact" if o.method == "exact" else f"{d.violations}/{d.runs}"
-            rate = f"{fmt_rate(d.violation_rate)} [{fmt_rate(lo)}, {fmt_rate(hi)}]"
-            cells.append(f"{count} = {rate} {verdict_cell(d.verdict)}")
+            cells.append(_cell(next((o for o in result.outcomes if o.id == rid), None)))
         table.add_row(*cells)
+    # a model with a test matrix: a row per (case, requirement), the case's own Monte Carlo
+    cells_of = [{(c.id, o.id): (c, o) for c in result.cases for o in c.outcomes} for _, result in columns]
+    for case, rid in dict.fromkeys(key for by in cells_of for key in by):
+        row = [f"test case {case}: {rid}"]
+        for by in cells_of:
+            row.append(_cell(by[case, rid][1] if (case, rid) in by else None))
+        table.add_row(*row)
     return table
+
+
+def _cell(o) -> str:
+    """One requirement's evidence at a point; ``-`` when the point was decided without it
+    (an exact ECREQ failed there)."""
+    if o is None:
+        return "-"
+    d = o.decision
+    lo, hi = d.interval
+    count = "exact" if o.method == "exact" else f"{d.violations}/{d.runs}"
+    rate = f"{fmt_rate(d.violation_rate)} [{fmt_rate(lo)}, {fmt_rate(hi)}]"
+    return f"{count} = {rate} {verdict_cell(d.verdict)}"
 
 
 def print_optimum(opt, view: Console) -> None:
@@ -137,7 +149,7 @@ def optimize(
     ),
 ) -> None:
     """Find the smallest (--goal min) or largest (--goal max) value of a lever for
-    which every ECREQ of MODEL passes."""
+    which every ECREQ of MODEL passes (and every test case, each its own Monte Carlo)."""
     from aebcheck.analysis import created_timestamp
     from aebcheck.levers.document import dumps, optimize_document
     from aebcheck.levers.executors import make_executor
@@ -173,7 +185,8 @@ def optimize(
     def progress(value, result) -> None:
         if not quiet:
             how = f"{result.runs} runs" if result.runs else "exact"
-            err.print(f"{lever}={value.text}: {how} -> {verdict_cell(result.verdict)}", highlight=False)
+            cases = f" (test cases not passing: {', '.join(result.failing_cases)})" if result.failing_cases else ""
+            err.print(f"{lever}={value.text}: {how} -> {verdict_cell(result.verdict)}{cases}", highlight=False)
 
     jobs = capped_jobs(jobs, err, remote=scheduler is not None)
     pool = make_executor(executor, jobs=jobs, scheduler=scheduler)

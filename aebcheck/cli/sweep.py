@@ -4,7 +4,8 @@ Prints a verdict table (a row per configuration, a column per ECREQ), writes
 ``sweep.json`` (``schemas/sweep.schema.json``) and the sweep dossier
 (``sweep.html``, ``sweep.md``, ``figures/``) into ``--out``. Exit code: 0 when
 the sweep completed (its verdicts are data, not a judgement of one design;
-``--fail-on-noncompliant`` makes a configuration that does not pass exit 1, to gate CI),
+``--fail-on-noncompliant`` makes a configuration that does not pass, an ECREQ or a test
+case, exit 1, to gate CI),
 2 for bad input, 130 when interrupted (completed configurations are printed,
 marked PARTIAL; no file is written).
 """
@@ -39,7 +40,8 @@ if TYPE_CHECKING:
 
 
 def sweep_table(results: list[ConfigurationResult], paths: list[str], title: str):
-    """Rows per configuration: lever values, each ECREQ's rate, interval and verdict, the overall verdict."""
+    """Rows per configuration: lever values, each ECREQ's rate, interval and verdict, for a
+    model with a test matrix the cases that do not pass, and the overall verdict."""
     from rich.table import Table
 
     from aebcheck.analysis.verdicts import decides
@@ -50,6 +52,9 @@ def sweep_table(results: list[ConfigurationResult], paths: list[str], title: str
     ecreqs = [o.id for o in results[0].outcomes if decides(o.level)] if results else []
     for rid in ecreqs:
         table.add_column(rid, justify="right")
+    matrix = bool(results and results[0].cases)
+    if matrix:
+        table.add_column("Test cases")
     table.add_column("Verdict")
     for r in results:
         cells = [v.text for _, v in r.configuration.values]
@@ -57,9 +62,23 @@ def sweep_table(results: list[ConfigurationResult], paths: list[str], title: str
             d = r.outcome(rid).decision
             lo, hi = d.interval
             cells.append(f"{fmt_rate(d.violation_rate)} [{fmt_rate(lo)}, {fmt_rate(hi)}] {verdict_cell(d.verdict)}")
+        if matrix:
+            cells.append(cases_cell(r))
         cells.append(verdict_cell(r.verdict))
         table.add_row(*cells)
     return table
+
+
+def cases_cell(r: ConfigurationResult) -> str:
+    """The test cases of a configuration: ``all 5 pass``, or each case that does not
+    pass with its verdict and the requirements that do not pass in it."""
+    if not r.failing_cases:
+        return f"all {len(r.cases)} pass"
+    return "; ".join(
+        f"{c.id} {verdict_cell(c.verdict)} ({', '.join(o.id for o in c.outcomes if o.decision.verdict != 'pass')})"
+        for c in r.cases
+        if c.verdict != "pass"
+    )
 
 
 def sweep(
@@ -102,7 +121,8 @@ def sweep(
     fail_on_noncompliant: bool = typer.Option(
         False,
         "--fail-on-noncompliant",
-        help="Exit 1 when a configuration does not pass (a fail or an inconclusive verdict), to gate CI.",
+        help="Exit 1 when a configuration does not pass (a fail or an inconclusive verdict of an ECREQ "
+        "or a test case), to gate CI.",
     ),
 ) -> None:
     """Run MODEL for every combination of the lever values and judge each configuration.
@@ -170,7 +190,12 @@ def sweep(
     failing = [r.configuration.label for r in done.results if r.verdict != "pass"]
     if fail_on_noncompliant and failing:
         if not quiet:
-            err.print(f"not passing: {len(failing)} of {len(done.results)} configurations", markup=False)
+            cases = sum(1 for r in done.results if r.failing_cases)
+            err.print(
+                f"not passing: {len(failing)} of {len(done.results)} configurations"
+                + (f" ({cases} with a test case that does not pass)" if done.test_cases else ""),
+                markup=False,
+            )
         raise typer.Exit(EXIT_FAIL)
     raise typer.Exit(EXIT_OK)
 

@@ -44,6 +44,25 @@ def _decision(rid: str, level: str, d: Decision, method: str = "mc") -> dict[str
     return out if method == "mc" else {**out, "method": method}
 
 
+def _cases(r: ConfigurationResult) -> dict[str, Any]:
+    """A point's test matrix (only for a model with test cases: other documents keep
+    their bytes): the ids of the cases that do not pass, and each case's verdict and
+    decisions."""
+    if not r.cases:
+        return {}
+    return {
+        "failing_test_cases": list(r.failing_cases),
+        "test_cases": [
+            {
+                "id": c.id,
+                "verdict": c.verdict,
+                "requirements": [_decision(o.id, o.level, o.decision) for o in c.outcomes],
+            }
+            for c in r.cases
+        ],
+    }
+
+
 def _result(r: ConfigurationResult) -> dict[str, Any]:
     return {
         "index": r.configuration.index,
@@ -52,6 +71,7 @@ def _result(r: ConfigurationResult) -> dict[str, Any]:
         "runs": r.runs,
         "verdict": r.verdict,
         "requirements": [_decision(o.id, o.level, o.decision) for o in r.outcomes],
+        **_cases(r),
     }
 
 
@@ -85,9 +105,14 @@ def sweep_document(sweep: Sweep) -> dict[str, Any]:
                 }
                 for r in sweep.requirements
             ],
-            "configurations": [_result(r) for r in sweep.results],
         }
     )
+    if sweep.test_cases:  # the test matrix, only where the model has one
+        doc["test_cases"] = [
+            {"id": c.id, "title": c.title, "paragraphs": list(c.paragraphs), "requirements": list(c.requirements)}
+            for c in sweep.test_cases
+        ]
+    doc["configurations"] = [_result(r) for r in sweep.results]
     return doc
 
 
@@ -102,6 +127,7 @@ def optimize_document(opt: Optimum) -> dict[str, Any]:
             "goal": opt.goal,
             "runs": opt.runs,
             "max_runs": opt.max_runs,
+            **({"test_cases": list(opt.test_cases)} if opt.test_cases else {}),
             "result": {
                 "found": text(b.found),
                 "neighbour": text(b.neighbour),
@@ -120,6 +146,7 @@ def optimize_document(opt: Optimum) -> dict[str, Any]:
                         # the optimizer's points carry their configuration's result
                         for o in cast(ConfigurationResult, p.detail).outcomes
                     ],
+                    **_cases(cast(ConfigurationResult, p.detail)),
                 }
                 for p in b.points
             ],

@@ -1,11 +1,14 @@
-"""Optimisation of one lever: the smallest (or largest) value for which every ECREQ passes.
+"""Optimisation of one lever: the smallest (or largest) value for which every ECREQ passes
+(and, for a model with a test matrix, every test case: each case's own Monte Carlo, as in
+``aebcheck run`` and ``sweep``).
 
 The candidates are the lever's range ``LO..HI`` at the tolerance step (exact
 rational values, HI always included); :func:`aebcheck.levers.search.find_boundary`
 bisects them, assuming the lever is monotone, and checks that assumption on
 the points it evaluated. Every evaluation simulates the model with the lever
 set to the candidate and the same seed (common random numbers), so adding
-runs at a point extends the same runs ``0..n-1``: only the new runs are simulated.
+runs at a point extends the same runs ``0..n-1`` (of the model and of each test case's
+model): only the new runs are simulated.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from aebcheck.analysis.methods import exact_decision, interval_verdict
 from aebcheck.analysis.verdicts import Decision, decides
 from aebcheck.levers.grid import Configuration, LeverError, Value, format_value, parse_range, parse_value
 from aebcheck.levers.search import Boundary, Point, find_boundary, next_runs
-from aebcheck.levers.sweep import ConfigurationResult, Outcome, extend_runs, judge_configuration
+from aebcheck.levers.sweep import ConfigurationResult, Outcome, extend_runs, judge_configuration, members
 from aebcheck.model import load_model
 from aebcheck.model.types import Model
 from aebcheck.model.units import unit_of
@@ -52,6 +55,12 @@ class Optimum:
     max_runs: int
     boundary: Boundary
     evidence: Mapping[int, ConfigurationResult]
+    test_cases: tuple[str, ...] = ()  #: the ids of the model's test cases (they decide too)
+
+    @property
+    def criterion(self) -> str:
+        """What a passing value satisfies: ``every ECREQ`` (and every test case)."""
+        return "every ECREQ and every test case" if self.test_cases else "every ECREQ"
 
     def value(self, index: int | None) -> Value | None:
         return None if index is None else self.candidates[index]
@@ -79,25 +88,26 @@ class Optimum:
     def statement(self) -> str:
         """One sentence for the terminal and the report."""
         extreme = "smallest" if self.goal == "min" else "largest"
+        every = self.criterion
         lo, hi = self.candidates[0].text, self.candidates[-1].text
         if self.found is None:
             if self.boundary.narrowed:
-                return f"no value of {self.path} in {lo}..{hi} passes every ECREQ"
+                return f"no value of {self.path} in {lo}..{hi} passes {every}"
             end = hi if self.goal == "min" else lo
             return (
-                f"no value of {self.path} in {lo}..{hi} is proven to pass every ECREQ: at {end} the "
+                f"no value of {self.path} in {lo}..{hi} is proven to pass {every}: at {end} the "
                 f"verdict is still inconclusive after --max-runs {self.max_runs}"
             )
         if self.boundary.found == (0 if self.goal == "min" else len(self.candidates) - 1):
             end = "lower" if self.goal == "min" else "upper"
             return (
-                f"every ECREQ already passes at the {end} end of the range, {self.found.text}: "
+                f"{every} already passes at the {end} end of the range, {self.found.text}: "
                 f"the boundary lies beyond it; widen --range"
             )
         neighbour = self.neighbour  # not at the end of the range (above): there is one
         if self.boundary.narrowed and neighbour is not None:
             return (
-                f"{extreme} value of {self.path} for which every ECREQ passes: {self.found.text} "
+                f"{extreme} value of {self.path} for which {every} passes: {self.found.text} "
                 f"(it fails at {neighbour.text}); it lies between {lo} and {hi}"
             )
         if self.last_fail is not None:
@@ -142,10 +152,11 @@ def candidates(range_text: str, tolerance: str | None = None) -> tuple[Value, ..
 
 
 def _runs_to_decide(result: ConfigurationResult) -> int | None:
-    """The largest number of runs an inconclusive ECREQ asks for (None if none knows)."""
+    """The largest number of runs an inconclusive ECREQ (of the model or of a test case)
+    asks for (None if none knows)."""
     wanted = [
         o.decision.runs_to_decide
-        for o in result.outcomes
+        for o in (*result.outcomes, *(o for c in result.cases for o in c.outcomes))
         if decides(o.level) and o.decision.verdict == "inconclusive" and o.decision.runs_to_decide is not None
     ]
     return max(wanted) if wanted else None
@@ -196,7 +207,8 @@ def optimize(
     value +- its error bound, no simulation) during the bisection; the others, if any,
     by the Monte Carlo at the found value only, since a candidate that fails an exact
     ECREQ fails whatever the others say. Should they not pass there, the search is
-    repeated with the Monte Carlo (docs/levers.md)."""
+    repeated with the Monte Carlo (docs/levers.md). Test cases are always decided by
+    their Monte Carlo, so with ``exact`` they are judged with the others at the found value."""
     numbers = [v.si for v in values]
     if any(x is None for x in numbers):
         raise LeverError("candidate values must be numbers with a unit")
@@ -207,7 +219,7 @@ def optimize(
     seed = base.simulation.seed if seed is None else seed
     models: dict[int, Model] = {}
     evidence: dict[int, ConfigurationResult] = {}
-    batches: dict[int, Batch] = {}  # per candidate: the runs 0..m-1 simulated so far
+    batches: dict[int, tuple[Batch, ...]] = {}  # per candidate: the runs 0..m-1 simulated so far, per member
 
     exact: dict[int, tuple[tuple[Outcome, ...], tuple[str, ...]]] = {}  # per candidate: exact outcomes, the rest
 
@@ -235,10 +247,12 @@ def optimize(
     def evaluate(index: int, n: int) -> Point:
         interrupt.checkpoint()
         configuration, model = model_at(index)
-        batch = batches[index] = extend_runs(
-            model, batches.get(index), n, seed, executor=executor, jobs=jobs, chunk_size=chunk_size
+        have = batches.get(index) or (None,) * (1 + len(model.test_cases))
+        batch, *cases = batches[index] = tuple(
+            extend_runs(m, b, n, seed, executor=executor, jobs=jobs, chunk_size=chunk_size)
+            for m, b in zip(members(model), have, strict=True)
         )
-        result = judge_configuration(model, configuration, batch, n)
+        result = judge_configuration(model, configuration, batch, n, tuple(cases))
         if index in exact:  # the exact ECREQs that decide keep their exact decision beside the simulated rest
             by_id = {o.id: o for o in exact[index][0] if o.decision.verdict != "inconclusive"}
             result = dataclasses.replace(result, outcomes=tuple(by_id.get(o.id, o) for o in result.outcomes))
@@ -251,7 +265,7 @@ def optimize(
         if method == "exact":
             boundary = find_boundary(len(values), evaluate_exact, goal=goal, runs=runs, max_runs=max_runs)
             found = boundary.found
-            if found is not None and found in exact and exact[found][1]:
+            if found is not None and found in exact and (exact[found][1] or base.test_cases):
                 confirm = [evaluate(found, runs)]  # the ECREQs without an exact value, at the found value
                 while (more := next_runs(confirm[-1], max_runs)) is not None:
                     confirm.append(evaluate(found, more))
@@ -261,4 +275,5 @@ def optimize(
                     boundary = find_boundary(len(values), evaluate, goal=goal, runs=runs, max_runs=max_runs)
         else:
             boundary = find_boundary(len(values), evaluate, goal=goal, runs=runs, max_runs=max_runs)
-    return Optimum(path, base.sha256, lever_path, goal, tuple(values), seed, runs, max_runs, boundary, evidence)
+    cases = tuple(c.id for c in base.test_cases)
+    return Optimum(path, base.sha256, lever_path, goal, tuple(values), seed, runs, max_runs, boundary, evidence, cases)

@@ -6,29 +6,34 @@ configuration draws the same random numbers (common random numbers, see
 ``docs/levers.md``), and judged requirement by requirement with the analysis'
 own statistics (:func:`aebcheck.analysis.verdicts.decide`).
 
-A configuration's overall verdict is decided by its ECREQs, as the exit code of
-``aebcheck run`` is: ``pass`` when every ECREQ passes, ``fail`` when one fails,
-``inconclusive`` otherwise. Budgets are reported per configuration but, being
-white-box diagnostics, do not decide.
+A configuration's overall verdict is decided by its ECREQs and, for a model with a test
+matrix (``test_cases:``), its test cases, as the exit code of ``aebcheck run`` is: ``pass``
+when every ECREQ and every case passes, ``fail`` when one fails, ``inconclusive``
+otherwise. Each case is simulated as ``run`` simulates it: its own Monte Carlo of the
+configuration's model on the case's scenario, with the same runs and seed
+(:func:`members`), judged by :func:`aebcheck.analysis.matrix.judge_case`. Budgets are
+reported per configuration but, being white-box diagnostics, do not decide.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
+import dataclasses
 from collections.abc import Callable, Generator, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from aebcheck.analysis.evaluate import evaluate_model
+from aebcheck.analysis.matrix import judge_case
 from aebcheck.analysis.stats import Verdict
 from aebcheck.analysis.verdicts import Decision, combine, decide, decides
 from aebcheck.errors import Interruption
 from aebcheck.levers.executors import local_executor
 from aebcheck.levers.grid import Configuration, Lever, grid
 from aebcheck.model import load_model
-from aebcheck.model.types import Model, UnknownId
+from aebcheck.model.types import Model, UnknownId, case_model
 from aebcheck.sim import Interrupted, interrupt, simulate
 from aebcheck.sim.montecarlo import PendingBatch, shutdown_pool, submit_batch
 from aebcheck.sim.trace import Batch
@@ -54,19 +59,38 @@ class Outcome:
 
 
 @dataclass(frozen=True)
+class CaseOutcome:
+    """One test case at one configuration: its verdict (``fail`` if one of its
+    requirements fails, else ``inconclusive`` if one is, else ``pass``, as in ``run``)
+    and an outcome per requirement that judges it (the case's order)."""
+
+    id: str
+    verdict: Verdict
+    outcomes: tuple[Outcome, ...]
+
+
+@dataclass(frozen=True)
 class ConfigurationResult:
     """The evidence at one configuration: ``model_sha256`` of the model with the
     overrides applied, ``runs`` simulated, an outcome per constrained requirement
-    (model order) and the overall ``verdict`` of its ECREQs."""
+    (model order), a :class:`CaseOutcome` per test case (none for a model without a
+    test matrix) and the overall ``verdict`` of its ECREQs and cases."""
 
     configuration: Configuration
     model_sha256: str
     runs: int
     outcomes: tuple[Outcome, ...]
+    cases: tuple[CaseOutcome, ...] = ()
 
     @property
     def verdict(self) -> Verdict:
-        return overall([o.decision.verdict for o in self.outcomes if decides(o.level)])
+        ecreqs = [o.decision.verdict for o in self.outcomes if decides(o.level)]
+        return overall(ecreqs + [c.verdict for c in self.cases])
+
+    @property
+    def failing_cases(self) -> tuple[str, ...]:
+        """The ids of the test cases that do not pass (fail or inconclusive), in model order."""
+        return tuple(c.id for c in self.cases if c.verdict != "pass")
 
     def outcome(self, rid: str) -> Outcome:
         """The outcome of requirement ``rid``; :class:`UnknownId` if it has none."""
@@ -88,6 +112,16 @@ class RequirementInfo:
 
 
 @dataclass(frozen=True)
+class CaseInfo:
+    """What a sweep report shows about a test case, from the base model."""
+
+    id: str
+    title: str
+    paragraphs: tuple[str, ...]
+    requirements: tuple[str, ...]
+
+
+@dataclass(frozen=True)
 class Sweep:
     """A finished sweep: the base model, the levers, and a result per configuration
     in grid order (first lever slowest)."""
@@ -100,6 +134,7 @@ class Sweep:
     levers: tuple[Lever, ...]
     requirements: tuple[RequirementInfo, ...]
     results: tuple[ConfigurationResult, ...]
+    test_cases: tuple[CaseInfo, ...] = ()
 
     @property
     def verdicts(self) -> tuple[Verdict, ...]:
@@ -131,10 +166,41 @@ def judge(model: Model, batch: Batch) -> tuple[Outcome, ...]:
     return tuple(Outcome(r.id, r.level, decide(evaluations[r.id], r.acceptance)) for r in model.constrained)
 
 
-def judge_configuration(model: Model, configuration: Configuration, batch: Batch, runs: int) -> ConfigurationResult:
-    """Judge ``batch``, which must hold runs ``0 .. runs - 1`` of ``model``."""
+def members(model: Model) -> tuple[Model, ...]:
+    """What one configuration simulates: ``model`` itself, then the model on each test
+    case's scenario (:func:`~aebcheck.model.types.case_model`), as ``aebcheck run`` does."""
+    return (model, *(case_model(model, case) for case in model.test_cases))
+
+
+def judge_cases(model: Model, batches: tuple[Batch, ...]) -> tuple[CaseOutcome, ...]:
+    """Each test case of ``model`` judged on its batch (``batches[k]``: the runs of
+    ``members(model)[k + 1]``), by :func:`aebcheck.analysis.matrix.judge_case`."""
+    out = []
+    for case, variant, batch in zip(model.test_cases, members(model)[1:], batches, strict=True):
+        judged = judge_case(variant, case, batch)
+        outcomes = tuple(
+            Outcome(cell.requirement, model.requirement(cell.requirement).level, plain_decision(cell))
+            for cell in judged.requirements
+        )
+        out.append(CaseOutcome(case.id, judged.verdict, outcomes))
+    return tuple(out)
+
+
+def plain_decision(d: Decision) -> Decision:
+    """``d`` as a plain :class:`Decision` (a test-matrix cell carries more fields)."""
+    return Decision(*(getattr(d, f.name) for f in dataclasses.fields(Decision)))
+
+
+def judge_configuration(
+    model: Model, configuration: Configuration, batch: Batch, runs: int, case_batches: tuple[Batch, ...] = ()
+) -> ConfigurationResult:
+    """Judge ``batch``, which must hold runs ``0 .. runs - 1`` of ``model``, and each test
+    case on its batch of ``case_batches`` (the same runs of the case's model)."""
     check_runs(batch, runs)
-    return ConfigurationResult(configuration, model.sha256, runs, judge(model, batch))
+    for b in case_batches:
+        check_runs(b, runs)
+    cases = judge_cases(model, case_batches) if model.test_cases else ()
+    return ConfigurationResult(configuration, model.sha256, runs, judge(model, batch), cases)
 
 
 def extend_runs(
@@ -226,14 +292,18 @@ def execute_sweep(
     results: list[ConfigurationResult] = []
     own = local_executor(jobs) if executor is None and jobs != 1 else None
     pool = own if own is not None else executor
+    # every configuration's model, then its test cases' (one flat queue keeps the workers busy)
+    simulated = tuple(m for model in plan.models for m in members(model))
     try:
         with (
             interrupt.deferred_sigint(),
-            contextlib.closing(_batches(plan.models, runs, seed, pool, jobs, chunk_size)) as batches,
+            contextlib.closing(_batches(simulated, runs, seed, pool, jobs, chunk_size)) as batches,
         ):
             # a Ctrl-C between configurations stops at the next checkpoint
-            for configuration, model, batch in zip(plan.configurations, plan.models, batches, strict=True):
-                results.append(judge_configuration(model, configuration, batch, runs))
+            for configuration, model in zip(plan.configurations, plan.models, strict=True):
+                batch = next(batches)
+                cases = tuple(next(batches) for _ in model.test_cases)
+                results.append(judge_configuration(model, configuration, batch, runs, cases))
                 if on_result is not None:
                     on_result(results[-1], len(plan.configurations))
                 interrupt.checkpoint()
@@ -276,7 +346,8 @@ def make_sweep(plan: SweepPlan, runs: int, seed: int, results: tuple[Configurati
         RequirementInfo(r.id, r.level, r.title, r.acceptance.max_violation_rate, r.acceptance.confidence)
         for r in base.constrained
     )
-    return Sweep(plan.path, base.sha256, base.name, seed, runs, plan.levers, infos, results)
+    cases = tuple(CaseInfo(c.id, c.title, c.paragraphs, c.requirements) for c in base.test_cases)
+    return Sweep(plan.path, base.sha256, base.name, seed, runs, plan.levers, infos, results, cases)
 
 
 def run_sweep(

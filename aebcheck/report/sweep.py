@@ -52,6 +52,8 @@ SECTIONS = tuple(
         ("figures", "Violation rate against the lever"),
     )
 )
+#: the section of a sweep over a model with a test matrix, after the verdicts
+MATRIX_SECTION = {"id": "matrix", "anchor": anchor("sec", "matrix"), "title": "Test cases per configuration"}
 
 
 def lever_chart(
@@ -242,22 +244,75 @@ def figures(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
     return out
 
 
+def case_chart(rows: Sequence[Mapping[str, Any]], cases: Sequence[str], title: str) -> str:
+    """The test matrix along the sweep: a column per configuration (``label``), a row per
+    test case and one for the configuration's overall verdict, each cell filled by its
+    verdict (``verdicts``: case id -> verdict, ``verdict``: the overall one)."""
+    L, T, cw, rh = 20 + max(text_width(t, 11.5) for t in (*cases, "overall")), 40.0, 44.0, 22.0
+    W, H = max(L + cw * len(rows) + 16, 350.0), T + rh * (len(cases) + 1) + 64  # the legend's width at least
+    body = []
+    for k, verdict in enumerate(("pass", "fail", "inconclusive")):
+        cx = 16 + k * 110
+        body.append(el("rect", x=cx, y=10.0, width=12.0, height=12.0, fill=VERDICT_FILL[verdict], stroke=INK))
+        body.append(text_el(cx + 18, 20, verdict, fill=INK, font_size="11.5"))
+    for j, name in enumerate(("overall", *cases)):
+        y = T + j * rh
+        body.append(text_el(L - 8, y + rh / 2 + 4, name, text_anchor="end", fill=INK, font_size="11.5"))
+        for i, row in enumerate(rows):
+            verdict = row["verdict"] if j == 0 else row["verdicts"][name]
+            body.append(
+                el(
+                    "rect",
+                    x=L + i * cw + 1,
+                    y=y + 1,
+                    width=cw - 2,
+                    height=rh - 2,
+                    fill=VERDICT_FILL.get(verdict, MUTED),
+                    stroke=INK if j == 0 else GRID,
+                    stroke_width="0.8",
+                )
+            )
+    for i, row in enumerate(rows):
+        x, y = L + i * cw + cw / 2, T + rh * (len(cases) + 1) + 8
+        body.append(text_el(x, y, row["label"], fill=INK, font_size="10.5", transform=f"rotate(40 {x:.2f} {y:.2f})"))
+    return svg(W, H, title, "".join(body), "Verdict of each test case and of the configuration, per configuration.")
+
+
 def build_context(doc: Mapping[str, Any]) -> dict[str, Any]:
     """The format-neutral context of the sweep templates."""
     deciding = [r for r in doc["requirements"] if r["level"] != "budget"]
+    cases = [c["id"] for c in doc.get("test_cases", [])]  # a model with a test matrix only
     rows = []
     for c in doc["configurations"]:
         by_id = {r["id"]: r for r in c["requirements"]}
         rows.append(
             {
                 "values": [c["values"][lv["path"]] for lv in doc["levers"]],
+                "label": ", ".join(c["values"][lv["path"]] for lv in doc["levers"]),
                 "verdict": c["verdict"],
                 "cells": [by_id[r["id"]] for r in doc["requirements"]],
+                "cases": c.get("test_cases", []),
+                "verdicts": {k["id"]: k["verdict"] for k in c.get("test_cases", [])},
+                "failing": c.get("failing_test_cases", []),
             }
         )
+    sections = list(SECTIONS)
+    matrix = None
+    if cases:
+        sections.insert(2, MATRIX_SECTION)
+        title = "Test cases per configuration"
+        matrix = {
+            "title": title,
+            "anchor": anchor("fig", "test-matrix"),
+            "file": figure_file("sweep-test-matrix"),
+            "svg": case_chart(rows, cases, title),
+        }
     return {
         "doc": doc,
-        "sections": SECTIONS,
+        "sections": sections,
+        "section": {sec["id"]: sec for sec in sections},
+        "test_cases": doc.get("test_cases", []),
+        "matrix_figure": matrix,
         "meta": {
             "path": doc["model"]["path"],
             "name": doc["model"].get("name") or Path(doc["model"]["path"]).stem,  # older sweep.json: no name
@@ -295,6 +350,9 @@ def write(doc: Mapping[str, Any], out_dir: Path, document_text: str | None = Non
     the directory ``out_dir``, replaced whole (:func:`aebcheck.outdir.replace_directory`;
     OutDirError for a directory that holds other files or is in use)."""
     outputs = {fig["file"]: fig["svg"] for fig in figures(doc)}
+    matrix = build_context(doc)["matrix_figure"]
+    if matrix is not None:
+        outputs[matrix["file"]] = matrix["svg"]
     outputs.update({f"sweep.{fmt}": render(fmt, doc) for fmt in ("html", "md")})
     if document_text is not None:
         outputs["sweep.json"] = document_text

@@ -141,3 +141,15 @@ def test_the_window_follows_the_cluster_and_keeps_the_batch_identical(dask_ex):
     got = pending.collect()
     ref = simulate(model, 800, 5, jobs=1)
     assert got.run_index.tolist() == ref.run_index.tolist() and got.times.tobytes() == ref.times.tobytes()
+
+
+def test_dask_sweep_of_a_test_matrix_equals_the_local_sweep(dask_ex, monkeypatch):
+    """Each configuration's model and its test cases' models go through one queue: the
+    same bytes on Dask as inline."""
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "0")
+    cases = str(Path(__file__).resolve().parents[1] / "data" / "cases" / "two_cases.yaml")
+    lever = [parse_lever("functions.data_acquisition.params.r_max=110m,200m")]
+    local = run_sweep(cases, lever, runs=100, seed=5, jobs=1)
+    remote = run_sweep(cases, lever, runs=100, seed=5, executor=dask_ex, chunk_size=25)
+    assert [r.failing_cases for r in remote.results] == [("HIGH",), ()]
+    assert dumps(sweep_document(remote)) == dumps(sweep_document(local))
