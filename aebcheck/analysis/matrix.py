@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 
+from aebcheck.analysis.counterexample import counterexample
 from aebcheck.analysis.evaluate import evaluate_model, formal
 from aebcheck.analysis.results import CaseResult, CaseVerdict, Results
 from aebcheck.analysis.stats import Verdict
@@ -19,13 +20,16 @@ from aebcheck.model.types import Choice, FixedValue, Model, Normal, Scenario, Te
 from aebcheck.sim.trace import Batch
 
 
-def judge_cases(model: Model, batches: Callable[[Model, TestCase], Batch]) -> tuple[CaseResult, ...]:
+def judge_cases(
+    model: Model, batches: Callable[[Model, TestCase], Batch], seed: int | None = None
+) -> tuple[CaseResult, ...]:
     """Every case of the model's test matrix judged on ``batches(case_model, case)``, the
-    runs of the model on the case's scenario (the caller's runs, seed and workers)."""
+    runs of the model on the case's scenario (the caller's runs, seed and workers); with
+    ``seed`` (the runs' seed) each case gets its counterexamples (:func:`judge_case`)."""
     out = []
     for case in model.test_cases:
         variant = case_model(model, case)
-        out.append(judge_case(variant, case, batches(variant, case)))
+        out.append(judge_case(variant, case, batches(variant, case), seed))
     return tuple(out)
 
 
@@ -51,8 +55,14 @@ def case_verdict(verdicts: list[Verdict]) -> Verdict:
     return "inconclusive" if "inconclusive" in verdicts else "pass"
 
 
-def judge_case(model: Model, case: TestCase, batch: Batch) -> CaseResult:
-    """The case's verdicts from ``batch``, the runs of ``case_model(model, case)``."""
+def judge_case(model: Model, case: TestCase, batch: Batch, seed: int | None = None) -> CaseResult:
+    """The case's verdicts from ``batch``, the runs of ``model`` (``case_model(..., case)``).
+
+    With ``seed``, the seed ``batch`` was simulated with, each requirement of the case that
+    does not pass and has a violation gets its counterexample: the run of the case that
+    violates it by the widest margin, replayed (:func:`~aebcheck.analysis.counterexample.
+    counterexample`, the rule of the model's own counterexamples; ``docs/statistics.md``,
+    "Counterexample"). Without ``seed`` (a sweep's points) none is replayed."""
     evaluations = evaluate_model(model, batch)
     cells = []
     for rid in case.requirements:
@@ -60,6 +70,19 @@ def judge_case(model: Model, case: TestCase, batch: Batch) -> CaseResult:
         assert req.constraint is not None  # validation: a case is judged by constrained ECREQs
         d = decide(evaluations[rid], req.acceptance)
         cells.append(CaseVerdict(**vars(d), requirement=rid, formal=formal(req.constraint)))
+    examples = (
+        ()
+        if seed is None
+        else tuple(
+            cx
+            for cx in (
+                counterexample(model, batch, c.requirement, evaluations[c.requirement], seed)
+                for c in cells
+                if c.verdict != "pass"
+            )
+            if cx is not None
+        )
+    )
     return CaseResult(
         case.id,
         case.title,
@@ -73,6 +96,7 @@ def judge_case(model: Model, case: TestCase, batch: Batch) -> CaseResult:
         ),
         case_verdict([c.verdict for c in cells]),
         tuple(cells),
+        examples,
     )
 
 

@@ -180,7 +180,10 @@ class CaseVerdict(Decision):
 class CaseResult:
     """One test case (``test_cases:``): its scenario as the model states it, the
     paragraphs it serves, its verdict (``fail`` if a requirement fails, else
-    ``inconclusive`` if one is, else ``pass``) and one :class:`CaseVerdict` per requirement."""
+    ``inconclusive`` if one is, else ``pass``), one :class:`CaseVerdict` per requirement
+    and ``counterexamples``: the worst violating run of each of its requirements that does
+    not pass (:mod:`aebcheck.analysis.counterexample`, a run of the case's model,
+    replayed by ``aebcheck replay --case ID``)."""
 
     id: str
     title: str
@@ -188,6 +191,7 @@ class CaseResult:
     scenario: str
     verdict: Verdict
     requirements: tuple[CaseVerdict, ...]
+    counterexamples: tuple[Counterexample, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -291,6 +295,9 @@ class Results:
             del data["separations"]
         if not self.test_cases:  # a model without a test matrix: results.json as before
             del data["test_cases"]
+        for c in data.get("test_cases", []):
+            if not c["counterexamples"]:  # a case that passes: its entry as before
+                del c["counterexamples"]
         for p in data["paragraphs"]:
             if not p["test_cases"]:
                 del p["test_cases"]
@@ -422,6 +429,7 @@ def _results(d: Mapping[str, Any]) -> Results:
                 requirements=tuple(
                     _build(CaseVerdict, v, interval=tuple(v["interval"])) for v in c.get("requirements", [])
                 ),
+                counterexamples=tuple(_counterexample(x) for x in c.get("counterexamples", [])),
             )
             for c in d.get("test_cases", [])
         ),

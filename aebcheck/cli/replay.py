@@ -1,7 +1,8 @@
-"""``aebcheck replay MODEL --run N [--seed S] [--set P=V] [--btf FILE|-]``: one run, job by job.
+"""``aebcheck replay MODEL [--case ID] --run N [--seed S] [--set P=V] [--btf FILE|-]``: one run, job by job.
 
 Replays run ``N`` of the seed (the model's by default) exactly as the Monte
-Carlo batch ran it, e.g. the counterexample a dossier names, and prints every
+Carlo batch ran it, e.g. the counterexample a dossier names (``--case ID``: a run
+of that test case, the model on the case's scenario), and prints every
 step's instant after the chain's first step and every constrained
 requirement's value in that run with whether it is violated. ``--btf`` writes
 the run as a BTF trace (``aebcheck/report/btf.py``) for trace viewers.
@@ -11,12 +12,17 @@ Exit 0; 2 for a bad model, run or file.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 from rich.table import Table
 
 from aebcheck.cli import EXIT_OK
+from aebcheck.errors import UsageError
 from aebcheck.model.types import MAX_RUN_INDEX, MAX_SEED
+
+if TYPE_CHECKING:
+    from aebcheck.model.types import Model
 
 
 def replay(
@@ -30,6 +36,13 @@ def replay(
         "--set",
         metavar="PATH=VALUE",
         help="Override a model value (repeatable), as for the run being replayed (default: none).",
+    ),
+    case: str | None = typer.Option(
+        None,
+        "--case",
+        metavar="ID",
+        help="Replay a run of this test case (the model on the case's scenario, as in the dossier's "
+        "test matrix; default: the model's own scenario).",
     ),
     btf: str | None = typer.Option(
         None,
@@ -51,6 +64,8 @@ def replay(
     err = stderr_console()
     created = created_timestamp()  # a malformed SOURCE_DATE_EPOCH fails before any simulation
     model = load(model_path, parse_sets(sets))
+    if case is not None:
+        model = _case(model, case)
     s = model.simulation.seed if seed is None else seed
     timeline = replay_run(model, run, s)
     batch = simulate(model, 1, s, start=run, jobs=1)  # the same run as the batch computes it
@@ -58,7 +73,8 @@ def replay(
 
     black = [st.id for c in model.chains if c.view == "black-box" for st in c.steps]
     name, first = time_origin(timeline.steps, black, ("the run start", 0))
-    out.print(f"{model.name}: run {run} of seed {s}, ego speed {timeline.v0:g} m/s", markup=False, highlight=False)
+    of = f" of test case {case}" if case is not None else ""
+    out.print(f"{model.name}: run {run}{of} of seed {s}, ego speed {timeline.v0:g} m/s", markup=False, highlight=False)
     steps = Table()
     steps.add_column("step")
     steps.add_column(f"instant after {name}", justify="right")
@@ -79,6 +95,18 @@ def replay(
     if btf is not None:
         write_output(btf, btf_text(model, timeline, created=created, quantities=run_quantities(batch)))
     raise typer.Exit(EXIT_OK)
+
+
+def _case(model: Model, case: str) -> Model:
+    """``model`` on the scenario of its test case ``case`` (what ``run`` simulated for
+    it); a usage error naming the cases for an unknown id."""
+    from aebcheck.model.types import case_model
+
+    cases = {c.id: c for c in model.test_cases}
+    if case not in cases:
+        known = ", ".join(cases) if cases else "none: the model has no test_cases"
+        raise UsageError(f"--case {case!r}: no such test case in {model.name} (its test cases: {known})")
+    return case_model(model, cases[case])
 
 
 def register(app: typer.Typer) -> None:

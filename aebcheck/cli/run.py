@@ -117,7 +117,7 @@ def run_cases(model: Model, runs: int, seed: int, jobs: int | None, progress: bo
     from aebcheck.analysis.matrix import judge_cases
 
     return judge_cases(
-        model, lambda variant, case: _simulate(variant, runs, seed, jobs, progress, err, f"test case {case.id}")
+        model, lambda variant, case: _simulate(variant, runs, seed, jobs, progress, err, f"test case {case.id}"), seed
     )
 
 
@@ -553,6 +553,16 @@ def print_results(results: Results, console: Console) -> None:
         for c in results.test_cases:
             where = f" ({', '.join(c.paragraphs)})" if c.paragraphs else ""
             console.print(f"Test case {c.id}{where}: {verdict_cell(c.verdict)}", highlight=False, soft_wrap=True)
+            for cx in c.counterexamples:
+                value = "a step never occurred" if cx.value is None else f"{cx.value:.6g} {cx.unit}"
+                command = replay_command(results.model.path, cx.run, results.seed, results.model.overrides, case=c.id)
+                console.print(
+                    f"  Counterexample: {cx.requirement} is violated worst in run {cx.run} of test case {c.id} "
+                    f"({value}); {command}",
+                    markup=False,
+                    highlight=False,
+                    soft_wrap=True,
+                )
     if results.evidence is not None:
         for rid, reason in results.evidence.not_evaluable:
             console.print(f"{rid}: not evaluable from these traces: {reason}", markup=False, soft_wrap=True)

@@ -68,13 +68,22 @@ def reproduce(results: Results, out_dir: str = "DIR", formats: Iterable[str] | N
     }
 
 
-def replay_command(model_path: str, run: int, seed: int, overrides: Mapping[str, str], btf: str | None = None) -> str:
+def replay_command(
+    model_path: str,
+    run: int,
+    seed: int,
+    overrides: Mapping[str, str],
+    btf: str | None = None,
+    case: str | None = None,
+) -> str:
     """The shell command that replays run ``run`` of ``seed`` (``aebcheck replay``),
-    with the ``--set`` assignments the results were made with, in their order."""
+    with the ``--set`` assignments the results were made with, in their order; ``case``:
+    a run of that test case (``--case ID``, the model on the case's scenario)."""
     command = [
         "aebcheck",
         "replay",
         model_path or "MODEL.yaml",
+        *(["--case", case] if case is not None else []),
         "--run",
         str(run),
         "--seed",

@@ -21,7 +21,7 @@ from aebcheck.model.types import Model, Requirement, Step
 from aebcheck.report import diagrams, figures
 from aebcheck.report.analytic import analytic_section, entries_by_id
 from aebcheck.report.commands import reproduce
-from aebcheck.report.evidence import _figure, budget_section, evidence_entry
+from aebcheck.report.evidence import _figure, budget_section, case_counterexamples, evidence_entry
 from aebcheck.report.ids import anchor
 from aebcheck.report.parameters import grouped
 from aebcheck.report.render import interval, percent
@@ -425,6 +425,7 @@ def build_context(
         "unconfirmed": [p for p in paragraphs if not p["confirmed"]],
         "overall": overall(paragraphs, [c.verdict for c in results.test_cases]),
         "test_matrix": test_matrix(results),
+        "case_counterexamples": case_counterexamples(source),
         "docs": [{"label": label, "title": f"docs/{name}", "href": docs_base + name} for label, name in DOCS],
         "matrix": matrices(model),
         "chain_figures": [_figure(f"chain-{f['id']}", f["title"], f["svg"]) for f in diagrams.chain_figures(model)],

@@ -13,10 +13,11 @@ from __future__ import annotations
 from dataclasses import asdict
 from typing import Any
 
+from aebcheck.analysis.counterexample import Counterexample
 from aebcheck.analysis.results import RequirementResult, Results
 from aebcheck.model import constraints
 from aebcheck.model.budgets import budget_paths as paths_of
-from aebcheck.model.types import Model, Requirement
+from aebcheck.model.types import Model, Requirement, case_model
 from aebcheck.model.units import format_ns
 from aebcheck.report import figures
 from aebcheck.report.commands import replay_command
@@ -162,18 +163,43 @@ def unexplained(entry: RequirementResult, explained: bool) -> str | None:
 def counterexample_entry(rid: str, source: Source) -> dict[str, Any] | None:
     """The worst violating run of ``rid`` (the results' ``counterexamples``): its
     swim-lane figure and every step's instant after t0 (:func:`time_origin`)."""
-    results = source.results
-    cx = next((c for c in results.counterexamples if c.requirement == rid), None)
+    cx = next((c for c in source.results.counterexamples if c.requirement == rid), None)
     if cx is None:
         return None
     title = f"{rid}: run {cx.run}, its worst violation, job by job"
-    figure = _figure(anchor("req", rid) + "-counterexample", title, counterexample_figure(cx, source.model, title))
+    return _counterexample_view(cx, source.model, source.results, anchor("req", rid) + "-counterexample", title)
+
+
+def case_counterexamples(source: Source) -> list[dict[str, Any]]:
+    """The counterexamples of the test cases (``test_cases[].counterexamples``), in case
+    order: each as :func:`counterexample_entry` gives the model's, a run of the model on
+    the case's scenario, with the ``replay --case`` command and the measured term."""
+    results, model = source.results, source.model
+    terms = {r.id: measured_term(r) for r in results.requirements}
+    out = []
+    for c in results.test_cases:
+        case = next((t for t in model.test_cases if t.id == c.id), None)
+        variant = model if case is None else case_model(model, case)
+        for cx in c.counterexamples:
+            title = f"Test case {c.id}, {cx.requirement}: run {cx.run}, its worst violation, job by job"
+            name = anchor("case", c.id) + "-" + anchor("req", cx.requirement) + "-counterexample"
+            view = _counterexample_view(cx, variant, results, name, title, c.id)
+            out.append({**view, "case": c.id, "requirement": cx.requirement, "term": terms.get(cx.requirement, "")})
+    return out
+
+
+def _counterexample_view(
+    cx: Counterexample, model: Model, results: Results, name: str, title: str, case: str | None = None
+) -> dict[str, Any]:
+    """A counterexample's figure (``name``: its file and anchor), its steps' instants
+    after t0 and the command that replays it (of test case ``case`` if given)."""
+    figure = _figure(name, title, counterexample_figure(cx, model, title))
     steps = dict(cx.steps)
-    _, black = chain_steps(source.model.chains)
+    _, black = chain_steps(model.chains)
     start, stop = cx.window
     first_id, first = time_origin(steps, black, ("the window start", start))  # as in the figure
     order = {sid: k for k, sid in enumerate(black)}
-    late = violation_steps(cx, source.model)  # drawn after the figure's axis break
+    late = violation_steps(cx, model)  # drawn after the figure's axis break
     rows = [
         {
             "step": sid,
@@ -183,7 +209,8 @@ def counterexample_entry(rid: str, source: Source) -> dict[str, Any] | None:
         }
         for sid, t in sorted(steps.items(), key=lambda kv: (kv[1] < 0, kv[1], order.get(kv[0], len(order))))
     ]
-    command = replay_command(results.model.path, cx.run, results.seed, results.model.overrides, btf=f"run-{cx.run}.btf")
+    btf = f"run-{cx.run}.btf" if case is None else f"{case}-run-{cx.run}.btf"
+    command = replay_command(results.model.path, cx.run, results.seed, results.model.overrides, btf=btf, case=case)
     return {
         "run": cx.run,
         "seed": results.seed,

@@ -37,6 +37,7 @@ def figures(ctx: Mapping[str, Any]) -> list[dict[str, str]]:
     for ev in ctx["evidence"]:
         cx = ev["counterexample"]
         figs += [f for f in (ev["histogram"], ev["root_cause_figure"], cx and cx["figure"]) if f]
+    figs += [cx["figure"] for cx in ctx.get("case_counterexamples", [])]
     if ctx["resources"]:
         figs += ctx["resources"]["figures"]
     return figs
