@@ -158,9 +158,10 @@ def sweep(
 
     def progress(result, total: int) -> None:
         if not quiet:
+            cases = f" (test cases not passing: {', '.join(result.failing_cases)})" if result.failing_cases else ""
             err.print(
                 f"[{result.configuration.index + 1}/{total}] {result.configuration.label}: "
-                f"{verdict_cell(result.verdict)}",
+                f"{verdict_cell(result.verdict)}{cases}",
                 highlight=False,
             )
 

@@ -40,7 +40,7 @@ def test_fail_on_noncompliant_counts_a_failing_test_case(swept) -> None:
     assert "HIGH fail (ECREQ-NO-IMPACT" in res.stdout and "all 2 pass" in res.stdout
     assert "Test cases" in res.stdout
     assert "not passing: 1 of 2 configurations (1 with a test case that does not pass)" in res.stderr
-    assert "=110m: fail" in res.stderr and "=200m: pass" in res.stderr
+    assert "=110m: fail (test cases not passing: HIGH)" in res.stderr and "=200m: pass\n" in res.stderr
 
 
 def test_a_sweep_whose_cases_all_pass_exits_0(tmp_path: Path) -> None:

@@ -149,3 +149,46 @@ def test_optimize_extends_the_runs_of_every_case(monkeypatch) -> None:
     # only runs 60..119, for the model (20 m/s) and its two cases (20 and 30 m/s) together
     assert extended and all(start == 60 and runs == 60 for _, runs, start in extended)
     assert sorted(speed for speed, _, _ in extended) == sorted([20.0, 20.0, 30.0] * (len(extended) // 3))
+
+
+HIGH_SPEED = f"""extends: {BASELINE}
+name: high_speed
+requirements:
+  ECREQ-NO-IMPACT:
+    level: ECREQ
+    title: Impact avoided
+    text: No contact with the object.
+    derives_from: [TREQ-1]
+    constraint: {{kind: outcome, of: impact_speed, max: 0 km/h}}
+    acceptance: {{max_violation_rate: 0.05, confidence: 0.95}}
+test_cases:
+  HIGH:
+    title: Stationary object, faster than the sensor range was designed for
+    paragraphs: [UN-R131 5.2.2]
+    scenario: {{ego: {{speed: 33 m/s}}}}
+    requirements: [ECREQ-NO-IMPACT]
+"""
+FREQ = "functions.data_acquisition.activation.periodic.frequency"
+
+
+@pytest.mark.parametrize(("speed", "found"), [("33 m/s", "17 Hz"), ("34 m/s", None)])
+def test_optimize_method_exact_judges_the_cases_by_their_monte_carlo(tmp_path, speed, found) -> None:
+    """The exact bisection decides ECREQ-2 alone; the test case is judged at the found value
+    (17 Hz). At 33 m/s it passes there; at 34 m/s it fails at every frequency, so the search
+    is repeated with the Monte Carlo and, like the Monte Carlo search, finds nothing."""
+    model = tmp_path / "high.yaml"
+    model.write_text(HIGH_SPEED, encoding="utf-8")
+    sets = {"test_cases.HIGH.scenario.ego.speed": speed}
+    values = candidates("10Hz..20Hz", "1Hz")
+    kw = dict(goal="min", runs=300, max_runs=600, seed=3, jobs=1, base_overrides=sets)
+    seen = []
+    exact = optimize(str(model), FREQ, values, method="exact", on_point=lambda v, r: seen.append((v.text, r)), **kw)
+    assert (exact.found.text if exact.found else None) == found
+    assert seen[0][1].runs == 0  # the exact probabilities bisect
+    confirm = next(r for _, r in seen if r.runs > 0)  # then the Monte Carlo at the found value
+    assert confirm.configuration.values[0][1].text == "17 Hz"
+    assert [c.id for c in confirm.cases] == ["HIGH"] and confirm.verdict == ("pass" if found else "fail")
+    if found is None:  # repeated with the Monte Carlo: the same search as method mc
+        mc = optimize(str(model), FREQ, values, method="mc", **kw)
+        assert mc.found is None and exact.boundary == mc.boundary
+        assert "every ECREQ and every test case" in exact.statement()
