@@ -3,7 +3,10 @@
 Each case (``test_cases:`` of the model, :class:`aebcheck.model.types.TestCase`) is the
 model on the case's scenario (:func:`aebcheck.model.types.case_model`), simulated with the
 same runs and seed; its requirements are evaluated and decided as the model's own are
-(:mod:`aebcheck.analysis.verdicts`). Semantics: ``docs/results-format.md``, "Test matrix".
+(:mod:`aebcheck.analysis.verdicts`), and each of them that does not pass gets the case's
+counterexample (:mod:`aebcheck.analysis.counterexample`). ``sweep`` and ``optimize`` judge
+every point's cases with :func:`judge_case` too (``aebcheck.levers.sweep``). Semantics:
+``docs/results-format.md``, "Test matrix".
 """
 
 from __future__ import annotations
