@@ -20,7 +20,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import contextlib
 import dataclasses
-from collections.abc import Callable, Generator, Mapping
+from collections.abc import Callable, Generator, Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -292,8 +292,9 @@ def execute_sweep(
     results: list[ConfigurationResult] = []
     own = local_executor(jobs) if executor is None and jobs != 1 else None
     pool = own if own is not None else executor
-    # every configuration's model, then its test cases' (one flat queue keeps the workers busy)
-    simulated = tuple(m for model in plan.models for m in members(model))
+    # every configuration's model, then its test cases' (one flat queue keeps the workers busy;
+    # built lazily, so a large grid holds no case models beyond the one queued ahead)
+    simulated = (m for model in plan.models for m in members(model))
     try:
         with (
             interrupt.deferred_sigint(),
@@ -316,22 +317,26 @@ def execute_sweep(
 
 
 def _batches(
-    models: tuple[Model, ...], runs: int, seed: int, pool: cf.Executor | None, jobs: int | None, chunk_size: int | None
+    models: Iterable[Model], runs: int, seed: int, pool: cf.Executor | None, jobs: int | None, chunk_size: int | None
 ) -> Generator[Batch, None, None]:
-    """Each model's batch, in order. With a pool the next model's first chunks are
-    queued before this one's are collected; closing the generator cancels them."""
+    """Each model's batch, in order (``models`` is read lazily, one ahead). With a pool the
+    next model's first chunks are queued before this one's are collected; closing the
+    generator cancels them."""
     if pool is None:
         for model in models:
             yield simulate(model, runs, seed, jobs=1, chunk_size=chunk_size)
         return
+    queue = iter(models)
+    following = next(queue, None)
     ahead: PendingBatch | None = None
     try:
-        for k, model in enumerate(models):
-            current = ahead or submit_batch(model, runs, seed, pool, jobs=jobs, chunk_size=chunk_size)
+        while following is not None:
+            current = ahead or submit_batch(following, runs, seed, pool, jobs=jobs, chunk_size=chunk_size)
+            following = next(queue, None)
             ahead = (
-                submit_batch(models[k + 1], runs, seed, pool, jobs=jobs, chunk_size=chunk_size)
-                if k + 1 < len(models)
-                else None
+                None
+                if following is None
+                else submit_batch(following, runs, seed, pool, jobs=jobs, chunk_size=chunk_size)
             )
             yield current.collect()
     finally:
