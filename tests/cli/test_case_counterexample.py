@@ -99,3 +99,14 @@ def test_replay_of_an_unknown_case_is_a_usage_error(tmp_path: Path) -> None:
     baseline = str(ROOT / "models" / "aeb_highway_baseline.yaml")
     res = invoke("replay", baseline, "--case", "S-40", "--run", "0")
     assert res.exit_code == 2 and "has no test_cases" in res.stderr
+
+
+def test_report_renders_the_case_counterexamples_from_results_json_alone(ran, tmp_path: Path) -> None:
+    _, out, _ = ran
+    again = tmp_path / "again"
+    res = invoke("report", str(out / "results.json"), "--out", str(again))
+    assert res.exit_code == 0, res.output
+    name = "figures/case-high-req-ecreq-no-impact-counterexample.svg"
+    assert (again / name).read_bytes() == (out / name).read_bytes()
+    md = (again / "dossier.md").read_text(encoding="utf-8").replace(str(again), "OUT")
+    assert md == (out / "dossier.md").read_text(encoding="utf-8").replace(str(out), "OUT")
