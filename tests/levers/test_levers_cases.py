@@ -192,3 +192,11 @@ def test_optimize_method_exact_judges_the_cases_by_their_monte_carlo(tmp_path, s
         mc = optimize(str(model), FREQ, values, method="mc", **kw)
         assert mc.found is None and exact.boundary == mc.boundary
         assert "every ECREQ and every test case" in exact.statement()
+
+
+def test_the_packaged_sweep_schema_is_the_committed_one() -> None:
+    """``aebcheck schema --sweep|--optimize`` prints the packaged copy: it must hold the test
+    matrix keys as schemas/ does."""
+    packaged = ROOT / "aebcheck" / "data" / "sweep.schema.json"
+    assert packaged.read_bytes() == (ROOT / "schemas" / "sweep.schema.json").read_bytes()
+    assert "failing_test_cases" in SCHEMA["$defs"]
