@@ -84,7 +84,9 @@ def print_optimum(opt, view: Console) -> None:
         view.print(evidence_table(opt, f"Evidence ({opt.path})"))
     view.print(
         f"evaluations: {opt.evaluations} ({sum(1 for p in b.points if p.runs == 0)} exact), runs simulated: "
-        f"{opt.total_runs} (seed {opt.seed}, common random numbers)",
+        f"{opt.total_runs}"
+        + (f" (the model and its {len(opt.test_cases)} test cases)" if opt.test_cases else "")
+        + f" (seed {opt.seed}, common random numbers)",
         highlight=False,
     )
     if b.monotone:

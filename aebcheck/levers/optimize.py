@@ -83,7 +83,8 @@ class Optimum:
 
     @property
     def total_runs(self) -> int:
-        return sum(p.runs for p in self.boundary.points)
+        """Runs simulated: each point's runs, for the model and for each of its test cases."""
+        return sum(p.runs for p in self.boundary.points) * (1 + len(self.test_cases))
 
     def statement(self) -> str:
         """One sentence for the terminal and the report."""

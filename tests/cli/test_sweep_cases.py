@@ -76,6 +76,8 @@ def test_optimize_searches_until_every_case_passes(tmp_path: Path) -> None:
     assert "170 m (it fails at 140 m)" in res.stdout
     assert "test cases not passing: HIGH" in res.stderr
     assert "test case HIGH: ECREQ-NO-IMPACT" in res.stdout  # the evidence table has the cases' rows
+    # 4 points of 120 runs, each for the model and its two cases
+    assert "runs simulated: 1440 (the model and its 2 test cases)" in res.stdout
     doc = json.loads((tmp_path / "opt.json").read_text(encoding="utf-8"))
     jsonschema.validate(doc, SCHEMA)
     assert doc["result"]["found"] == "170 m" and doc["test_cases"] == ["LOW", "HIGH"]
