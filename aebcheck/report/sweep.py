@@ -194,8 +194,19 @@ def _axis(lever: Mapping[str, Any]) -> tuple[str, dict[str, float]]:
     return lever["unit"], {v["text"]: v["si"] for v in lever["values"]}
 
 
+def _points(configurations: Sequence[Mapping[str, Any]], rid: str) -> list[dict[str, Any]]:
+    """Requirement ``rid``'s rate, interval and verdict at each configuration, at the
+    position ``x`` that :func:`figures` gives the configuration on the lever's axis."""
+    out = []
+    for c in configurations:
+        d = next(r for r in c["requirements"] if r["id"] == rid)
+        out.append({"x": c["x"], "rate": d["violation_rate"], "interval": d["interval"], "verdict": d["verdict"]})
+    return out
+
+
 def figures(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
-    """One figure per requirement; one series per combination of the other levers."""
+    """One figure per requirement; one series per combination of the other levers (for a
+    model with a test matrix, and a requirement that judges test cases, one more per case)."""
     levers = doc["levers"]
     k = _x_lever(levers)
     xl = levers[k]
@@ -208,22 +219,25 @@ def figures(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
     unit = f" [{shown_unit}]" if shown_unit else ""
     out = []
     for req in doc["requirements"]:
+        # a model with a test matrix: beside the model's own, a series per case the requirement judges
+        cases = [c["id"] for c in doc.get("test_cases", []) if req["id"] in c["requirements"]]
         series = []
         for combo in itertools.product(*([v["text"] for v in lv["values"]] for lv in others)):
             fixed = dict(zip((lv["path"] for lv in others), combo, strict=True))
-            pts = []
-            for c in doc["configurations"]:
-                if all(c["values"][p] == v for p, v in fixed.items()):
-                    d = next(r for r in c["requirements"] if r["id"] == req["id"])
-                    pts.append(
-                        {
-                            "x": position[c["values"][xl["path"]]],
-                            "rate": d["violation_rate"],
-                            "interval": d["interval"],
-                            "verdict": d["verdict"],
-                        }
-                    )
-            series.append({"label": ", ".join(f"{p.rsplit('.', 1)[-1]}={v}" for p, v in fixed.items()), "points": pts})
+            label = ", ".join(f"{p.rsplit('.', 1)[-1]}={v}" for p, v in fixed.items())
+            chosen = [
+                {**c, "x": position[c["values"][xl["path"]]]}
+                for c in doc["configurations"]
+                if all(c["values"][p] == v for p, v in fixed.items())
+            ]
+            series.append({"label": label or ("model" if cases else ""), "points": _points(chosen, req["id"])})
+            for case in cases:
+                entries = [
+                    {**c, "requirements": next(k for k in c["test_cases"] if k["id"] == case)["requirements"]}
+                    for c in chosen
+                ]
+                name = f"test case {case}" + (f", {label}" if label else "")
+                series.append({"label": name, "points": _points(entries, req["id"])})
         title = f"{req['id']}: violation rate against {xl['path']}"
         out.append(
             {

@@ -62,6 +62,10 @@ def test_sweep_json_and_dossier_show_the_failing_cases(swept) -> None:
     row = next(line for line in md.splitlines() if line.startswith("| 110m |") and "ECREQ-NO-IMPACT" in line)
     assert "**✘ fail** ECREQ-NO-IMPACT" in row
     assert (out / "figures" / "sweep-test-matrix.svg").is_file()
+    # the figure of a requirement that judges the cases has a series per case beside the model's
+    figure = (out / "figures" / "sweep-req-ecreq-no-impact.svg").read_text(encoding="utf-8")
+    assert ">model<" in figure and ">test case LOW<" in figure and ">test case HIGH<" in figure
+    assert "test case" not in (out / "figures" / "sweep-req-ecreq-1-1.svg").read_text(encoding="utf-8")
     html = (out / "sweep.html").read_text(encoding="utf-8")
     assert 'id="sec-matrix"' in html and html.count("<svg") == len(doc["requirements"]) + 1
 
