@@ -15,7 +15,7 @@ from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.analytic.resources import with_analytic
 from aebcheck.analysis.counterexample import Counterexample, counterexample
 from aebcheck.analysis.evaluate import Evaluation, constraint_of, evaluate_model
-from aebcheck.analysis.methods import DEFAULT_METHOD, Method, MethodDecision, exact_decision, uses_exact, verdict_of
+from aebcheck.analysis.methods import DEFAULT_METHOD, Method, MethodDecision, exact_decides, exact_decision, verdict_of
 from aebcheck.analysis.resources import resource_report
 from aebcheck.analysis.results import (
     FORMAT,
@@ -317,16 +317,19 @@ def _decisions(
     rare: Mapping[str, MethodDecision],
 ) -> dict[str, MethodDecision]:
     """Per requirement, the evidence that decides it when not the plain Monte Carlo: its
-    exact probability where ``method`` lets it (:func:`uses_exact`) and it decides (its
-    interval does not contain the limit), else its importance-sampling decision if any."""
+    exact probability where ``method`` lets it (:func:`exact_decides`: it decides, and
+    under ``auto`` the Monte Carlo cannot and the two agree), else its
+    importance-sampling decision if any."""
     agrees = {c.requirement: c.agrees for c in checks}
     out: dict[str, MethodDecision] = {}
     for c in analytic.constraints if analytic is not None else ():
         p = c.probability
-        if p is not None and c.requirement in mc and uses_exact(method, agrees.get(c.requirement, False)):
-            d = exact_decision(float(p.value), float(p.error_bound), mc[c.requirement].verdict)
-            if verdict_of(d, mc[c.requirement].max_violation_rate) != "inconclusive":  # else the others decide
-                out[c.requirement] = d
+        if p is None or c.requirement not in mc:
+            continue
+        m = mc[c.requirement]
+        d = exact_decision(float(p.value), float(p.error_bound), m.verdict)
+        if exact_decides(method, agrees.get(c.requirement, False), verdict_of(d, m.max_violation_rate), m.verdict):
+            out[c.requirement] = d
     for rid, decision in rare.items():
         if rid in mc:
             out.setdefault(rid, dataclasses.replace(decision, monte_carlo=mc[rid].verdict))

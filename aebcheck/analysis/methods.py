@@ -1,13 +1,18 @@
 """Which evidence decides a requirement's verdict (``run --method``, docs/statistics.md, "Methods").
 
-* ``mc`` (the default): the Monte Carlo's Clopper-Pearson verdict decides every
-  requirement, as before this option existed; results.json has no ``decision``.
+* ``mc``: the Monte Carlo's Clopper-Pearson verdict decides every requirement, as
+  before this option existed; results.json has no ``decision``.
 * ``exact``: where the analytic evaluation gives an exact violation probability
   ``P`` with a quadrature error bound ``e``, the verdict is read from the interval
   ``[P - e, P + e]``; elsewhere the Monte Carlo decides.
-* ``auto``: as ``exact``, but only where the exact value agrees with the Monte Carlo
-  (the cross-check, :func:`aebcheck.analysis.assemble.crosscheck`): a disagreement
-  means an assumption of the integration does not hold, and the Monte Carlo decides.
+* ``auto`` (the default): the exact value decides where the Monte Carlo cannot (its
+  verdict inconclusive, the rare-event case) and the two agree (the cross-check,
+  :func:`aebcheck.analysis.assemble.crosscheck`; a disagreement means an assumption of
+  the integration does not hold). A conclusive Monte Carlo verdict is kept, so that a
+  model run before the option existed keeps its results.json byte for byte; where the
+  exact value would give another verdict (a zero tolerance the runs did not happen to
+  violate, or an exact value between the 95 % and the 99.9 % bound), the terminal says
+  so (:func:`overruled`) and ``exact`` decides by it.
 
 Importance sampling (``run --rare``) decides, when trustworthy, the requirements that
 no exact value decides (:mod:`aebcheck.analysis.rare`). The Monte Carlo always runs at
@@ -24,8 +29,9 @@ from aebcheck.analysis.stats import Verdict
 
 Method = Literal["auto", "exact", "mc"]
 METHODS: tuple[Method, ...] = ("auto", "exact", "mc")
-#: an unchanged model run as before gives the same results.json (docs/statistics.md)
-DEFAULT_METHOD: Method = "mc"
+#: exact-first verdicts, and an unchanged model run as before gives the same
+#: results.json (docs/statistics.md, "Methods")
+DEFAULT_METHOD: Method = "auto"
 #: ``MethodDecision.method`` of the two methods beside the Monte Carlo
 EXACT, IMPORTANCE = "exact", "importance-sampling"
 
@@ -83,9 +89,26 @@ def verdict_of(decision: MethodDecision, max_violation_rate: float) -> Verdict:
     return interval_verdict(decision.interval, max_violation_rate)
 
 
-def uses_exact(method: Method, agrees: bool) -> bool:
-    """Does ``method`` let an exact probability decide, given its cross-check?"""
-    return method == "exact" or (method == "auto" and agrees)
+def exact_decides(method: Method, agrees: bool, exact: Verdict, monte_carlo: Verdict) -> bool:
+    """Does ``method`` let an exact probability whose verdict is ``exact`` decide a
+    requirement whose Monte Carlo says ``monte_carlo``, given their cross-check
+    (``agrees``)? Never when the exact value is inconclusive (the limit within its
+    error bound): the other methods decide then. ``auto`` only where the Monte Carlo
+    is inconclusive."""
+    if exact == "inconclusive":
+        return False
+    if method == "exact":
+        return True
+    return method == "auto" and agrees and monte_carlo == "inconclusive"
+
+
+def overruled(verdict: Verdict, exact: float, error_bound: float, max_violation_rate: float) -> Verdict | None:
+    """The verdict an exact probability ``exact`` +- ``error_bound`` would give where it
+    differs from the Monte Carlo's conclusive ``verdict`` that ``auto`` kept; None where
+    they agree (or either is inconclusive)."""
+    lo, hi = max(0.0, exact - error_bound), min(1.0, exact + error_bound)
+    other = interval_verdict((lo, hi), max_violation_rate)
+    return other if "inconclusive" not in (verdict, other) and other != verdict else None
 
 
 __all__ = [
@@ -95,8 +118,9 @@ __all__ = [
     "METHODS",
     "Method",
     "MethodDecision",
+    "exact_decides",
     "exact_decision",
     "interval_verdict",
-    "uses_exact",
+    "overruled",
     "verdict_of",
 ]

@@ -285,6 +285,17 @@ class Results:
         verdicts = [r.verdict for r in self.requirements] + [c.verdict for c in self.test_cases]
         return compliant(verdicts, allow_inconclusive)
 
+    def deciding_methods(self) -> tuple[str, ...]:
+        """The methods other than the plain Monte Carlo that decided a verdict
+        (``MethodDecision.method``, sorted; empty: the Monte Carlo decided every one)."""
+        return tuple(sorted({e.decision.method for e in self.requirements + self.budgets if e.decision is not None}))
+
+    def methods_stated(self) -> bool:
+        """Must the outputs state the method (``--method``, ``--rare``)? When it is not
+        the default or another method decided a verdict; else the Monte Carlo decided
+        everything, as before the option existed, and the outputs keep their bytes."""
+        return self.method != DEFAULT_METHOD or self.rare or bool(self.deciding_methods())
+
     def to_dict(self) -> dict[str, Any]:
         data: dict[str, Any] = _plain(self)
         if not data["separations"]:  # optional: results without it keep their bytes

@@ -56,7 +56,7 @@ def execute(
     err: Console | None = None,
     overrides: dict[str, str] | None = None,
     created: str | None = None,
-    method: Method = "mc",
+    method: Method = "auto",  # analysis.methods.DEFAULT_METHOD (not imported: a fast --help)
     rare: bool = False,
     executor: cf.Executor | None = None,
 ) -> Results | None:
@@ -259,11 +259,11 @@ def run(
     ),
     junit_prefix: str = typer.Option("", "--junit-prefix", metavar="TEXT", help=JUNIT_PREFIX_HELP),
     method: str = typer.Option(
-        "mc",
+        "auto",
         "--method",
-        help="Which evidence decides: mc (the Monte Carlo, the default: results as before), exact (an exact "
-        "probability where analyze gives one, +- its error bound) or auto (exact where it agrees with the "
-        "Monte Carlo). The Monte Carlo always runs as the cross-check.",
+        help="Which evidence decides: auto (an exact probability from analyze, +- its error bound, where the "
+        "Monte Carlo is inconclusive and agrees with it), exact (the exact probability wherever there is one) "
+        "or mc (the Monte Carlo alone). The Monte Carlo always runs as the cross-check.",
     ),
     rare: bool = typer.Option(
         False,
@@ -400,10 +400,24 @@ def _table(title: str, rows, caption: str | None = None, methods: bool = False, 
 
 def method_lines(results: Results) -> list[str]:
     """One line per entry that a method other than the plain Monte Carlo decided: the
-    deciding evidence and what the Monte Carlo alone says (its cross-check)."""
+    deciding evidence and what the Monte Carlo alone says (its cross-check); and a note
+    per conclusive Monte Carlo verdict that ``auto`` kept although its exact value (which
+    agrees with it) gives the other one (:func:`aebcheck.analysis.methods.overruled`)."""
+    from aebcheck.analysis.methods import overruled
+
+    checks = {c.requirement: c for c in results.crosscheck if c.agrees}
     lines = []
     for r in (*results.requirements, *results.budgets):
         d = r.decision
+        c = checks.get(r.id)
+        if d is None and c is not None and results.method == "auto":
+            other = overruled(r.verdict, c.exact, c.error_bound, r.max_violation_rate)
+            if other is not None:
+                lines.append(
+                    f"note: {r.id}: {r.verdict} by the Monte Carlo ({r.violations} of {r.runs} runs, limit "
+                    f"{r.max_violation_rate:g}); its exact probability {c.exact:.4g} +- {c.error_bound:.1e} gives "
+                    f"{other}, which --method exact decides by"
+                )
         if d is None:
             continue
         mc = f"the Monte Carlo alone: {d.monte_carlo}, {r.violations} of {r.runs} runs"
@@ -513,7 +527,8 @@ def print_results(results: Results, console: Console) -> None:
     if results.evidence is not None:  # aebcheck check: the rows are chain instances in recordings
         head = f"{results.model.name}: {results.runs} chain instances in {len(results.evidence.traces)} recorded traces"
     what = "Runs" if results.evidence is None else "Instances"
-    methods = results.method != "mc" or results.rare
+    # which evidence decided each verdict; a recording's instances are counted, never integrated
+    methods = results.evidence is None
     if methods:
         head += f", --method {results.method}" + (" --rare" if results.rare else "")
     console.print(_table(f"Requirements ({head})", results.requirements, methods=methods, what=what))

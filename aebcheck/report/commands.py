@@ -10,6 +10,8 @@ import time
 from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING, Any
 
+from aebcheck.analysis.methods import DEFAULT_METHOD
+
 if TYPE_CHECKING:
     from aebcheck.analysis.results import Results
 
@@ -43,7 +45,7 @@ def reproduce(results: Results, out_dir: str = "DIR", formats: Iterable[str] | N
         "--seed",
         str(results.seed),
         *_set_args(overrides),
-        *(["--method", results.method] if results.method != "mc" else []),
+        *(["--method", results.method] if results.method != DEFAULT_METHOD else []),
         *(["--rare"] if results.rare else []),
         "--out",
         out_dir,

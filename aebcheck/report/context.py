@@ -366,9 +366,9 @@ def _rate_row(e: RequirementResult) -> dict[str, Any]:
 
 def method_summary(results: Results) -> str:
     """How the verdicts were decided, for the summary ("" for the plain Monte Carlo alone)."""
-    if results.method == "mc" and not results.rare:
+    if not results.methods_stated():
         return ""
-    by = sorted({e.decision.method for e in results.requirements + results.budgets if e.decision is not None})
+    by = results.deciding_methods()
     methods = " and ".join(m.replace("-", " ") for m in by)
     return (
         f"--method {results.method}"

@@ -143,7 +143,7 @@ def properties(r: Results, allow_inconclusive: bool = False) -> list[tuple[str, 
         ("model_path", r.model.path),
         ("tool", f"{r.tool.name} {r.tool.version}"),
         ("allow_inconclusive", "true" if allow_inconclusive else "false"),
-        *((("method", r.method + (" --rare" if r.rare else "")),) if r.method != "mc" or r.rare else ()),
+        *((("method", r.method + (" --rare" if r.rare else "")),) if r.methods_stated() else ()),
     ]
     props += [(f"set:{path}", value) for path, value in sorted(r.model.overrides.items())]
     props += [(f"budget:{b.id}", f"{b.verdict}: {_message(b)}") for b in r.budgets]

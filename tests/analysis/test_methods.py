@@ -11,7 +11,7 @@ import pytest
 
 from aebcheck.analysis import Results, judge
 from aebcheck.analysis.assemble import analytic_data
-from aebcheck.analysis.methods import exact_decision, interval_verdict
+from aebcheck.analysis.methods import exact_decision, interval_verdict, overruled
 from aebcheck.model import load_model
 from aebcheck.sim import simulate
 
@@ -56,7 +56,7 @@ def _entry(results, rid):
 
 def test_exact_decides_what_the_monte_carlo_cannot(hz50):
     model, batch, analytic = hz50
-    mc = judge(model, batch, seed=7, analytic=analytic, created="2025-10-01T00:00:00Z")
+    mc = judge(model, batch, seed=7, analytic=analytic, created="2025-10-01T00:00:00Z", method="mc")
     ex = judge(model, batch, seed=7, analytic=analytic, created="2025-10-01T00:00:00Z", method="exact")
     # 0 violations in 600 runs cannot show a rate below 1e-6; the exact 9.05e-7 can
     assert _entry(mc, "ECREQ-2").verdict == "inconclusive" and _entry(mc, "ECREQ-2").decision is None
@@ -74,17 +74,53 @@ def test_exact_decides_what_the_monte_carlo_cannot(hz50):
     assert _entry(ex, "ECREQ-1.2").decision is None and _entry(ex, "DET-BUDGET").decision is None
 
 
-def test_mc_writes_no_new_key_and_exact_round_trips(hz50):
+def test_auto_lets_the_exact_value_decide_where_the_monte_carlo_cannot(hz50):
+    """The default ``auto``: a ``decision`` exactly where the Monte Carlo is inconclusive and
+    the exact value decides (ECREQ-2 at 600 runs); every conclusive Monte Carlo verdict is
+    kept, so a model the Monte Carlo decides keeps its results (tests/test_regenerate.py)."""
     model, batch, analytic = hz50
-    mc = judge(model, batch, seed=7, analytic=analytic, created="2025-10-01T00:00:00Z")
-    data = json.loads(mc.to_json())
+    opts = {"seed": 7, "analytic": analytic, "created": "2025-10-01T00:00:00Z"}
+    auto, ex, mc = (judge(model, batch, **opts, method=m) for m in ("auto", "exact", "mc"))
+    assert judge(model, batch, **opts) == auto  # auto is the default
+    assert all(c.agrees for c in auto.crosscheck) and len(auto.crosscheck) == 4
+    entries = lambda r: (*r.requirements, *r.budgets)  # noqa: E731
+    decided = {e.id for e in entries(auto) if e.decision is not None}
+    assert decided == {e.id for e in entries(mc) if e.verdict == "inconclusive"} & {
+        e.id for e in entries(ex) if e.decision is not None
+    }
+    assert decided == {"ECREQ-2"}
+    for a, e, m in zip(entries(auto), entries(ex), entries(mc), strict=True):
+        assert a.verdict == (e.verdict if a.id in decided else m.verdict)
+    data = json.loads(auto.to_json())  # the default writes neither key
     assert "method" not in data and "rare" not in data
-    assert all("decision" not in e for e in data["requirements"] + data["budgets"])
-    ex = judge(model, batch, seed=7, analytic=analytic, created="2025-10-01T00:00:00Z", method="auto")
-    text = ex.to_json()
-    assert json.loads(text)["method"] == "auto"
-    back = Results.from_json(text)  # schema and checks accept it, and nothing is lost
-    assert back == ex and back.to_json() == text
+
+
+def test_auto_keeps_a_zero_tolerance_the_runs_did_not_violate_and_exact_fails_it(hz50):
+    """ACQ-BUDGET (zero tolerance) at 50 Hz: no violation in 600 runs, the exact 1.8e-7:
+    the count passes it, ``auto`` keeps that (:func:`overruled` names the exact verdict),
+    ``exact`` fails it."""
+    model, batch, analytic = hz50
+    opts = {"seed": 7, "analytic": analytic, "created": "2025-10-01T00:00:00Z"}
+    auto, ex = judge(model, batch, **opts), judge(model, batch, **opts, method="exact")
+    a, e = _entry(auto, "ACQ-BUDGET"), _entry(ex, "ACQ-BUDGET")
+    assert a.verdict == "pass" and a.decision is None and a.violations == 0 and a.max_violation_rate == 0
+    assert e.verdict == "fail" and e.decision is not None and e.decision.monte_carlo == "pass"
+    c = next(c for c in auto.crosscheck if c.requirement == "ACQ-BUDGET")
+    assert 1.7e-7 < c.exact < 1.9e-7
+    assert overruled(a.verdict, c.exact, c.error_bound, 0.0) == "fail"
+    assert overruled("pass", 1e-3, 1e-15, 1e-2) is None and overruled("inconclusive", 0.5, 0.0, 0.1) is None
+
+
+def test_only_what_another_method_decided_adds_keys_and_they_round_trip(hz50):
+    model, batch, analytic = hz50
+    opts = {"seed": 7, "analytic": analytic, "created": "2025-10-01T00:00:00Z"}
+    assert json.loads(judge(model, batch, **opts, method="mc").to_json())["method"] == "mc"
+    for method in ("auto", "exact"):
+        r = judge(model, batch, **opts, method=method)
+        text = r.to_json()
+        assert json.loads(text).get("method") == (None if method == "auto" else method)
+        back = Results.from_json(text)  # schema and checks accept it, and nothing is lost
+        assert back == r and back.to_json() == text
 
 
 def test_auto_falls_back_to_the_monte_carlo_when_the_crosscheck_disagrees(hz50):

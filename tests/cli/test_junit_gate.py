@@ -33,19 +33,20 @@ def _failed(root):
     ("runs", "extra", "code"),
     [
         ("2000", [], 0),  # compliant, although the ACQ budget fails: no JUnit failure
-        ("300", [], 1),  # ECREQ-2 inconclusive: a failure of type Inconclusive
-        ("300", ["--allow-inconclusive"], 0),  # allowed: skipped, no failure
+        ("300", ["--method", "mc"], 1),  # ECREQ-2 inconclusive: a failure of type Inconclusive
+        ("300", ["--method", "mc", "--allow-inconclusive"], 0),  # allowed: skipped, no failure
+        ("300", [], 0),  # the default: ECREQ-2 passes by its exact 0.38 %, no failure
     ],
 )
 def test_junit_failures_are_the_requirements_that_fail_the_exit_code(tmp_path, runs, extra, code):
     exit_code, data, root = _run(tmp_path, "--runs", runs, *extra)
     assert exit_code == code
-    accepted = {"pass", "inconclusive"} if extra else {"pass"}
+    accepted = {"pass", "inconclusive"} if "--allow-inconclusive" in extra else {"pass"}
     failing = [r["id"] for r in data["requirements"] if r["verdict"] not in accepted]
     assert _failed(root) == failing and (code == 0) == (failing == [])
     assert root.get("failures") == str(len(failing)) and root.get("errors") == "0"
     assert [c.get("name") for c in root.iter("testcase")] == [r["id"] for r in data["requirements"]]
-    if code == 0 and not extra:
+    if runs == "2000":
         assert any(b["verdict"] == "fail" for b in data["budgets"])  # the case the issue reported
     if code == 1:
         assert {f.get("type") for f in root.iter("failure")} == {"Inconclusive"}
@@ -66,7 +67,7 @@ def test_a_bad_prefix_is_a_usage_error_before_simulating(tmp_path):
 
 
 def test_report_renders_the_junit_with_the_same_options(tmp_path):
-    _, _, _ = _run(tmp_path, "--runs", "300")
+    _, _, _ = _run(tmp_path, "--runs", "300", "--method", "mc")
     out = tmp_path / "again"
     res = CliRunner().invoke(
         app,

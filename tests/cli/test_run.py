@@ -94,12 +94,12 @@ def test_set_override_reaches_the_model(tmp_path):
 
 def test_inconclusive_exits_1_unless_allowed(tmp_path):
     out = tmp_path / "r.json"
-    res = run(HZ20, "--runs", "40", "--json", str(out), "-q")
+    res = run(HZ20, "--runs", "40", "--method", "mc", "--json", str(out), "-q")  # the default: exact decides
     data = json.loads(out.read_text(encoding="utf-8"))
     assert _by_id(data["requirements"])["ECREQ-2"]["verdict"] == "inconclusive"
     assert _by_id(data["requirements"])["ECREQ-2"]["runs_to_decide"] > 40
     assert res.exit_code == 1
-    assert run(HZ20, "--runs", "40", "--json", str(out), "-q", "--allow-inconclusive").exit_code == 0
+    assert run(HZ20, "--runs", "40", "--method", "mc", "--json", str(out), "-q", "--allow-inconclusive").exit_code == 0
 
 
 def test_bad_model_exits_2_with_positions(tmp_path):

@@ -34,27 +34,45 @@ def _ecreq2(path: Path) -> dict:
     return next(e for e in data["requirements"] if e["id"] == "ECREQ-2")
 
 
-def test_auto_decides_a_1e6_requirement_by_its_exact_probability(tmp_path):
-    res = run(BASELINE, *RARE, "--runs", "2000", "--jobs", "1", "--method", "auto", "--out", str(tmp_path / "d"))
+def test_the_default_decides_a_1e6_requirement_by_its_exact_probability(tmp_path):
+    """The issue's done-when command as written (the default ``--method auto``)."""
+    res = run(BASELINE, *RARE, "--runs", "2000", "--jobs", "1", "--out", str(tmp_path / "d"))
     assert res.exit_code == 0, res.output
     assert "--method auto" in res.stdout and "Decided by" in res.stdout
     assert "ECREQ-2: pass by the exact probability 9.053e-07" in res.stdout
     assert "the Monte Carlo alone: inconclusive, 0 of 2000 runs" in res.stdout
+    # the zero-tolerance ACQ-BUDGET: passed by the count, kept; its exact 1.8e-7 is named
+    assert "note: ACQ-BUDGET: pass by the Monte Carlo (0 of 2000 runs, limit 0); its exact probability 1.781e-07" in (
+        res.stdout
+    )
     e = _ecreq2(tmp_path / "d" / "results.json")
     assert e["verdict"] == "pass" and e["decision"]["method"] == "exact" and e["violations"] == 0
     junit = (tmp_path / "d" / "junit.xml").read_text(encoding="utf-8")
     assert '<property name="method" value="auto" />' in junit and "decided by the exact probability" in junit
     md = (tmp_path / "d" / "dossier.md").read_text(encoding="utf-8")
     assert "**Decided by** | the exact probability 0.00009053 %" in md
-    assert "--method auto --out" in md  # the Reproduce command repeats it
+    assert "max_violation_rate=1e-6 --out" in md  # the Reproduce command: the default needs no --method
 
 
-def test_the_default_mc_leaves_it_to_the_monte_carlo(tmp_path):
-    res = run(BASELINE, *RARE, "--runs", "2000", "--jobs", "1", "--json", str(tmp_path / "r.json"))
+def test_mc_leaves_it_to_the_monte_carlo_and_says_so(tmp_path):
+    res = run(BASELINE, *RARE, "--runs", "2000", "--jobs", "1", "--method", "mc", "--out", str(tmp_path / "d"))
     assert res.exit_code == 1, res.output  # 0 of 2000 runs cannot show <= 1e-6
-    e = _ecreq2(tmp_path / "r.json")
+    e = _ecreq2(tmp_path / "d" / "results.json")
     assert e["verdict"] == "inconclusive" and "decision" not in e
-    assert "Decided by" not in res.stdout
+    assert "--method mc" in res.stdout and "Decided by" in res.stdout and "exact probability" not in res.stdout
+    assert json.loads((tmp_path / "d" / "results.json").read_text(encoding="utf-8"))["method"] == "mc"
+    assert "--method mc --out" in (tmp_path / "d" / "dossier.md").read_text(encoding="utf-8")  # Reproduce repeats it
+
+
+def test_the_default_on_a_model_the_monte_carlo_decides_keeps_the_outputs_as_they_were(tmp_path):
+    """The 10 Hz case study: every exact value agrees with the Monte Carlo's verdict, so the
+    default cites the Monte Carlo everywhere and the outputs do not mention methods."""
+    res = run(BASELINE, "--runs", "10000", "--out", str(tmp_path / "d"))
+    assert res.exit_code == 1, res.output  # ECREQ-2 fails, as in the paper
+    data = json.loads((tmp_path / "d" / "results.json").read_text(encoding="utf-8"))
+    assert "method" not in data and all("decision" not in e for e in data["requirements"] + data["budgets"])
+    assert all(c["agrees"] for c in data["crosscheck"])
+    assert "method" not in (tmp_path / "d" / "junit.xml").read_text(encoding="utf-8")
 
 
 @pytest.mark.parametrize(
@@ -100,7 +118,7 @@ def test_rare_decides_by_importance_sampling_and_says_so(tmp_path, monkeypatch):
     monkeypatch.setattr(rare, "PILOT_RUNS", 300)  # the cross-entropy stages, cheaper than 1000 runs each
     # 500 biased runs give about +-8 %: a limit of 2e-6 leaves a margin that 1e-6 does not
     sets = [*RARE[:3], "requirements.ECREQ-2.acceptance.max_violation_rate=2e-6"]
-    res = run(BASELINE, *sets, "--runs", "500", "--jobs", "2", "--rare", "--out", str(tmp_path / "d"))
+    res = run(BASELINE, *sets, "--runs", "500", "--jobs", "2", "--method", "mc", "--rare", "--out", str(tmp_path / "d"))
     assert res.exit_code == 0, res.output
     assert "--method mc --rare" in res.stdout and "ECREQ-2: pass by importance sampling" in res.stdout
     e = _ecreq2(tmp_path / "d" / "results.json")

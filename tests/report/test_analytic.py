@@ -134,3 +134,18 @@ def test_formatting_helpers():
     assert limit(dataclasses.replace(bound, min_ns=800_000_000)) == "\u2265 800 ms"
     assert quantity_value(DerivedQuantity("t", "t", 0.09, "s", "", "")) == "90 ms"
     assert quantity_value(DerivedQuantity("s", "s", 121.44, "m", "", "")) == "121.44 m"
+
+
+def test_a_kept_monte_carlo_verdict_that_its_exact_value_contradicts_is_named():
+    """The committed 20 Hz dossier: WRN-BUDGET (zero tolerance) passes by the count, 0 of
+    10 000 runs, while its exact 4.8e-7 > 0 fails it; the default ``auto`` keeps the Monte
+    Carlo's conclusive verdict and the section says so. With ``--method mc`` it does not."""
+    results = Results.from_json((ROOT / "reports" / "aeb_highway_20hz" / "results.json").read_text(encoding="utf-8"))
+    section = analytic_section(results)
+    assert [(o["id"], o["entry"].verdict, o["exact_verdict"]) for o in section["overruled"]] == [
+        ("WRN-BUDGET", "pass", "fail")
+    ]
+    assert not section["decided"]
+    md = render_dossier(results, Path("."), ("md",))["dossier.md"].decode()
+    assert "WRN-BUDGET: pass by the simulation (0 of 10 000 runs violate, accepted 0 %), while its exact" in md
+    assert analytic_section(dataclasses.replace(results, method="mc"))["overruled"] == []
