@@ -2,8 +2,9 @@
 baseline (ECREQ-2, exact probability 9.05e-7) by the exact probability, by importance
 sampling and by plain Monte Carlo, side by side; and ``optimize --method exact``.
 
-* exact: the analytic evaluation of ECREQ-2 alone, and the whole ``aebcheck run --method
-  exact`` (which also simulates its Monte Carlo cross-check of --runs runs);
+* exact: the analytic evaluation of ECREQ-2 alone, the whole ``aebcheck run --method
+  exact`` (which also simulates its Monte Carlo cross-check of --runs runs), and the issue's
+  done-when command as written (the default ``--method auto``);
 * importance sampling: cross-entropy stages plus the final biased runs (``--runs``), and the
   whole ``aebcheck run --rare``;
 * plain Monte Carlo: the runs the Clopper-Pearson verdict needs at the exact rate (about 4e8)
@@ -89,6 +90,7 @@ def main() -> None:
     print(f"exact: P = {p.value:.4g} +- {p.error_bound:.1e} in {exact_s:.3f} s (ECREQ-2 alone)")
     jobs = ("--runs", str(args.runs), "--jobs", str(args.jobs))
     print(f"  aebcheck run --method exact --runs {args.runs}: {command('--method', 'exact', *jobs):.2f} s wall")
+    print(f"  aebcheck run (the default --method auto: the issue's done-when): {command(*jobs):.2f} s wall")
 
     start = time.perf_counter()
     est = importance_estimate(model, "ECREQ-2", args.seed, args.runs, jobs=args.jobs)
@@ -100,7 +102,10 @@ def main() -> None:
         f"{est.stages} cross-entropy stages + {args.runs} runs in {is_s:.2f} s on {args.jobs} workers "
         f"(contains the exact value: {lo <= p.value <= hi})"
     )
-    print(f"  aebcheck run --rare --runs {args.runs}: {command('--rare', *jobs):.2f} s wall")
+    # --method mc: under the default, ECREQ-2's exact value would decide before importance sampling
+    print(
+        f"  aebcheck run --method mc --rare --runs {args.runs}: {command('--method', 'mc', '--rare', *jobs):.2f} s wall"
+    )
 
     sample = 20_000
     start = time.perf_counter()
