@@ -10,7 +10,7 @@ format alike (``docs/traces.md``). No hand-written parser: the libraries read th
   the unit: ``time_ns``, ``time_us``, ``time_ms``, ``time_s`` (or ``time``/``t``/
   ``timestamp``: seconds).
 * MDF4: every numeric channel of every group (the master, time, channel skipped); the
-  samples of all channels merged by time.
+  samples of all channels merged by time, each channel streamed in fragments.
 * CAN (``.blf``, ``.asc``): every frame the DBC knows is decoded; each signal of the
   message is a sample at the frame's timestamp (seconds in the log). Frames the DBC does
   not know are counted (type ``CAN``) and skipped.
@@ -21,9 +21,11 @@ the frame's number); in MDF4 each channel is ordered by its master channel.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import hashlib
 import heapq
+import io
 import math
 from collections.abc import Iterator
 from decimal import Decimal, InvalidOperation
@@ -143,10 +145,19 @@ class CsvReader(_Series):
                 yield self._event(time, signal, value, line)
 
 
+#: bytes of a channel group's records that asammdf reads at a time (``read_fragment_size``):
+#: a channel is streamed in fragments of at most this many bytes of its group's records
+MDF_FRAGMENT_BYTES = 1 << 20
+
+
 class MdfReader(_Series):
-    """An ASAM MDF4 (or MDF3) measurement file through asammdf."""
+    """An ASAM MDF4 (or MDF3) measurement file through asammdf, streamed: each numeric
+    channel is read fragment by fragment (:data:`MDF_FRAGMENT_BYTES` of its group's
+    records, ``MDF.iter_get``) and the channels are merged by time, so at most one
+    fragment per channel is held, whatever the file's length."""
 
     format = "MDF4"
+    fragment_bytes = MDF_FRAGMENT_BYTES
 
     def __iter__(self) -> Iterator[BtfEvent]:
         try:
@@ -157,22 +168,46 @@ class MdfReader(_Series):
             raise TraceError(self.display, 0, "cannot read the trace: no such file")
         try:
             mdf = MDF(str(self.path))
+            mdf.configure(read_fragment_size=self.fragment_bytes)
+            # the non-master channels of every group, in the file's order (as MDF.iter_channels)
+            channels = [
+                (group, index)
+                for virtual in mdf.virtual_groups
+                for group, indexes in mdf.included_channels(virtual)[virtual].items()
+                for index in indexes
+            ]
         except Exception as exc:  # noqa: BLE001 - asammdf raises many kinds for a file it cannot read
             raise TraceError(self.display, 0, f"not an MDF file asammdf can read: {exc}") from None
         try:
-            streams = []
-            for k, sig in enumerate(mdf.iter_channels()):
-                if sig.samples.dtype.kind not in "biuf" or sig.samples.ndim != 1:
-                    self.skipped["non-numeric channel"] = self.skipped.get("non-numeric channel", 0) + 1
-                    continue
-                times = [_seconds_ns(float(t)) for t in sig.timestamps]
-                values = [float(v) for v in sig.samples]
-                streams.append([(t, k, sig.name, v) for t, v in zip(times, values, strict=True) if math.isfinite(v)])
+            streams = [self._channel(mdf, k, group, index) for k, (group, index) in enumerate(channels)]
+            for time, _, name, value in heapq.merge(*streams):
+                yield self._event(time, name, value, 0)
         finally:
             mdf.close()
-        for time, _, name, value in heapq.merge(*streams):
-            yield self._event(time, name, value, 0)
         self.sha256 = _file_sha256(self.path)
+
+    def _channel(self, mdf: Any, k: int, group: int, index: int) -> Iterator[tuple[int, int, str, float]]:
+        """The finite samples of channel ``index`` of ``group`` as ``(ns, k, name, value)``,
+        fragment by fragment; a non-numeric channel is counted as skipped and yields none."""
+        try:
+            fragments = mdf.iter_get(group=group, index=index)
+            while True:
+                # asammdf 8.8 prints its read rate to stdout when a fragment waits > 10 s: not ours to show
+                with contextlib.redirect_stdout(io.StringIO()):
+                    sig = next(fragments, None)
+                if sig is None:
+                    return
+                if sig.samples.dtype.kind not in "biuf" or sig.samples.ndim != 1:
+                    self.skipped["non-numeric channel"] = self.skipped.get("non-numeric channel", 0) + 1
+                    return
+                for t, v in zip(sig.timestamps.tolist(), sig.samples.tolist(), strict=True):
+                    value = float(v)
+                    if math.isfinite(value):
+                        yield _seconds_ns(float(t)), k, sig.name, value
+        except TraceError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - a damaged data block surfaces while it is read
+            raise TraceError(self.display, 0, f"cannot read channel {index} of group {group}: {exc}") from None
 
 
 class CanReader(_Series):

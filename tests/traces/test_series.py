@@ -125,6 +125,69 @@ def test_an_mdf4_file_without_a_mapped_channel_names_it_and_those_present(tmp_pa
     assert "the traces have SIG: EgoSpeed, FCW_Active, ObjectDistance" in res.stderr
 
 
+def _two_group_mdf(asammdf, path: Path, n: int) -> None:
+    """Two channel groups on different time bases (one with a NaN and a non-numeric
+    channel), so that the merge interleaves groups and the fragments cut both."""
+    t1 = np.arange(n) * 0.01
+    t2 = np.arange(n // 3) * 0.03 + 0.005
+    mdf = asammdf.MDF(version="4.10")
+    a = np.sin(t1) * 100.0
+    a[7] = np.nan  # not finite: skipped
+    mdf.append([asammdf.Signal(a, t1, name="A"), asammdf.Signal(np.arange(n, dtype=np.int32), t1, name="B")])
+    text = np.array([b"x%05d" % i for i in range(n // 3)])
+    mdf.append([asammdf.Signal(np.cos(t2), t2, name="C"), asammdf.Signal(text, t2, name="Label", encoding="utf-8")])
+    mdf.save(path, overwrite=True)
+    mdf.close()
+
+
+def _whole_file_oracle(asammdf, path: Path) -> list[tuple[int, str, float]]:
+    """The events as the file read whole gives them (every channel loaded at once)."""
+    import heapq
+
+    from aebcheck.traces.series import _seconds_ns
+
+    mdf = asammdf.MDF(str(path))
+    streams = []
+    for k, sig in enumerate(mdf.iter_channels()):
+        if sig.samples.dtype.kind in "biuf":
+            rows = zip(sig.timestamps.tolist(), sig.samples.tolist(), strict=True)
+            streams.append([(_seconds_ns(t), k, sig.name, float(v)) for t, v in rows if np.isfinite(v)])
+    mdf.close()
+    return [(t, name, v) for t, _, name, v in heapq.merge(*streams)]
+
+
+def test_an_mdf4_file_is_streamed_in_fragments_with_the_events_of_the_whole_file(tmp_path, monkeypatch, capsys):
+    asammdf = extra("asammdf")
+    from aebcheck.traces.series import MdfReader
+
+    path = tmp_path / "two_groups.mf4"
+    _two_group_mdf(asammdf, path, 30_000)
+    want = _whole_file_oracle(asammdf, path)
+    assert len(want) == 30_000 - 1 + 30_000 + 10_000
+    fragments = []
+    original = asammdf.MDF.iter_get
+
+    def counted(self, *args, **kwargs):
+        for sig in original(self, *args, **kwargs):
+            fragments.append(len(sig.samples))
+            yield sig
+
+    monkeypatch.setattr(asammdf.MDF, "iter_get", counted)
+    # asammdf 8.8 prints its read rate when > 10 s pass between two fragments (it imports
+    # time.perf_counter when it reads): make every gap 20 s
+    import time
+
+    clock = iter(range(0, 10**9, 20))
+    monkeypatch.setattr(time, "perf_counter", lambda: float(next(clock)))
+    reader = MdfReader(path)
+    reader.fragment_bytes = 64 * 1024  # each group's records span several fragments
+    got = [(e.time, e.target, float(e.note)) for e in reader]
+    assert got == want
+    assert reader.skipped == {"non-numeric channel": 1} and reader.events == len(want)
+    assert len(fragments) > 6 and max(fragments) < 30_000  # read in pieces, never a whole channel
+    assert capsys.readouterr().out == ""  # nothing of asammdf's on our stdout
+
+
 def _wide_csv(path: Path, rec: dict[str, np.ndarray]) -> None:
     names = ["ObjectDistance", "EgoSpeed", "FCW_Active", "BrakePressure"]
     lines = ["time_s," + ",".join(names)]
