@@ -2,7 +2,9 @@
 cross-entropy method (``run --rare``; docs/statistics.md, "Importance sampling").
 
 The biased runs come from :mod:`aebcheck.sim.rare` (a tilt of the log-odds of the
-behaviors' Bernoulli draws, one parameter per bin of the nominal probability). With ``n``
+behaviors' Bernoulli draws, one parameter per bin of the nominal probability; part
+probabilities of the random phases; the laws of the execution times drawn in the
+requirement's window). With ``n``
 biased runs, likelihood ratios ``W_i`` (nominal over biased) and violation indicators
 ``I_i``, ``Y_i = W_i I_i`` are independent with mean ``P`` (the nominal violation
 probability), so ``P^ = mean(Y)`` is unbiased and, by the central limit theorem,
@@ -28,8 +30,23 @@ from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.evaluate import evaluate_model
 from aebcheck.analysis.methods import IMPORTANCE, Method, MethodDecision
 from aebcheck.analysis.verdicts import decides
+from aebcheck.model import resources as res
+from aebcheck.model.constraints import kind_of
 from aebcheck.model.types import Model
-from aebcheck.sim.rare import EDGES, NOMINAL, PHASE_BINS, Tilt, WeightedBatch, simulate_tilted, stage_seed
+from aebcheck.model.units import format_ns
+from aebcheck.sim.rare import (
+    EDGES,
+    NOMINAL,
+    PHASE_BINS,
+    Tilt,
+    WeightedBatch,
+    Window,
+    execution_streams,
+    nominal_law,
+    simulate_tilted,
+    stage_seed,
+    window_of,
+)
 from aebcheck.sim.run import plan_for
 
 #: pilot runs per cross-entropy stage
@@ -51,6 +68,10 @@ MIN_BIN_DRAWS = 10.0
 #: quarter as likely as uniform (so a phase's likelihood ratio stays below 4)
 MIN_PHASE_RUNS = 50.0
 PHASE_FLOOR = 0.25 / PHASE_BINS
+#: an empirical execution time's value keeps at least this share of its nominal probability
+#: (so its factor p_i / q_i stays below about 5); on a ladder step (too few violations) every
+#: execution time's law moves halfway to uniform (over an empirical time's possible values)
+EMPIRICAL_FLOOR = 0.25
 #: the final runs' stage (its seed, :func:`aebcheck.sim.rare.stage_seed`)
 FINAL_STAGE = 1 << 16
 #: below these, the normal interval of the weighted mean is not trusted and the estimate
@@ -92,11 +113,13 @@ def weighted_interval(y: np.ndarray, confidence: float) -> tuple[float, tuple[fl
     return est, (max(0.0, est - z * se), min(1.0, est + z * se)), ess
 
 
-def ce_update(wb: WeightedBatch, violated: np.ndarray, tilt: Tilt) -> Tilt:
+def ce_update(wb: WeightedBatch, violated: np.ndarray, tilt: Tilt, least: Floors | None = None) -> Tilt:
     """The cross-entropy update of ``tilt`` from biased runs ``wb``: per bin the ``theta``
     with ``sum_j W_j sigmoid(logit p_j - theta) = sum_j W_j x_j`` over the biased draws
     ``(p_j, x_j)`` of the violating runs, ``W_j`` their run's likelihood ratio (scaled: the
-    condition is homogeneous in W); a bin without such draws keeps its tilt."""
+    condition is homogeneous in W); a bin without such draws keeps its tilt. The phases'
+    and the execution times' laws: :func:`_phase_update`, :func:`_execution_update` (with
+    the floors ``least``, :func:`floors`)."""
     runs = np.flatnonzero(violated)
     if runs.size == 0:
         return tilt
@@ -120,7 +143,8 @@ def ce_update(wb: WeightedBatch, violated: np.ndarray, tilt: Tilt) -> Tilt:
             else:
                 hi = mid
         thetas[b] = SMOOTHING * 0.5 * (lo + hi) + (1.0 - SMOOTHING) * thetas[b]
-    return Tilt(tilt.edges, tuple(thetas), _phase_update(wb.parts[runs], w, tilt))
+    executions = _execution_update(wb, runs, w, tilt, least or {})
+    return Tilt(tilt.edges, tuple(thetas), _phase_update(wb.parts[runs], w, tilt), executions, tilt.window)
 
 
 def _phase_update(parts: np.ndarray, w: np.ndarray, tilt: Tilt) -> tuple[tuple[float, ...], ...]:
@@ -140,6 +164,90 @@ def _phase_update(parts: np.ndarray, w: np.ndarray, tilt: Tilt) -> tuple[tuple[f
     return tuple(out)
 
 
+#: per execution-time stream, the floor of its law (:func:`floors`)
+Floors = dict[tuple[int, int], tuple[float, ...]]
+
+
+def floors(model: Model) -> Floors:
+    """The least probability of each category of each execution-time stream's law: a
+    uniform time's parts :data:`PHASE_FLOOR`, an empirical time's values
+    :data:`EMPIRICAL_FLOOR` of their nominal probability."""
+    uniform = (PHASE_FLOOR,) * PHASE_BINS
+    return {
+        key: tuple(EMPIRICAL_FLOOR * p for p in nominal_law(e)) if isinstance(e, res.Empirical) else uniform
+        for key, e, _ in execution_streams(plan_for(model))
+    }
+
+
+def _execution_update(
+    wb: WeightedBatch, runs: np.ndarray, w: np.ndarray, tilt: Tilt, least: Floors
+) -> tuple[tuple[tuple[int, int], tuple[float, ...]], ...]:
+    """The cross-entropy update of the execution times' laws: per stream, the weighted
+    frequencies of the categories (uniform: parts; empirical: values) of its biased draws in
+    the violating ``runs`` (weights ``w``, one per run, each draw counted: the
+    maximum-likelihood estimate of a categorical law from the runs' draws), smoothed, at
+    least ``least[stream]`` each (:func:`floors`); kept while the effective number of
+    violating runs with a draw of the stream is below :data:`MIN_PHASE_RUNS`."""
+    if not tilt.executions:
+        return ()
+    starts, stops = wb.exec_offsets[runs], wb.exec_offsets[runs + 1]
+    take = np.concatenate([np.arange(a, b) for a, b in zip(starts, stops, strict=True)])
+    slot, cat, wj = wb.exec_slot[take], wb.exec_cat[take], np.repeat(w, stops - starts)
+    run_of = np.repeat(np.arange(runs.size), stops - starts)
+    out = []
+    for s, (key, old) in enumerate(tilt.executions):
+        sel = slot == s
+        per_run = w[np.unique(run_of[sel])]
+        if not sel.any() or float(per_run.sum()) ** 2 < MIN_PHASE_RUNS * float((per_run * per_run).sum()):
+            out.append((key, old))
+            continue
+        freq = np.bincount(cat[sel], weights=wj[sel], minlength=len(old)) / float(wj[sel].sum())
+        mix = np.maximum(SMOOTHING * freq + (1.0 - SMOOTHING) * np.array(old), np.array(least[key]))
+        out.append((key, tuple(float(x) for x in mix / mix.sum())))
+    return tuple(out)
+
+
+def _ladder(tilt: Tilt, used: set[int]) -> Tilt | None:
+    """The next tilt when too few pilot runs violate: the tilt of each bin that draws
+    raised by :data:`LADDER` (at most :data:`MAX_THETA`), every execution time's law halfway
+    to uniform over the categories it can draw; None when neither moves any more."""
+    thetas = tuple(min(MAX_THETA, th + LADDER) if b in used else th for b, th in enumerate(tilt.thetas))
+    executions = []
+    for key, law in tilt.executions:
+        support = [q > 0 for q in law]
+        flat = 1.0 / sum(support)
+        executions.append((key, tuple(0.5 * q + 0.5 * flat if on else 0.0 for q, on in zip(law, support, strict=True))))
+    pairs = zip(executions, tilt.executions, strict=True)
+    moved = any(a != b for a, b in zip(thetas, tilt.thetas, strict=True)) or any(
+        abs(a - b) > 1e-3 for (_, new), (_, old) in pairs for a, b in zip(new, old, strict=True)
+    )
+    return Tilt(tilt.edges, thetas, tilt.phases, tuple(executions), tilt.window) if moved else None
+
+
+def requirement_window(model: Model, rid: str) -> Window | None:
+    """The window of ``rid`` (:func:`aebcheck.sim.rare.window_of`): from its ``from`` step
+    to its ``to`` step, or from the run's start to its one step, or the whole run."""
+    c = model.requirement(rid).constraint
+    kind = kind_of(c)
+    steps = dict(zip(kind.step_fields, kind.steps(c), strict=True))
+    if "from" in steps and "to" in steps:
+        return window_of(model, steps["from"], steps["to"])
+    named = list(steps.values())
+    return window_of(model, None, named[-1] if named else None)
+
+
+def start_tilt(model: Model, rid: str, executions: bool = True) -> Tilt:
+    """The cross-entropy method's first tilt for ``rid``: nothing biased, and with
+    ``executions`` each random execution time at its own law in ``rid``'s window (its draws
+    there recorded for the update); :data:`NOMINAL` for a model whose execution times are
+    fixed, so that its numbers are those of before."""
+    streams = execution_streams(plan_for(model))
+    window = requirement_window(model, rid) if executions and streams else None
+    if window is None:
+        return NOMINAL
+    return Tilt(EDGES, NOMINAL.thetas, (), tuple((key, nominal_law(e)) for key, e, _ in streams), window)
+
+
 def drawn_bins(wb: WeightedBatch, tilt: Tilt) -> set[int]:
     """The bins of ``tilt`` that hold a biased draw of ``wb``."""
     return {tilt.bin(float(p)) for p in np.unique(wb.p)}
@@ -153,30 +261,34 @@ def cross_entropy(
     pilot: int = PILOT_RUNS,
     executor: cf.Executor | None = None,
     jobs: int | None = None,
+    executions: bool = True,
 ) -> tuple[Tilt, int] | None:
-    """The tilt for requirement ``rid`` and the stages it took; None when the model has no
-    Bernoulli draw to bias."""
-    tilt, stage = NOMINAL, 0
+    """The tilt for requirement ``rid`` and the stages it took; None when the model has
+    neither a Bernoulli draw nor an execution time drawn in ``rid``'s window to bias.
+    ``executions=False``: the execution times are not biased (the method before they were)."""
+    tilt, stage = start_tilt(model, rid, executions), 0
+    least = floors(model) if tilt.executions else {}
     for stage in range(1, MAX_STAGES + 1):
         wb = simulate_tilted(model, pilot, stage_seed(seed, stage), tilt, executor=executor, jobs=jobs)
-        if wb.p.size == 0:
+        if wb.p.size == 0 and wb.exec_slot.size == 0:
             return None
         violated = evaluate_model(model, wb.batch)[rid].violated
         if int(np.count_nonzero(violated)) >= ELITE:
-            new = ce_update(wb, violated, tilt)
+            new = ce_update(wb, violated, tilt, least)
             moved = max(abs(a - b) for a, b in zip(new.thetas, tilt.thetas, strict=True))
             before = tilt.phases or ((1.0 / PHASE_BINS,) * PHASE_BINS,) * len(new.phases)
-            for a, b in zip(new.phases, before, strict=False):  # relative to uniform
-                moved = max(moved, PHASE_BINS * max(abs(x - y) for x, y in zip(a, b, strict=True)))
+            laws = [(a, b) for a, b in zip(new.phases, before, strict=False)]  # relative to uniform
+            laws += [(a, b) for (_, a), (_, b) in zip(new.executions, tilt.executions, strict=True)]
+            for a, b in laws:
+                moved = max(moved, len(a) * max(abs(x - y) for x, y in zip(a, b, strict=True)))
             tilt = new
             if moved < CONVERGED:
                 break
         else:  # too few violations to learn from: raise the tilt of the bins that draw
-            used = drawn_bins(wb, tilt)
-            if all(tilt.thetas[b] >= MAX_THETA for b in used):
+            raised = _ladder(tilt, drawn_bins(wb, tilt))
+            if raised is None:
                 break
-            raised = (min(MAX_THETA, th + LADDER) if b in used else th for b, th in enumerate(tilt.thetas))
-            tilt = Tilt(tilt.edges, tuple(raised), tilt.phases)
+            tilt = raised
     return tilt, stage
 
 
@@ -190,13 +302,14 @@ def importance_estimate(
     pilot: int = PILOT_RUNS,
     executor: cf.Executor | None = None,
     jobs: int | None = None,
+    executions: bool = True,
 ) -> Estimate | None:
     """The importance-sampling estimate of ``rid``'s violation probability from ``runs``
-    biased runs, under ``tilt`` or the one :func:`cross_entropy` chooses; None when there
-    is nothing to bias."""
+    biased runs, under ``tilt`` or the one :func:`cross_entropy` chooses (``executions``:
+    there); None when there is nothing to bias."""
     stages = 0
     if tilt is None:
-        found = cross_entropy(model, rid, seed, pilot=pilot, executor=executor, jobs=jobs)
+        found = cross_entropy(model, rid, seed, pilot=pilot, executor=executor, jobs=jobs, executions=executions)
         if found is None:
             return None
         tilt, stages = found
@@ -208,9 +321,11 @@ def importance_estimate(
     return Estimate(est, interval, confidence, runs, int(np.count_nonzero(violated)), ess, tilt, stages)
 
 
-def bias_of(tilt: Tilt, phase_names: tuple[str, ...] = ()) -> dict[str, float]:
-    """The tilt as ``{"theta p in [a, b)": theta}`` for the biased bins, and for each biased
-    phase ``{"phase <function> part k/8": probability}`` (uniform: 0.125)."""
+def bias_of(tilt: Tilt, phase_names: tuple[str, ...] = (), model: Model | None = None) -> dict[str, float]:
+    """The tilt as ``{"theta p in [a, b)": theta}`` for the biased bins, for each biased
+    phase ``{"phase <function> part k/8": probability}`` (uniform: 0.125), and for each
+    execution time of ``model`` biased in the window ``{"execution <name> part k/8": p}``
+    (uniform) or ``{"execution <name> value <time>": p}`` (empirical)."""
     out = {
         f"theta p in [{a:g}, {b:g})": round(th, 6)
         for a, b, th in zip(tilt.edges, tilt.edges[1:], tilt.thetas, strict=False)
@@ -218,6 +333,16 @@ def bias_of(tilt: Tilt, phase_names: tuple[str, ...] = ()) -> dict[str, float]:
     }
     for name, weights in zip(phase_names, tilt.phases, strict=False):
         out.update({f"phase {name} part {k + 1}/{PHASE_BINS}": round(w, 6) for k, w in enumerate(weights)})
+    streams = {key: (e, name) for key, e, name in execution_streams(plan_for(model))} if model is not None else {}
+    for key, law in tilt.executions:
+        if key not in streams:
+            continue
+        e, name = streams[key]
+        if isinstance(e, res.Empirical):
+            values = zip(e.values_ns, law, strict=True)
+            out.update({f"execution {name} value {format_ns(v)}": round(q, 6) for v, q in values})
+        else:
+            out.update({f"execution {name} part {k + 1}/{PHASE_BINS}": round(q, 6) for k, q in enumerate(law)})
     return out
 
 
@@ -238,7 +363,10 @@ def importance_decision(
     pilot = pilot or PILOT_RUNS
     est = importance_estimate(model, rid, seed, runs, pilot=pilot, executor=executor, jobs=jobs)
     if est is None:
-        return None, f"{rid}: importance sampling not used: no behavior draws a Bernoulli success to bias"
+        return None, (
+            f"{rid}: importance sampling not used: no behavior draws a Bernoulli success and no execution time "
+            "is drawn in the requirement's window to bias"
+        )
     note = f"cross-entropy: {est.stages} stages of {pilot} pilot runs"
     if not est.trustworthy:
         return None, (
@@ -254,7 +382,7 @@ def importance_decision(
         runs=est.runs,
         hits=est.hits,
         ess=est.ess,
-        bias=bias_of(est.tilt, tuple(model.functions[f].id for f, _, _ in plan_for(model).random_phases)),
+        bias=bias_of(est.tilt, tuple(model.functions[f].id for f, _, _ in plan_for(model).random_phases), model),
         note=note,
     )
     return decision, ""

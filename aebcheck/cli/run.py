@@ -12,6 +12,7 @@ The command is a pipeline of reusable steps: :func:`load` (model),
 from __future__ import annotations
 
 import concurrent.futures as cf
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -398,6 +399,24 @@ def _table(title: str, rows, caption: str | None = None, methods: bool = False, 
     return table
 
 
+#: the bias entries shown by name only (their parts' or values' probabilities are in the dossier)
+GROUPED = (("phase ", " part "), ("execution ", " part "), ("execution ", " value "))
+
+
+def bias_summary(bias: Mapping[str, float]) -> list[str]:
+    """The bias for the terminal: each tilted bin with its value, then each biased phase
+    and execution time by its name (``phase <function>``, ``execution <name>``)."""
+    names: set[str] = set()
+    plain = []
+    for k, v in bias.items():
+        grouped = [k.split(sep)[0] for prefix, sep in GROUPED if k.startswith(prefix) and sep in k]
+        if grouped:
+            names.add(grouped[0])
+        else:
+            plain.append(f"{k} {v:.4g}")
+    return plain + sorted(names)
+
+
 def method_lines(results: Results) -> list[str]:
     """One line per entry that a method other than the plain Monte Carlo decided: the
     deciding evidence and what the Monte Carlo alone says (its cross-check)."""
@@ -413,8 +432,7 @@ def method_lines(results: Results) -> list[str]:
                 f"(limit {r.max_violation_rate:g}; {mc})"
             )
         else:
-            phases = {k.split(" part ")[0] for k in d.bias if k.startswith("phase ")}
-            bias = ", ".join([f"{k} {v:.4g}" for k, v in d.bias.items() if not k.startswith("phase ")] + sorted(phases))
+            bias = ", ".join(bias_summary(d.bias))
             lines.append(
                 f"{r.id}: {r.verdict} by importance sampling {d.estimate:.4g} [{d.interval[0]:.3g}, "
                 f"{d.interval[1]:.3g}] @{(d.confidence or 0) * 100:g} %, {d.hits} of {d.runs} weighted runs "

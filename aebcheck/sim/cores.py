@@ -222,6 +222,7 @@ class ResourceEngine(Engine):
         "buses",
         "core_of",
         "cores",
+        "exec_of",
         "exec_rngs",
         "frame_gap",
         "frame_last",
@@ -259,6 +260,8 @@ class ResourceEngine(Engine):
         rngs: dict[tuple[int, int], np.random.Generator] = {}
         blocks: dict[tuple[int, int], tuple[list[int], int]] = {}
         self.exec_rngs = (blocks, rngs, seed, run_index)
+        #: a runnable's execution time at its start (importance sampling replaces it: sim/rare.py)
+        self.exec_of: Callable[[RunnablePlan, int], int] = self._execution
         words = (
             draws.bits(seed, run_index, RESOURCE_PHASES).random_raw(len(rp.random_phases)).tolist()
             if rp.random_phases
@@ -398,11 +401,12 @@ class ResourceEngine(Engine):
         job.rstart = t_now
         if rn.function >= 0:
             job.snapshot = list(self.behaviors[rn.function].inputs)
-        job.remaining = self._execution(rn)
+        job.remaining = self.exec_of(rn, t_now)
 
-    def _execution(self, rn: RunnablePlan) -> int:
-        """The runnable's execution time for this job: fixed, or the next value of its
-        stream (docs/semantics.md, section 4), drawn :data:`BLOCK` at a time."""
+    def _execution(self, rn: RunnablePlan, t_now: int) -> int:
+        """The runnable's execution time for this job, starting at ``t_now`` (unused here:
+        a biased draw's window depends on it): fixed, or the next value of its stream
+        (docs/semantics.md, section 4), drawn :data:`BLOCK` at a time."""
         e = rn.execution
         if isinstance(e, t.Fixed):
             return e.value_ns

@@ -23,6 +23,7 @@ from aebcheck.errors import Interruption
 from aebcheck.limits import available_cores
 from aebcheck.model import types as t
 from aebcheck.sim import batch, draws, interrupt
+from aebcheck.sim.engine import Engine
 from aebcheck.sim.plan import Plan
 from aebcheck.sim.run import PhaseMap, plan_for, run_row
 from aebcheck.sim.trace import NEVER, Batch
@@ -59,17 +60,18 @@ def chunk_batch(
     stop: int,
     stream: Callable[[int], Callable[..., draws.Stream]] | None = None,
     phases_from: Callable[[int], PhaseMap] | None = None,
+    execution: Callable[[int], Callable[[Engine], None]] | None = None,
     *,
     fast: bool = True,
 ) -> Batch:
-    """:func:`simulate_chunk`; ``stream(k)`` and ``phases_from(k)`` give run ``start + k``'s
-    stream factory and phase map (:func:`aebcheck.sim.run.run_row`), for importance
-    sampling (:mod:`aebcheck.sim.rare`): biased runs are always the engine's (the batch
-    path draws nominally)."""
-    biased = stream is not None or phases_from is not None
+    """:func:`simulate_chunk`; ``stream(k)``, ``phases_from(k)`` and ``execution(k)`` give run
+    ``start + k``'s stream factory, phase map and execution-time hook
+    (:func:`aebcheck.sim.run.run_row`), for importance sampling (:mod:`aebcheck.sim.rare`):
+    biased runs are always the engine's (the batch path draws nominally)."""
+    biased = stream is not None or phases_from is not None or execution is not None
     plan = plan_for(model)
     columns = batch.simulate_columns(plan, seed, start, stop) if fast and not biased else None
-    v0, times, speed, gap, events = columns or engine_columns(plan, seed, start, stop, stream, phases_from)
+    v0, times, speed, gap, events = columns or engine_columns(plan, seed, start, stop, stream, phases_from, execution)
     n, c = len(v0), plan.columns
     # white-box columns, plus one that never occurs for steps without a realization (source -1)
     src = np.array(plan.step_source, dtype=np.intp)
@@ -95,9 +97,10 @@ def engine_columns(
     stop: int,
     stream: Callable[[int], Callable[..., draws.Stream]] | None = None,
     phases_from: Callable[[int], PhaseMap] | None = None,
+    execution: Callable[[int], Callable[[Engine], None]] | None = None,
 ) -> batch.Columns:
     """Runs ``start`` .. ``stop - 1`` by the engine, one after another, as white-box columns
-    (``stream``, ``phases_from``: :func:`chunk_batch`)."""
+    (``stream``, ``phases_from``, ``execution``: :func:`chunk_batch`)."""
     phases, heads = draws.prefetch(seed, start, stop, len(plan.random_phases), dict(plan.uniform_heads))
     rows = [
         run_row(
@@ -109,6 +112,7 @@ def engine_columns(
             expand=False,
             stream=draws.Stream if stream is None else stream(k),
             phases_from=None if phases_from is None else phases_from(k),
+            execution=None if execution is None else execution(k),
         )
         for k, i in enumerate(range(start, stop))
     ]

@@ -74,6 +74,7 @@ def run_row(
     stream: Callable[..., draws.Stream] = draws.Stream,
     phases_from: PhaseMap | None = None,
     recorder: Recorder | None = None,
+    execution: Callable[[Engine], None] | None = None,
 ) -> Row:
     """Simulate run ``run_index``; returns ``(v0, times, speed, gap, events)`` with one
     entry per ``plan.step_ids`` (NEVER / NaN for steps that did not occur), or with
@@ -86,7 +87,9 @@ def run_row(
     ``stream(seed, run, purpose, index, head)``; importance sampling passes a biased one,
     and ``phases_from(random_phases, words)``: the random phases from their words (None:
     uniform, by multiply-shift).
-    ``recorder``: for a model with resources, receives its schedule (:mod:`aebcheck.sim.schedule`)."""
+    ``recorder``: for a model with resources, receives its schedule (:mod:`aebcheck.sim.schedule`).
+    ``execution(engine)``: called before the run, importance sampling's biased execution times
+    (:mod:`aebcheck.sim.rare`: it replaces ``engine.exec_time`` and ``exec_of``)."""
     model = plan.model
     scen = model.scenario.ego_speed
     v0 = draws.draw_value(scen, draws.stream(seed, run_index, draws.SCENARIO) if draws.is_random(scen) else None)
@@ -129,6 +132,8 @@ def run_row(
         engine = ResourceEngine(plan, behaviors, phases, exec_time, latency, shortcuts)
         engine.attach(seed, run_index, recorder)
     engine.log = log
+    if execution is not None:
+        execution(engine)
     for col, event in plan.scenario_columns:
         if event == "object_in_range":
             engine.times[col] = world.t0

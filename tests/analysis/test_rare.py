@@ -7,7 +7,7 @@ stage), then 100 independent replicates of 200 biased runs each (runs 200 r .. 2
 the final stage: disjoint Philox counters, so as independent as 100 seeds, in one batch on
 two workers). Each replicate's 95 % interval must contain the exact value; the number that
 do is Binomial(100, 0.95) if the interval is exact, so the test accepts a count whose
-lower-tail probability is at least 0.001 (88 or more; a false alarm once in about 1000 runs
+lower-tail probability is at least 0.001 (87 or more; a false alarm once in about 1000 runs
 of the suite). 20 000 biased runs per model: about 4 s each on 2 idle cores."""
 
 from __future__ import annotations
@@ -22,9 +22,7 @@ import pytest
 from aebcheck.analysis.analytic import evaluate_analytically
 from aebcheck.analysis.evaluate import evaluate_model
 from aebcheck.analysis.rare import (
-    FINAL_STAGE,
     candidates,
-    cross_entropy,
     importance_decision,
     importance_estimate,
     weighted_interval,
@@ -32,11 +30,11 @@ from aebcheck.analysis.rare import (
 from aebcheck.model import load_model
 from aebcheck.sim import draws, simulate
 from aebcheck.sim.montecarlo import ignore_sigint
-from aebcheck.sim.rare import EDGES, NOMINAL, Tilt, simulate_tilted, stage_seed
+from aebcheck.sim.rare import EDGES, NOMINAL, Tilt, simulate_tilted
+from tests.analysis.coverage import REPLICATES, coverage
 
 BASELINE = Path(__file__).resolve().parents[2] / "models" / "aeb_highway_baseline.yaml"
 FREQ = "functions.data_acquisition.activation.periodic.frequency"
-REPLICATES, RUNS, CONFIDENCE = 100, 200, 0.95
 
 
 def at(hz: str):
@@ -105,32 +103,16 @@ def test_not_rare_it_agrees_with_exact_and_plain_monte_carlo(pool):
     assert abs(est.estimate - rate) < 4 * math.hypot(se, (hi - lo) / 3.92)
 
 
-def _binomial_cdf(k: int, n: int, p: float) -> float:
-    return sum(math.comb(n, j) * p**j * (1 - p) ** (n - j) for j in range(k + 1))
-
-
 @pytest.mark.parametrize("hz", ["30Hz", "40Hz", "50Hz"])
 def test_intervals_cover_the_exact_value_at_their_confidence(hz, pool, capsys):
-    model = at(hz)
-    exact = exact_of(model)
-    found = cross_entropy(model, "ECREQ-2", 11, pilot=500, executor=pool)
-    assert found is not None
-    tilt, _ = found
-    wb = simulate_tilted(model, REPLICATES * RUNS, stage_seed(11, FINAL_STAGE), tilt, executor=pool)
-    violated = evaluate_model(model, wb.batch)["ECREQ-2"].violated
-    y = np.where(violated, np.exp(wb.log_weight), 0.0).reshape(REPLICATES, RUNS)
-    rows = [weighted_interval(row, CONFIDENCE) for row in y]
-    covered = sum(lo <= exact <= hi for _, (lo, hi), _ in rows)
-    # the count of covering intervals is Binomial(100, 0.95) for an exact interval
-    assert _binomial_cdf(covered, REPLICATES, CONFIDENCE) >= 1e-3, f"{hz}: {covered} of {REPLICATES} cover {exact:.3g}"
-    estimates = np.array([est for est, _, _ in rows])
-    relative = float(np.mean(np.abs(estimates - exact)) / exact)
+    exact = exact_of(at(hz))
+    c = coverage(at(hz), "ECREQ-2", exact, pool)
+    assert c.tolerated, f"{hz}: {c.covered} of {REPLICATES} cover {exact:.3g}"
     with capsys.disabled():
-        print(f"\n{hz}: exact {exact:.4g}, {covered}/{REPLICATES} cover, mean |relative error| {relative:.3f}")
-    # unbiased: the mean of all 20 000 weighted runs is within 4 standard errors of the exact value
-    assert abs(y.mean() - exact) < 4 * y.std() / math.sqrt(y.size)
-    assert relative < 0.25  # each replicate of 200 runs: a quarter of the value or better on average
-    assert min(ess for _, _, ess in rows) >= 30  # every replicate is trustworthy by its ESS
+        print(f"\n{hz}: exact {exact:.4g}, {c.covered}/{REPLICATES} cover, mean |relative error| {c.relative:.3f}")
+    assert c.unbiased  # the mean of all 20 000 weighted runs is within 4 standard errors of the exact value
+    assert c.relative < 0.25  # each replicate of 200 runs: a quarter of the value or better on average
+    assert c.ess >= 30  # every replicate is trustworthy by its ESS
 
 
 def test_an_unreachable_violation_is_not_trusted_and_says_why():

@@ -1,0 +1,32 @@
+"""``aebcheck run --rare`` on a model whose rare violation is an execution time's tail: the
+terminal names the biased execution time, the outputs carry its law."""
+
+from __future__ import annotations
+
+import json
+
+import yaml
+from typer.testing import CliRunner
+
+from aebcheck.cli import app
+from tests.sim.execution_models import wcet_tail
+
+EPOCH = {"SOURCE_DATE_EPOCH": "1759276800", "COLUMNS": "200"}
+
+
+def test_rare_biases_the_execution_time_and_says_so(tmp_path, monkeypatch):
+    import aebcheck.analysis.rare as rare
+
+    monkeypatch.setattr(rare, "PILOT_RUNS", 300)  # the cross-entropy stages, cheaper than 1000 runs each
+    model = tmp_path / "tail.yaml"
+    model.write_text(yaml.safe_dump(wcet_tail(1e-5), sort_keys=False), encoding="utf-8")
+    args = ["run", str(model), "--runs", "500", "--jobs", "2", "--method", "mc", "--rare", "--out", str(tmp_path / "d")]
+    res = CliRunner().invoke(app, args, env=EPOCH)
+    line = next((s for s in res.stdout.splitlines() if s.startswith("ECREQ-3: pass by importance sampling")), None)
+    assert line is not None, res.output
+    # grouped by name on the terminal: no list of the values' probabilities
+    assert "execution object_detection" in line and "value 40 ms" not in line
+    data = json.loads((tmp_path / "d" / "results.json").read_text(encoding="utf-8"))
+    d = next(e for e in data["requirements"] if e["id"] == "ECREQ-3")["decision"]
+    assert d["method"] == "importance-sampling" and d["interval"][0] <= 1e-5 <= d["interval"][1] < 1e-4
+    assert d["bias"]["execution object_detection value 40 ms"] > 0.5  # the slow value made likely
