@@ -207,16 +207,17 @@ def _execution_update(
     return tuple(out)
 
 
-def _ladder(tilt: Tilt, used: set[int]) -> Tilt | None:
+def _ladder(tilt: Tilt, used: set[int], least: Floors) -> Tilt | None:
     """The next tilt when too few pilot runs violate: the tilt of each bin that draws
     raised by :data:`LADDER` (at most :data:`MAX_THETA`), every execution time's law halfway
-    to uniform over the categories it can draw; None when neither moves any more."""
+    to uniform over the categories it can draw (at least ``least``, :func:`floors`); None
+    when neither moves any more."""
     thetas = tuple(min(MAX_THETA, th + LADDER) if b in used else th for b, th in enumerate(tilt.thetas))
     executions = []
     for key, law in tilt.executions:
-        support = [q > 0 for q in law]
-        flat = 1.0 / sum(support)
-        executions.append((key, tuple(0.5 * q + 0.5 * flat if on else 0.0 for q, on in zip(law, support, strict=True))))
+        support = np.array(law) > 0
+        mix = np.where(support, np.maximum(0.5 * np.array(law) + 0.5 / support.sum(), least[key]), 0.0)
+        executions.append((key, tuple(float(x) for x in mix / mix.sum())))
     pairs = zip(executions, tilt.executions, strict=True)
     moved = any(a != b for a, b in zip(thetas, tilt.thetas, strict=True)) or any(
         abs(a - b) > 1e-3 for (_, new), (_, old) in pairs for a, b in zip(new, old, strict=True)
@@ -285,7 +286,7 @@ def cross_entropy(
             if moved < CONVERGED:
                 break
         else:  # too few violations to learn from: raise the tilt of the bins that draw
-            raised = _ladder(tilt, drawn_bins(wb, tilt))
+            raised = _ladder(tilt, drawn_bins(wb, tilt), least)
             if raised is None:
                 break
             tilt = raised

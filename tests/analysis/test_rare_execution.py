@@ -72,6 +72,8 @@ def test_identical_for_any_number_of_workers_and_executor(pool):
     model = model_from_document(wcet_tail(W))
     one = importance_estimate(model, "ECREQ-3", 9, 300, pilot=200, jobs=1)
     assert one is not None and one.tilt.executions
+    ((_, law),) = one.tilt.executions  # each value at least a fifth of its nominal probability: p / q <= 5
+    assert all(q >= p / 5 for q, p in zip(law, (1 - W, W), strict=True))
     assert one == importance_estimate(model, "ECREQ-3", 9, 300, pilot=200, executor=pool)
     with cf.ThreadPoolExecutor(max_workers=3) as threads:
         assert one == importance_estimate(model, "ECREQ-3", 9, 300, pilot=200, executor=threads)
