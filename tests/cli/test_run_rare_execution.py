@@ -30,3 +30,22 @@ def test_rare_biases_the_execution_time_and_says_so(tmp_path, monkeypatch):
     d = next(e for e in data["requirements"] if e["id"] == "ECREQ-3")["decision"]
     assert d["method"] == "importance-sampling" and d["interval"][0] <= 1e-5 <= d["interval"][1] < 1e-4
     assert d["bias"]["execution object_detection value 40 ms"] > 0.5  # the slow value made likely
+
+
+def test_dask_gives_the_bytes_of_a_local_run(tmp_path, monkeypatch):
+    import aebcheck.analysis.rare as rare
+    from tests.extras import extra
+
+    extra("distributed")
+    monkeypatch.setattr(rare, "PILOT_RUNS", 200)  # the pilot runs are counted here; the workers get the chunks
+    model = tmp_path / "tail.yaml"
+    model.write_text(yaml.safe_dump(wcet_tail(1e-5), sort_keys=False), encoding="utf-8")
+    common = ["run", str(model), "--runs", "200", "--method", "mc", "--rare", "-q"]
+    local = CliRunner().invoke(app, [*common, "--jobs", "1", "--json", str(tmp_path / "local.json")], env=EPOCH)
+    dask = CliRunner().invoke(
+        app, [*common, "--executor", "dask", "--jobs", "2", "--json", str(tmp_path / "dask.json")], env=EPOCH
+    )
+    assert local.exit_code == dask.exit_code, dask.output
+    text = (tmp_path / "local.json").read_text(encoding="utf-8")
+    assert '"execution object_detection value 40 ms"' in text  # the execution time was biased
+    assert text.encode() == (tmp_path / "dask.json").read_bytes()
