@@ -186,7 +186,7 @@ def _execution_update(
     frequencies of the categories (uniform: parts; empirical: values) of its biased draws in
     the violating ``runs`` (weights ``w``, one per run, each draw counted: the
     maximum-likelihood estimate of a categorical law from the runs' draws), smoothed, at
-    least ``least[stream]`` each (:func:`floors`); kept while the effective number of
+    least ``least[stream]`` each (:func:`floors`; none: 0); kept while the effective number of
     violating runs with a draw of the stream is below :data:`MIN_PHASE_RUNS`."""
     if not tilt.executions:
         return ()
@@ -202,7 +202,7 @@ def _execution_update(
             out.append((key, old))
             continue
         freq = np.bincount(cat[sel], weights=wj[sel], minlength=len(old)) / float(wj[sel].sum())
-        mix = np.maximum(SMOOTHING * freq + (1.0 - SMOOTHING) * np.array(old), np.array(least[key]))
+        mix = np.maximum(SMOOTHING * freq + (1.0 - SMOOTHING) * np.array(old), least.get(key, 0.0))
         out.append((key, tuple(float(x) for x in mix / mix.sum())))
     return tuple(out)
 
@@ -216,7 +216,7 @@ def _ladder(tilt: Tilt, used: set[int], least: Floors) -> Tilt | None:
     executions = []
     for key, law in tilt.executions:
         support = np.array(law) > 0
-        mix = np.where(support, np.maximum(0.5 * np.array(law) + 0.5 / support.sum(), least[key]), 0.0)
+        mix = np.where(support, np.maximum(0.5 * np.array(law) + 0.5 / support.sum(), least.get(key, 0.0)), 0.0)
         executions.append((key, tuple(float(x) for x in mix / mix.sum())))
     pairs = zip(executions, tilt.executions, strict=True)
     moved = any(a != b for a, b in zip(thetas, tilt.thetas, strict=True)) or any(

@@ -1,5 +1,5 @@
-"""Importance sampling of the behaviors' Bernoulli draws (``run --rare``; derivation and
-assumptions: docs/statistics.md, "Importance sampling").
+"""Importance sampling of the runs' random inputs: the behaviors' Bernoulli draws, the phases and
+the execution times (``run --rare``; derivation and assumptions: docs/statistics.md, "Importance sampling").
 
 A behavior draws its random successes with ``uniforms().bernoulli(p)`` (the built-in sensor:
 one detection draw per sample). Under a :class:`Tilt`, a draw of probability ``0 < p < 1``
