@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 from hypothesis import example, given, settings
@@ -92,7 +93,7 @@ def test_an_ego_at_rest_short_of_the_object_never_reaches_it() -> None:
 
 
 def test_world_with_a_moving_target() -> None:
-    w = World(100 * MS, 50.0, 20.0, 4.0, 600 * MS, Target(10.0))
+    w = World(100 * MS, 50.0, 20.0, 4.0, 600 * MS, target=Target(10.0))
     assert w.gap(1100 * MS) == pytest.approx(40.0)  # closing at 10 m/s
     assert w.closing_speed(1100 * MS) == 10.0 and w.target_speed(1100 * MS) == 10.0
     w.brake(3100 * MS)  # at the gap 20 m
@@ -100,8 +101,22 @@ def test_world_with_a_moving_target() -> None:
     assert w.gap(t_match) == pytest.approx(4.56) and w.speed(t_match) == pytest.approx(10.0)
 
 
+def test_the_world_of_a_run_is_chosen_once_by_its_target() -> None:
+    """A moving target's world adds its displacement; a stationary object's world (the
+    plan passes STATIONARY itself) has nothing of it on its hot path."""
+    from aebcheck.model import load_model
+    from aebcheck.sim.run import plan_for
+    from aebcheck.sim.world import MovingWorld
+
+    assert type(World(0, 50.0, 20.0, 4.0, 600 * MS, target=Target(10.0))) is MovingWorld
+    for w in (World(0, 50.0, 20.0, 4.0, 600 * MS), World(0, 50.0, 20.0, 4.0, 600 * MS, target=Target())):
+        assert type(w) is World and not w.moving
+    plan = plan_for(load_model(str(Path(__file__).resolve().parents[1] / "models" / "aeb_highway_baseline.yaml")))
+    assert plan.target is physics.STATIONARY
+
+
 def test_stationary_world_keeps_its_floats() -> None:
-    a, b = World(100 * MS, 160.44, 30.0, 4.0, 600 * MS), World(100 * MS, 160.44, 30.0, 4.0, 600 * MS, Target())
+    a, b = World(100 * MS, 160.44, 30.0, 4.0, 600 * MS), World(100 * MS, 160.44, 30.0, 4.0, 600 * MS, target=Target())
     for w in (a, b):
         w.brake(1400 * MS)
     for t in (0, 1000 * MS, 1700 * MS, 2000 * MS, 9000 * MS):
@@ -124,7 +139,7 @@ def test_encounter_agrees_with_the_sampled_gap(
     target = Target(min(u, v0), decel)
     e = encounter(d0, v0, onset, 4.0, 0.6, target)
     ns = 1_000_000_000
-    w = World(0, d0, v0, 4.0, 600 * MS, target)
+    w = World(0, d0, v0, 4.0, 600 * MS, target=target)
     if onset is not None:
         w.brake(round(onset * ns))
     # an ego at rest hits nothing (the object never comes back): no creeping 1e-15 m/s of rounding

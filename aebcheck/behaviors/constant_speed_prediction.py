@@ -36,6 +36,8 @@ class ConstantSpeedPrediction(Behavior):
         self.tracked = False
         self._v: float | None = None
         self._s_stop = 0.0  # s_stop(v) of the last speed seen
+        self._det: object = None  # the last detection read at constant ego speed
+        self._seen = (0, 0.0, 0.0)  # and its (t_m, d_m, w)
 
     def wake(self, t: int) -> int | None:
         return None if self.inputs[0] is None else t
@@ -44,12 +46,25 @@ class ConstantSpeedPrediction(Behavior):
         det = self.inputs[0]
         if det is None:
             return None
-        t_m, d_m = det[0], det[1]  # a detection (t_meas, d_meas[, v_rel]): the loader checks the kind
         world = self.world
-        v = world.v0 if world.onset is None else world.speed(tau)
-        if len(det) > 2:  # the target's speed as measured: own speed then minus the closing speed
-            u = (world.v0 if world.onset is None else world.speed(t_m)) - det[2]
-            v = v - u  # exactly v for a stationary object (u = 0.0)
+        if det is self._det and world.onset is None:  # as at the job before (hot path)
+            t_m, d_m, v = self._seen
+        else:
+            t_m, d_m = det[0], det[1]  # a detection (t_meas, d_meas[, v_rel]): the loader checks the kind
+            # the target keeps its speed as measured, u = v(t_m) - v_rel (own speed then minus
+            # the closing speed): w = v(tau) - u (exactly v(tau) for a stationary object, u = 0.0)
+            if world.onset is None:  # constant ego speed: v(tau) = v(t_m) = v0, w the same at later jobs
+                v = world.v0
+                if len(det) > 2:
+                    v = v - (v - det[2])
+                self._det, self._seen = det, (t_m, d_m, v)
+            else:
+                v = world.speed(tau)
+                if len(det) > 2:
+                    v = v - (world.speed(t_m) - det[2])
+            if not self.tracked:  # the first job with a detection comes here (none seen before)
+                self.tracked = True
+                self.engine.note("track")
         if v > 0.0:
             d_pred = d_m - v * ((tau + self.h - t_m) / 1e9)
             if v != self._v:
@@ -57,9 +72,6 @@ class ConstantSpeedPrediction(Behavior):
             ttr = (d_pred - self._s_stop) / v  # physics.time_to_react, the distance cached
         else:
             ttr = math.inf  # not closing in: nothing to react to
-        if not self.tracked:
-            self.tracked = True
-            self.engine.note("track")
         return (tau, ttr)
 
 

@@ -166,8 +166,13 @@ class UniformBlock:
 
     def bernoulli(self, p: float) -> bool:
         """A Bernoulli draw of success probability ``p``: ``next() < p`` (one uniform).
-        Importance sampling (:mod:`aebcheck.sim.rare`) biases exactly these draws."""
-        return self.next() < p
+        Importance sampling (:mod:`aebcheck.sim.rare`) biases exactly these draws (its
+        own block class, chosen when the stream is made: this one has no tilt to check)."""
+        k = self._k
+        if k == len(self._buf):  # a new block: next() fetches it
+            return self.next() < p
+        self._k = k + 1  # next(), inline: the sensor draws once per sample
+        return self._buf[k] < p
 
 
 def phase_from_word(word: int, lo: int, hi: int) -> int:

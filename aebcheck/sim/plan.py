@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from types import MappingProxyType
 
+from aebcheck import physics
 from aebcheck.behaviors.declaration import Declaration, RangeSource
 from aebcheck.behaviors.runtime import Behavior
 from aebcheck.errors import AebcheckError
@@ -66,6 +67,9 @@ class Plan:
     d0: float  # m; the gap at t0: the largest maximum range of the range sources (a braking lead: its headway)
     #: before it the object is beyond every range source: t0, or 0 for a lead that starts within range
     t_in_ns: int = 0
+    #: the object ahead, built once (:data:`physics.STATIONARY` itself when it stands,
+    #: so that each run's world tells a stationary object by identity)
+    target: physics.Target = physics.STATIONARY
     #: the cores, tasks and buses (docs/semantics.md, section 6); None: a model without
     #: resources, simulated exactly as before
     resources: ResourcePlan | None = None
@@ -214,6 +218,7 @@ def compile_plan(model: t.Model) -> Plan:
         t_pre_ns=t_pre,
         d0=encounter_start(model.scenario, max(ranges, default=0.0)),
         t_in_ns=0 if model.scenario.headway is not None else t_pre,
+        target=_target(model.scenario),
     )
     return _scheduled(plan, index) if model.resources.used else plan
 
@@ -240,6 +245,12 @@ def _scheduled(plan: Plan, index: dict[str, int]) -> Plan:
         t_pre_ns=max(plan.t_pre_ns, res.t_pre),
         resources=res,
     )
+
+
+def _target(scenario: t.Scenario) -> physics.Target:
+    """The scenario's object; :data:`physics.STATIONARY` itself for a stationary one."""
+    target = scenario.target  # a new Target at each access (a property)
+    return physics.STATIONARY if target == physics.STATIONARY else target
 
 
 def encounter_start(scenario: t.Scenario, max_range: float) -> float:

@@ -97,7 +97,7 @@ def run_row(
             f"profile (the vehicle would stop within t_response; needs v0 > a_const t_response / 2)"
         )
     world = World(
-        plan.t_pre_ns, plan.d0, v0, braking.a_const, braking.t_response_ns, model.scenario.target, plan.t_in_ns
+        plan.t_pre_ns, plan.d0, v0, braking.a_const, braking.t_response_ns, target=plan.target, t_in_ns=plan.t_in_ns
     )
     phases: list[int | None] = list(plan.fixed_phase)
     if drawn is None:
@@ -139,7 +139,7 @@ def run_row(
     white = engine.times
     state = world.state
     states = [(NAN, NAN) if tm == NEVER else state(tm) for tm in white]
-    speed, gap = [v for v, _ in states], [d for _, d in states]
+    speed, gap = (list(c) for c in zip(*states, strict=True)) if states else ([], [])  # transposed in C
     if not expand:
         return v0, white, speed, gap, engine.events
     # black-box steps repeat their realization's record; step_source -1 (none) reads the extra NEVER

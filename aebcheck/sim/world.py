@@ -20,7 +20,10 @@ from aebcheck import physics
 
 
 class World:
-    """Ego state over time; :meth:`brake` starts the two-phase profile once."""
+    """Ego state over time towards a stationary object; :meth:`brake` starts the
+    two-phase profile once. Constructed with a moving target it is a
+    :class:`MovingWorld` (the class is chosen once per run, so that the stationary
+    object's hot path checks nothing of a moving one)."""
 
     __slots__ = (
         "a",
@@ -38,6 +41,11 @@ class World:
         "v0",
     )
 
+    def __new__(cls, *args: object, target: physics.Target = physics.STATIONARY, **kwargs: object) -> World:
+        # identity first: the plan passes STATIONARY itself (a dataclass == costs a microsecond)
+        moving = target is not physics.STATIONARY and target != physics.STATIONARY
+        return object.__new__(MovingWorld if moving else cls)
+
     def __init__(
         self,
         t0_ns: int,
@@ -45,13 +53,16 @@ class World:
         v0: float,
         a_const: float,
         t_response_ns: int,
+        *,
         target: physics.Target = physics.STATIONARY,
         t_in_ns: int | None = None,
     ):
         self.t0, self.d0, self.v0, self.a = t0_ns, d0, v0, a_const
         self.t_r_ns, self.t_r = t_response_ns, t_response_ns / 1e9
         self.target = target
-        self.moving = target != physics.STATIONARY  # a stationary object keeps the old floats
+        #: the object moves (else it stands: gap and speed as before targets could move);
+        #: a slot, which a behavior's hot path reads faster than a class attribute
+        self.moving = isinstance(self, MovingWorld)
         #: before it, the object is beyond the range sources (t0, or 0 when it starts in range)
         self.t_in = t0_ns if t_in_ns is None else t_in_ns
         self.onset: int | None = None
@@ -62,7 +73,7 @@ class World:
         """Start braking at ``onset_ns``; returns ``(t3, t4)``: end of the ramp
         (onset + t_response) and standstill (t3 + t_const rounded to the nearest ns)."""
         if self.onset is None:
-            self.gap_onset = self._ego_gap(onset_ns)
+            self.gap_onset = World.state(self, onset_ns)[1]  # the ego's gap: d0 - its displacement
             self.onset = onset_ns
             self.t3 = onset_ns + self.t_r_ns
             self.t4 = self.t3 + round(physics.constant_time(self.v0, self.a, self.t_r) * 1e9)
@@ -77,24 +88,15 @@ class World:
 
     def target_speed(self, t_ns: int) -> float:
         """The object's speed at ``t_ns`` [m/s] (0 for a stationary object)."""
-        return physics.target_state((t_ns - self.t0) / 1e9, self.target)[1] if self.moving else 0.0
+        return 0.0
 
     def closing_speed(self, t_ns: int) -> float:
         """Relative speed ``v_ego - v_target`` at ``t_ns`` [m/s] (what a sensor measures)."""
         return self.speed(t_ns) - self.target_speed(t_ns)
 
     def state(self, t_ns: int) -> tuple[float, float]:
-        """``(speed, gap)`` at ``t_ns``, exact at the profile's break points."""
-        v, gap = self._ego_state(t_ns)
-        if self.moving:
-            gap += physics.target_state((t_ns - self.t0) / 1e9, self.target)[0]
-        return v, gap
-
-    def _ego_gap(self, t_ns: int) -> float:
-        return self._ego_state(t_ns)[1]
-
-    def _ego_state(self, t_ns: int) -> tuple[float, float]:
-        """``(speed, d0 - ego displacement since t0)``."""
+        """``(speed, gap)`` at ``t_ns``, exact at the profile's break points; the gap of a
+        stationary object is ``d0`` minus the ego's displacement since t0."""
         if self.onset is None or t_ns <= self.onset:
             return self.v0, self.d0 - self.v0 * ((t_ns - self.t0) / 1e9)
         v, a, t_r = self.v0, self.a, self.t_r
@@ -104,3 +106,17 @@ class World:
             return physics.remaining_speed(v, a, t_r), self.gap_onset - physics.response_distance(v, a, t_r)
         s, speed = physics.braking_state((t_ns - self.onset) / 1e9, v, a, t_r)
         return speed, self.gap_onset - s
+
+
+class MovingWorld(World):
+    """The ego towards a moving (or braking) target: the gap adds the target's
+    displacement since t0 (:func:`aebcheck.physics.target_state`) to the ego's."""
+
+    __slots__ = ()
+
+    def target_speed(self, t_ns: int) -> float:
+        return physics.target_state((t_ns - self.t0) / 1e9, self.target)[1]
+
+    def state(self, t_ns: int) -> tuple[float, float]:
+        v, gap = World.state(self, t_ns)
+        return v, gap + physics.target_state((t_ns - self.t0) / 1e9, self.target)[0]

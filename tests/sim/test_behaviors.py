@@ -134,6 +134,30 @@ def test_prediction_ttr_with_horizon(world):
     assert len(b.engine.notes) == 1  # the track event is the first job's
 
 
+def test_prediction_reads_each_detection_afresh_after_brake_onset(world):
+    """The closing speed of a detection is kept from job to job only at constant ego
+    speed: w = v(tau) - (v(t_m) - v_rel) at every job, whatever came before."""
+    h = 90 * MS
+    b = attach(ConstantSpeedPrediction({"horizon": h}, world, None))
+
+    def expected(tau, det):
+        t_m, d_m, w_m = det
+        w = world.speed(tau) - (world.speed(t_m) - w_m)
+        return (d_m - w * ((tau + h - t_m) / 1e9) - physics.matching_distance(w, 4.0, 0.6)) / w
+
+    first, second = (100 * MS, 160.44, 30.0), (200 * MS, 157.44, 20.0)  # the second of a target at 10 m/s
+    for det, taus in ((first, (150, 190)), (second, (230, 270, 310))):
+        b.inputs[0] = det
+        for tau in taus:
+            assert job(b, tau * MS) == (tau * MS, expected(tau * MS, det))
+    world.brake(1100 * MS)  # the same detection, now the ego brakes: v(tau) < v0
+    for tau in (1200, 1500, 1700):
+        assert job(b, tau * MS) == (tau * MS, expected(tau * MS, second))
+    b.inputs[0] = (1600 * MS, 120.0, 25.0)  # measured while braking
+    assert job(b, 1650 * MS) == (1650 * MS, expected(1650 * MS, b.inputs[0]))
+    assert [n[0] for n in b.engine.notes] == ["track"]
+
+
 @pytest.mark.parametrize(
     "cls, threshold, event", [(WarningAssessment, 800 * MS, "warning"), (CollisionAssessment, 0, "brake_request")]
 )

@@ -83,6 +83,17 @@ def test_prefetched_draws_equal_drawing_on_demand():
         assert [block.next() for _ in range(20)] == draws.stream(5, i, draws.BEHAVIOR, 0).random(20).tolist()
 
 
+def test_bernoulli_is_next_below_p_across_the_head_and_the_blocks():
+    """bernoulli reads the block itself (next() inline): the same uniforms in the same
+    order as next(), through the prefetched head and each block fetched on demand."""
+    _, heads = draws.prefetch(5, 0, 1, 0, {0: 4})
+    ps = [0.1 * (k % 10) for k in range(23)]
+    a = draws.UniformBlock(draws.Stream(5, 0, draws.BEHAVIOR, 0, heads[0][0]), size=3)
+    b = draws.UniformBlock(draws.Stream(5, 0, draws.BEHAVIOR, 0), size=5)
+    assert [a.bernoulli(p) for p in ps] == [b.next() < p for p in ps]
+    assert a.next() == b.next()  # and it leaves the stream where next() would
+
+
 def test_raw_uniforms_equal_generator_random_and_blocks_do_not_matter():
     block = draws.UniformBlock(draws.Stream(5, 0, 1, 0), size=3)
     got = [block.next() for _ in range(10)]
