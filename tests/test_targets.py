@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from aebcheck import physics
 from aebcheck.physics import Target, encounter, matching_distance, target_state, time_to_collision
-from aebcheck.sim.world import World
+from aebcheck.sim.world import MovingWorld, World
 
 MS = 1_000_000
 U50 = 50 / 3.6  # 13.889 m/s
@@ -93,7 +93,7 @@ def test_an_ego_at_rest_short_of_the_object_never_reaches_it() -> None:
 
 
 def test_world_with_a_moving_target() -> None:
-    w = World(100 * MS, 50.0, 20.0, 4.0, 600 * MS, target=Target(10.0))
+    w = MovingWorld(Target(10.0), 100 * MS, 50.0, 20.0, 4.0, 600 * MS)
     assert w.gap(1100 * MS) == pytest.approx(40.0)  # closing at 10 m/s
     assert w.closing_speed(1100 * MS) == 10.0 and w.target_speed(1100 * MS) == 10.0
     w.brake(3100 * MS)  # at the gap 20 m
@@ -101,22 +101,23 @@ def test_world_with_a_moving_target() -> None:
     assert w.gap(t_match) == pytest.approx(4.56) and w.speed(t_match) == pytest.approx(10.0)
 
 
-def test_the_world_of_a_run_is_chosen_once_by_its_target() -> None:
-    """A moving target's world adds its displacement; a stationary object's world (the
-    plan passes STATIONARY itself) has nothing of it on its hot path."""
+def test_the_world_of_a_run_is_chosen_once_by_its_target(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A stationary object's run gets a World (the plan passes STATIONARY itself, no
+    dataclass == per run), whose hot path has nothing of a target; a moving one's a MovingWorld."""
     from aebcheck.model import load_model
-    from aebcheck.sim.run import plan_for
-    from aebcheck.sim.world import MovingWorld
+    from aebcheck.sim import run
 
-    assert type(World(0, 50.0, 20.0, 4.0, 600 * MS, target=Target(10.0))) is MovingWorld
-    for w in (World(0, 50.0, 20.0, 4.0, 600 * MS), World(0, 50.0, 20.0, 4.0, 600 * MS, target=Target())):
-        assert type(w) is World and not w.moving
-    plan = plan_for(load_model(str(Path(__file__).resolve().parents[1] / "models" / "aeb_highway_baseline.yaml")))
+    plan = run.plan_for(load_model(str(Path(__file__).resolve().parents[1] / "models" / "aeb_highway_baseline.yaml")))
     assert plan.target is physics.STATIONARY
+    made: list[World] = []
+    monkeypatch.setattr(run, "World", lambda *args: made.append(World(*args)) or made[-1])
+    run.run_row(plan, 1, 0)
+    assert [type(w) for w in made] == [World] and not made[0].moving
+    assert MovingWorld(Target(10.0), 0, 50.0, 20.0, 4.0, 600 * MS).moving
 
 
 def test_stationary_world_keeps_its_floats() -> None:
-    a, b = World(100 * MS, 160.44, 30.0, 4.0, 600 * MS), World(100 * MS, 160.44, 30.0, 4.0, 600 * MS, target=Target())
+    a, b = World(100 * MS, 160.44, 30.0, 4.0, 600 * MS), MovingWorld(Target(), 100 * MS, 160.44, 30.0, 4.0, 600 * MS)
     for w in (a, b):
         w.brake(1400 * MS)
     for t in (0, 1000 * MS, 1700 * MS, 2000 * MS, 9000 * MS):
@@ -139,7 +140,7 @@ def test_encounter_agrees_with_the_sampled_gap(
     target = Target(min(u, v0), decel)
     e = encounter(d0, v0, onset, 4.0, 0.6, target)
     ns = 1_000_000_000
-    w = World(0, d0, v0, 4.0, 600 * MS, target=target)
+    w = MovingWorld(target, 0, d0, v0, 4.0, 600 * MS)
     if onset is not None:
         w.brake(round(onset * ns))
     # an ego at rest hits nothing (the object never comes back): no creeping 1e-15 m/s of rounding

@@ -21,7 +21,7 @@ from aebcheck.sim.cores import Recorder, ResourceEngine
 from aebcheck.sim.engine import Engine, JobRecord
 from aebcheck.sim.plan import Plan, SimulationError, compile_plan
 from aebcheck.sim.trace import NEVER, StepRecord, Trace
-from aebcheck.sim.world import World
+from aebcheck.sim.world import MovingWorld, World
 
 NAN = math.nan
 #: one run's prefetched draws: its phase words (None without random phases) and
@@ -96,9 +96,8 @@ def run_row(
             f"run {run_index}: ego speed {v0:g} m/s is too low for the two-phase braking "
             f"profile (the vehicle would stop within t_response; needs v0 > a_const t_response / 2)"
         )
-    world = World(
-        plan.t_pre_ns, plan.d0, v0, braking.a_const, braking.t_response_ns, target=plan.target, t_in_ns=plan.t_in_ns
-    )
+    cruise = (plan.t_pre_ns, plan.d0, v0, braking.a_const, braking.t_response_ns, plan.t_in_ns)
+    world = World(*cruise) if plan.target is physics.STATIONARY else MovingWorld(plan.target, *cruise)
     phases: list[int | None] = list(plan.fixed_phase)
     if drawn is None:
         words = (

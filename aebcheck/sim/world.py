@@ -16,53 +16,27 @@ before targets could move).
 
 from __future__ import annotations
 
+from typing import Any
+
 from aebcheck import physics
 
 
 class World:
     """Ego state over time towards a stationary object; :meth:`brake` starts the
-    two-phase profile once. Constructed with a moving target it is a
-    :class:`MovingWorld` (the class is chosen once per run, so that the stationary
-    object's hot path checks nothing of a moving one)."""
+    two-phase profile once. A moving target's world is a :class:`MovingWorld` (the
+    class is chosen once per run, so that the stationary object's hot path checks
+    nothing of a moving one)."""
 
-    __slots__ = (
-        "a",
-        "d0",
-        "gap_onset",
-        "moving",
-        "onset",
-        "t0",
-        "t3",
-        "t4",
-        "t_in",
-        "t_r",
-        "t_r_ns",
-        "target",
-        "v0",
-    )
-
-    def __new__(cls, *args: object, target: physics.Target = physics.STATIONARY, **kwargs: object) -> World:
-        # identity first: the plan passes STATIONARY itself (a dataclass == costs a microsecond)
-        moving = target is not physics.STATIONARY and target != physics.STATIONARY
-        return object.__new__(MovingWorld if moving else cls)
+    __slots__ = ("a", "d0", "gap_onset", "moving", "onset", "t0", "t3", "t4", "t_in", "t_r", "t_r_ns", "v0")
 
     def __init__(
-        self,
-        t0_ns: int,
-        d0: float,
-        v0: float,
-        a_const: float,
-        t_response_ns: int,
-        *,
-        target: physics.Target = physics.STATIONARY,
-        t_in_ns: int | None = None,
-    ):
+        self, t0_ns: int, d0: float, v0: float, a_const: float, t_response_ns: int, t_in_ns: int | None = None
+    ) -> None:
         self.t0, self.d0, self.v0, self.a = t0_ns, d0, v0, a_const
         self.t_r_ns, self.t_r = t_response_ns, t_response_ns / 1e9
-        self.target = target
         #: the object moves (else it stands: gap and speed as before targets could move);
         #: a slot, which a behavior's hot path reads faster than a class attribute
-        self.moving = isinstance(self, MovingWorld)
+        self.moving = False
         #: before it, the object is beyond the range sources (t0, or 0 when it starts in range)
         self.t_in = t0_ns if t_in_ns is None else t_in_ns
         self.onset: int | None = None
@@ -112,7 +86,12 @@ class MovingWorld(World):
     """The ego towards a moving (or braking) target: the gap adds the target's
     displacement since t0 (:func:`aebcheck.physics.target_state`) to the ego's."""
 
-    __slots__ = ()
+    __slots__ = ("target",)
+
+    def __init__(self, target: physics.Target, *args: Any, **kwargs: Any) -> None:
+        """``target``, then :class:`World`'s arguments."""
+        super().__init__(*args, **kwargs)
+        self.target, self.moving = target, True
 
     def target_speed(self, t_ns: int) -> float:
         return physics.target_state((t_ns - self.t0) / 1e9, self.target)[1]
