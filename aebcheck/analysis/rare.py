@@ -9,6 +9,10 @@ biased runs, likelihood ratios ``W_i`` (nominal over biased) and violation indic
 ``I_i``, ``Y_i = W_i I_i`` are independent with mean ``P`` (the nominal violation
 probability), so ``P^ = mean(Y)`` is unbiased and, by the central limit theorem,
 ``P^ +- z_(1-alpha/2) s_Y / sqrt(n)`` is an interval of asymptotic level ``1 - alpha``.
+The final runs are drawn from the defensive mixture ``DEFENSIVE p + (1 - DEFENSIVE) q``
+(Hesterberg 1995; :meth:`aebcheck.sim.rare.WeightedBatch.weights`): every weight is at most
+``1 / DEFENSIVE``, so violating runs the tilt almost never draws are still drawn by the nominal
+share and the estimate's variance is bounded; the pilot stages draw from the tilt alone.
 The cross-entropy method (Rubinstein & Kroese 2004; as Zhao et al., IEEE T-ITS 2016, use it
 for automated-vehicle evaluation) picks the tilt: from pilot runs under the current tilt, each
 bin's parameter maximises the likelihood-ratio-weighted log likelihood of the violating
@@ -74,6 +78,10 @@ PHASE_FLOOR = 0.25 / PHASE_BINS
 EMPIRICAL_FLOOR = 0.25
 #: the final runs' stage (its seed, :func:`aebcheck.sim.rare.stage_seed`)
 FINAL_STAGE = 1 << 16
+#: the nominal share of the defensive mixture the final runs are drawn from (Hesterberg 1995:
+#: weights at most 1 / DEFENSIVE = 10, at most 1 / (1 - DEFENSIVE) ~ 1.11 times the runs of
+#: the tilt alone for a rare violation; docs/statistics.md)
+DEFENSIVE = 0.1
 #: below these, the normal interval of the weighted mean is not trusted and the estimate
 #: does not decide: violating runs, and their effective sample size
 MIN_HITS = 30
@@ -84,7 +92,8 @@ MIN_ESS = 30.0
 class Estimate:
     """An importance-sampling estimate: ``P^``, its interval at ``confidence``, the biased
     runs, the violating ones (``hits``), their effective sample size
-    ``(sum Y)^2 / sum Y^2``, the tilt used and the cross-entropy stages run."""
+    ``(sum Y)^2 / sum Y^2``, the tilt used, the cross-entropy stages run and the defensive
+    mixture's nominal share (0: the tilt alone)."""
 
     estimate: float
     interval: tuple[float, float]
@@ -94,6 +103,7 @@ class Estimate:
     ess: float
     tilt: Tilt
     stages: int
+    defensive: float = 0.0
 
     @property
     def trustworthy(self) -> bool:
@@ -304,30 +314,37 @@ def importance_estimate(
     executor: cf.Executor | None = None,
     jobs: int | None = None,
     executions: bool = True,
+    defensive: float = DEFENSIVE,
 ) -> Estimate | None:
     """The importance-sampling estimate of ``rid``'s violation probability from ``runs``
     biased runs, under ``tilt`` or the one :func:`cross_entropy` chooses (``executions``:
-    there); None when there is nothing to bias."""
+    there), each run drawn from the defensive mixture of nominal share ``defensive`` (0: the
+    tilt alone); None when there is nothing to bias."""
     stages = 0
     if tilt is None:
         found = cross_entropy(model, rid, seed, pilot=pilot, executor=executor, jobs=jobs, executions=executions)
         if found is None:
             return None
         tilt, stages = found
-    wb = simulate_tilted(model, runs, stage_seed(seed, FINAL_STAGE), tilt, executor=executor, jobs=jobs)
+    final = stage_seed(seed, FINAL_STAGE)
+    wb = simulate_tilted(model, runs, final, tilt, executor=executor, jobs=jobs, alpha=defensive)
     violated = evaluate_model(model, wb.batch)[rid].violated
-    y = np.where(violated, np.exp(wb.log_weight), 0.0)
+    y = np.where(violated, wb.weights(), 0.0)
     confidence = model.requirement(rid).acceptance.confidence
     est, interval, ess = weighted_interval(y, confidence)
-    return Estimate(est, interval, confidence, runs, int(np.count_nonzero(violated)), ess, tilt, stages)
+    return Estimate(est, interval, confidence, runs, int(np.count_nonzero(violated)), ess, tilt, stages, defensive)
 
 
-def bias_of(tilt: Tilt, phase_names: tuple[str, ...] = (), model: Model | None = None) -> dict[str, float]:
+def bias_of(
+    tilt: Tilt, phase_names: tuple[str, ...] = (), model: Model | None = None, defensive: float = 0.0
+) -> dict[str, float]:
     """The tilt as ``{"theta p in [a, b)": theta}`` for the biased bins, for each biased
     phase ``{"phase <function> part k/8": probability}`` (uniform: 0.125), and for each
     execution time of ``model`` biased in the window ``{"execution <name> part k/8": p}``
-    (uniform) or ``{"execution <name> value <time>": p}`` (empirical)."""
-    out = {
+    (uniform) or ``{"execution <name> value <time>": p}`` (empirical); first, with a
+    defensive mixture, ``{"defensive mixture nominal share": defensive}``."""
+    out = {"defensive mixture nominal share": defensive} if defensive > 0 else {}
+    out |= {
         f"theta p in [{a:g}, {b:g})": round(th, 6)
         for a, b, th in zip(tilt.edges, tilt.edges[1:], tilt.thetas, strict=False)
         if th != 0.0
@@ -383,7 +400,9 @@ def importance_decision(
         runs=est.runs,
         hits=est.hits,
         ess=est.ess,
-        bias=bias_of(est.tilt, tuple(model.functions[f].id for f, _, _ in plan_for(model).random_phases), model),
+        bias=bias_of(
+            est.tilt, tuple(model.functions[f].id for f, _, _ in plan_for(model).random_phases), model, est.defensive
+        ),
         note=note,
     )
     return decision, ""

@@ -19,6 +19,14 @@ nominal stream still draws the job's value, so every job outside the window take
 the plain Monte Carlo's. Every other random number of the run is drawn as in the plain Monte
 Carlo.
 
+A **defensive mixture** (Hesterberg 1995; ``alpha > 0``, the final runs of ``run --rare``)
+draws each run from ``alpha p + (1 - alpha) q``: run ``i`` is *nominal* when the uniform of
+stream (purpose :data:`MIXTURE`, 0) is below ``alpha``. A nominal run draws every value as the
+plain Monte Carlo does, and each tilted draw site accounts the same factor ``p/q`` of the
+drawn value under the tilt's law (the same sequential rules: the first success, the window,
+the first :data:`WINDOW_JOBS` jobs), so that every run carries ``L = log(p/q)`` of its draws
+and weighs ``W = 1 / (alpha + (1 - alpha) e^-L) <= 1/alpha`` (:meth:`WeightedBatch.weights`).
+
 The biased runs use the seed ``seed + stage * 2^64`` (stage >= 1), whose Philox key
 (``SeedSequence``) differs from that of every model seed (< 2^63): they are independent of
 the plain Monte Carlo's runs, and, run ``i`` depending only on ``(seed, stage, i, tilt)``,
@@ -65,6 +73,9 @@ WINDOW_JOBS = 4
 #: nominal stream; the purposes below 8 are the simulation's: sim/draws.py, sim/cores.py,
 #: sim/timeline.py)
 TILTED_EXECUTION = 8
+#: the stream purpose of the defensive mixture's choice of a run's component (index 0, one
+#: uniform per run: nominal when below ``alpha``)
+MIXTURE = 9
 #: a :class:`Window`'s ``start`` for a window open from the run's start, ``stop`` for one
 #: that never closes
 OPEN = -1
@@ -138,12 +149,13 @@ NOMINAL = Tilt(EDGES, (0.0,) * 10)
 class TiltedBlock:
     """A stream's uniforms (:class:`draws.UniformBlock`) whose Bernoulli draws follow the
     tilt until the first success; it keeps the log likelihood ratio and the biased draws
-    ``(p, success)`` (what the cross-entropy update needs)."""
+    ``(p, success)`` (what the cross-entropy update needs). ``nominal``: the draws succeed
+    with ``p`` (the plain Monte Carlo's outcome), the same draws accounted under the tilt."""
 
-    __slots__ = ("_active", "_block", "_tilt", "drawn", "log_weight")
+    __slots__ = ("_active", "_block", "_nominal", "_tilt", "drawn", "log_weight")
 
-    def __init__(self, block: draws.UniformBlock, tilt: Tilt):
-        self._block, self._tilt, self._active = block, tilt, True
+    def __init__(self, block: draws.UniformBlock, tilt: Tilt, nominal: bool = False):
+        self._block, self._tilt, self._active, self._nominal = block, tilt, True, nominal
         self.log_weight = 0.0
         self.drawn: list[tuple[float, bool]] = []
 
@@ -155,7 +167,7 @@ class TiltedBlock:
         if not (self._active and 0.0 < p < 1.0):
             return u < p
         q = self._tilt.biased(p)
-        hit = u < q
+        hit = u < (p if self._nominal else q)
         self.log_weight += math.log(p / q) if hit else math.log1p(-p) - math.log1p(-q)
         self.drawn.append((p, hit))
         self._active = not hit
@@ -163,9 +175,10 @@ class TiltedBlock:
 
 
 class TiltedStream(draws.Stream):
-    """A behavior's stream whose uniforms are a :class:`TiltedBlock`, kept in ``sink``."""
+    """A behavior's stream whose uniforms are a :class:`TiltedBlock`, kept in ``sink``
+    (``nominal``: :class:`TiltedBlock`)."""
 
-    __slots__ = ("sink", "tilt")
+    __slots__ = ("nominal", "sink", "tilt")
 
     def __init__(
         self,
@@ -176,12 +189,13 @@ class TiltedStream(draws.Stream):
         head: list[float] | None,
         tilt: Tilt,
         sink: list[TiltedBlock],
+        nominal: bool = False,
     ):
         super().__init__(seed, run, purpose, index, head)
-        self.tilt, self.sink = tilt, sink
+        self.tilt, self.sink, self.nominal = tilt, sink, nominal
 
     def uniforms(self) -> TiltedBlock:  # type: ignore[override]  # the same protocol, biased
-        block = TiltedBlock(draws.UniformBlock(self), self.tilt)
+        block = TiltedBlock(draws.UniformBlock(self), self.tilt, self.nominal)
         self.sink.append(block)
         return block
 
@@ -202,11 +216,19 @@ def part_of(lo: int, hi: int, value: int) -> int:
     return b
 
 
+def part_factor(weights: tuple[float, ...], lo: int, hi: int, b: int) -> float:
+    """The log factor of the likelihood ratio of an instant of part ``b`` of ``[lo, hi]``
+    drawn with part probabilities ``weights``: ``log(n_b / (width w_b))`` (nominal
+    ``1/width`` over biased ``w_b / n_b`` per instant, ``n_b`` the part's instants); infinite
+    for a part of probability 0 (only a nominal draw lands there)."""
+    start, stop = phase_part(lo, hi, b)
+    return math.log((stop - start) / ((hi - lo + 1) * weights[b])) if weights[b] > 0 else math.inf
+
+
 def draw_part(weights: tuple[float, ...], lo: int, hi: int, word: int) -> tuple[int, int, float]:
     """``(value, part, log factor)``: an instant of ``[lo, hi]`` from the 64-bit ``word``,
     part ``b`` with probability ``weights[b]`` and uniform within it; the factor of the
-    likelihood ratio is ``n_b / (width w_b)`` (nominal ``1/width`` over biased ``w_b / n_b``
-    per instant, ``n_b`` the part's instants)."""
+    likelihood ratio: :func:`part_factor`."""
     u, b, below = word / 18446744073709551616.0, 0, 0.0  # 2^64
     while b < PHASE_BINS - 1 and u >= below + weights[b]:
         below += weights[b]
@@ -214,7 +236,7 @@ def draw_part(weights: tuple[float, ...], lo: int, hi: int, word: int) -> tuple[
     start, stop = phase_part(lo, hi, b)
     within = min(max((u - below) / weights[b], 0.0), 1.0)
     value = min(stop - 1, start + int(within * (stop - start)))
-    return value, b, math.log((stop - start) / ((hi - lo + 1) * weights[b]))
+    return value, b, part_factor(weights, lo, hi, b)
 
 
 class PhaseDraws:
@@ -222,12 +244,13 @@ class PhaseDraws:
     ``tilt.phases[j][b]``, uniform within it (from the same 64-bit word as the plain
     Monte Carlo's multiply-shift); keeps the log likelihood ratio
     ``sum_j log(n_b / (width w_b))`` (nominal ``1/width`` over biased ``w_b / n_b`` per
-    instant, ``n_b`` the part's instants) and each phase's part."""
+    instant, ``n_b`` the part's instants) and each phase's part. ``nominal``: every phase
+    uniform (the plain Monte Carlo's multiply-shift), its part's factor accounted all the same."""
 
-    __slots__ = ("log_weight", "parts", "tilt")
+    __slots__ = ("log_weight", "nominal", "parts", "tilt")
 
-    def __init__(self, tilt: Tilt):
-        self.tilt, self.log_weight = tilt, 0.0
+    def __init__(self, tilt: Tilt, nominal: bool = False):
+        self.tilt, self.log_weight, self.nominal = tilt, 0.0, nominal
         self.parts: list[int] = []
 
     def __call__(self, random_phases: tuple[tuple[int, int, int], ...], words: list[int]) -> list[int]:
@@ -238,7 +261,12 @@ class PhaseDraws:
                 out.append(value)
                 self.parts.append(part_of(lo, hi, value))
                 continue
-            value, b, log_factor = draw_part(self.tilt.phases[j], lo, hi, word)
+            if self.nominal:
+                value = draws.phase_from_word(word, lo, hi)
+                b = part_of(lo, hi, value)
+                log_factor = part_factor(self.tilt.phases[j], lo, hi, b)
+            else:
+                value, b, log_factor = draw_part(self.tilt.phases[j], lo, hi, word)
             out.append(value)
             self.log_weight += log_factor
             self.parts.append(b)
@@ -327,11 +355,14 @@ class ExecutionDraws:
     with the tilt's law, after the nominal stream has drawn the job's plain value (so every
     other job keeps the plain Monte Carlo's). Keeps the log likelihood ratio (uniform:
     ``log(n_b / (N w_b))``, :func:`draw_part`; empirical: ``log(p_i / q_i)``) and each biased
-    draw's ``(slot, category)`` (slot: its index in ``tilt.executions``)."""
+    draw's ``(slot, category)`` (slot: its index in ``tilt.executions``). ``nominal``: the
+    biased jobs keep the plain value, its factor under the tilt's law accounted all the same
+    (uniform: its part's; empirical: :func:`empirical_factor`)."""
 
-    __slots__ = ("cats", "counts", "laws", "log_weight", "run", "seed", "slots", "window", "words")
+    __slots__ = ("cats", "counts", "laws", "log_weight", "nominal", "run", "seed", "slots", "window", "words")
 
-    def __init__(self, tilt: Tilt, plan: Plan, seed: int, run: int):
+    def __init__(self, tilt: Tilt, plan: Plan, seed: int, run: int, nominal: bool = False):
+        self.nominal = nominal
         dists = {key: dist for key, dist, _ in execution_streams(plan)}
         self.laws = {key: (s, dists[key], law) for s, (key, law) in enumerate(tilt.executions) if key in dists}
         self.window, self.seed, self.run = tilt.window, seed, run
@@ -371,15 +402,26 @@ class ExecutionDraws:
         if k >= WINDOW_JOBS:
             return value
         self.counts[key] = k + 1
+        slot, dist, law = self.laws[key]
+        if self.nominal:  # the plain value, weighed under the tilt's law
+            if isinstance(dist, res.Empirical):
+                cat = dist.values_ns.index(value)
+                self.log_weight += empirical_factor(dist, law, value)
+            else:
+                assert isinstance(dist, t.UniformTime)
+                cat = part_of(dist.min_ns, dist.max_ns, value)
+                self.log_weight += part_factor(law, dist.min_ns, dist.max_ns, cat)
+            self.slots.append(slot)
+            self.cats.append(cat)
+            return value
         words = self.words.get(key)
         if words is None:
             bits = draws.bits(self.seed, self.run, TILTED_EXECUTION, key[0] << 32 | key[1])
             words = self.words[key] = bits.random_raw(WINDOW_JOBS).tolist()
-        slot, dist, law = self.laws[key]
         if isinstance(dist, res.Empirical):
             cat = _categorical(law, words[k])
             value = dist.values_ns[cat]
-            self.log_weight += math.log(dist.weights[cat] / sum(dist.weights) / law[cat])
+            self.log_weight += empirical_factor(dist, law, value)
         else:
             assert isinstance(dist, t.UniformTime)
             value, cat, log_factor = draw_part(law, dist.min_ns, dist.max_ns, words[k])
@@ -389,13 +431,32 @@ class ExecutionDraws:
         return value
 
 
+def empirical_factor(dist: res.Empirical, law: tuple[float, ...], value: int) -> float:
+    """The log factor ``log(p(v) / q(v))`` of an empirical time's value ``v``: its nominal
+    probability over its probability under ``law`` (each summed over the values equal to
+    ``v``, so that a nominal draw, which shows only the value, is weighed as a biased one);
+    infinite when ``law`` never draws it."""
+    p = sum(w for v, w in zip(dist.values_ns, dist.weights, strict=True) if v == value) / sum(dist.weights)
+    q = sum(x for v, x in zip(dist.values_ns, law, strict=True) if v == value)
+    return math.log(p / q) if q > 0 else math.inf
+
+
+def mixture_nominal(seed: int, run: int, alpha: float) -> bool:
+    """Whether run ``run`` of ``seed`` is drawn from the nominal component of the defensive
+    mixture of share ``alpha``: the uniform ``(w >> 11) 2^-53`` of the first word of stream
+    ``(MIXTURE, 0)`` is below ``alpha``."""
+    return alpha > 0.0 and (int(draws.bits(seed, run, MIXTURE).random_raw()) >> 11) * 2.0**-53 < alpha
+
+
 @dataclass(frozen=True)
 class WeightedBatch:
     """Biased runs: the :class:`Batch`, per run its log likelihood ratio, its biased
     draws flattened (``p``, ``hit``; those of run ``k`` at ``offsets[k]:offsets[k+1]``),
     the part of each random phase (``parts``, runs x phases) and its biased execution
     times flattened (``exec_slot``, ``exec_cat``: :class:`ExecutionDraws`; those of run
-    ``k`` at ``exec_offsets[k]:exec_offsets[k+1]``)."""
+    ``k`` at ``exec_offsets[k]:exec_offsets[k+1]``). ``log_weight`` is ``L = log(p/q)``
+    under the tilt's law ``q`` for every run; ``nominal``: the runs drawn from the nominal
+    component of the defensive mixture of share ``alpha`` (0: none, every run tilted)."""
 
     batch: Batch
     log_weight: np.ndarray
@@ -406,6 +467,19 @@ class WeightedBatch:
     exec_slot: np.ndarray
     exec_cat: np.ndarray
     exec_offsets: np.ndarray
+    nominal: np.ndarray
+    alpha: float = 0.0
+
+    def weights(self) -> np.ndarray:
+        """Each run's likelihood ratio against the law it was drawn from: ``e^L`` under the
+        tilt (``alpha`` 0), else under the defensive mixture ``alpha p + (1 - alpha) q``
+        (Hesterberg 1995): ``W = p / (alpha p + (1 - alpha) q) = 1 / (alpha + (1 - alpha)
+        e^-L)``, at most ``1/alpha``, whichever component drew the run."""
+        if self.alpha == 0.0:
+            log_w = self.log_weight
+        else:
+            log_w = -np.logaddexp(math.log(self.alpha), math.log1p(-self.alpha) - self.log_weight)
+        return np.asarray(np.exp(log_w), dtype=np.float64)
 
     @classmethod
     def concat(cls, parts: list[WeightedBatch]) -> WeightedBatch:
@@ -425,22 +499,28 @@ class WeightedBatch:
             np.concatenate([x.exec_slot for x in parts]),
             np.concatenate([x.exec_cat for x in parts]),
             offsets([x.exec_offsets for x in parts], [len(x.exec_slot) for x in parts]),
+            np.concatenate([x.nominal for x in parts]),
+            parts[0].alpha if parts else 0.0,
         )
 
 
-def simulate_tilted_chunk(model: t.Model, seed: int, start: int, stop: int, tilt: Tilt) -> WeightedBatch:
-    """Runs ``start .. stop - 1`` of ``seed`` under ``tilt`` (picklable, for any executor)."""
+def simulate_tilted_chunk(
+    model: t.Model, seed: int, start: int, stop: int, tilt: Tilt, alpha: float = 0.0
+) -> WeightedBatch:
+    """Runs ``start .. stop - 1`` of ``seed`` under ``tilt``, or under the defensive mixture
+    of nominal share ``alpha`` (> 0; :func:`mixture_nominal`) (picklable, for any executor)."""
     sinks: list[list[TiltedBlock]] = [[] for _ in range(stop - start)]
+    nominal = [mixture_nominal(seed, i, alpha) for i in range(start, stop)]
 
     def factory(k: int) -> Callable[..., draws.Stream]:
         def stream(seed: int, run: int, purpose: int, index: int, head: list[float] | None) -> draws.Stream:
-            return TiltedStream(seed, run, purpose, index, head, tilt, sinks[k])
+            return TiltedStream(seed, run, purpose, index, head, tilt, sinks[k], nominal[k])
 
         return stream
 
     plan = plan_for(model)
-    phases = [PhaseDraws(tilt) for _ in range(stop - start)]
-    execs = [ExecutionDraws(tilt, plan, seed, i) for i in range(start, stop)]
+    phases = [PhaseDraws(tilt, nominal[k]) for k in range(stop - start)]
+    execs = [ExecutionDraws(tilt, plan, seed, i, nominal[i - start]) for i in range(start, stop)]
     hook = (lambda k: execs[k].install) if tilt.executions else None  # none: the draws of before
     batch = chunk_batch(model, seed, start, stop, factory, phases.__getitem__, hook)
     drawn = [[d for block in sink for d in block.drawn] for sink in sinks]
@@ -460,6 +540,8 @@ def simulate_tilted_chunk(model: t.Model, seed: int, start: int, stop: int, tilt
         np.array([s for ex in execs for s in ex.slots], dtype=np.int64),
         np.array([c for ex in execs for c in ex.cats], dtype=np.int64),
         np.cumsum([0] + [len(ex.slots) for ex in execs]).astype(np.int64),
+        np.array(nominal, dtype=bool),
+        alpha,
     )
 
 
@@ -472,10 +554,12 @@ def simulate_tilted(
     executor: cf.Executor | None = None,
     jobs: int | None = None,
     chunk_size: int | None = None,
+    alpha: float = 0.0,
 ) -> WeightedBatch:
-    """Runs ``0 .. runs - 1`` of ``seed`` under ``tilt``, in chunks on ``executor`` (None:
-    inline for ``jobs`` 1, else a local pool of ``jobs`` workers, default the available
-    cores, as :func:`aebcheck.sim.simulate`); the same arrays for any."""
+    """Runs ``0 .. runs - 1`` of ``seed`` under ``tilt`` (``alpha`` > 0: under the defensive
+    mixture of that nominal share), in chunks on ``executor`` (None: inline for ``jobs`` 1,
+    else a local pool of ``jobs`` workers, default the available cores, as
+    :func:`aebcheck.sim.simulate`); the same arrays for any."""
     jobs = jobs or (None if executor is not None else available_cores())
     bounds = list(chunk_bounds(runs, 0, jobs or 1, chunk_size))
     model = dataclasses.replace(model, document={}, origins={})  # the workers need neither
@@ -483,13 +567,13 @@ def simulate_tilted(
         parts = []
         for a, b in bounds:
             interrupt.checkpoint()
-            parts.append(simulate_tilted_chunk(model, seed, a, b, tilt))
+            parts.append(simulate_tilted_chunk(model, seed, a, b, tilt, alpha))
         return WeightedBatch.concat(parts)
     own = cf.ProcessPoolExecutor(max_workers=jobs, initializer=ignore_sigint) if executor is None else None
     pool = own if own is not None else executor
     assert pool is not None
     try:
-        futures = [pool.submit(simulate_tilted_chunk, model, seed, a, b, tilt) for a, b in bounds]
+        futures = [pool.submit(simulate_tilted_chunk, model, seed, a, b, tilt, alpha) for a, b in bounds]
         return WeightedBatch.concat([f.result() for f in futures])
     finally:
         if own is not None:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aebcheck.analysis.evaluate import evaluate_model
-from aebcheck.analysis.rare import FINAL_STAGE, cross_entropy, weighted_interval
+from aebcheck.analysis.rare import DEFENSIVE, FINAL_STAGE, cross_entropy, weighted_interval
 from aebcheck.model.types import Model
 from aebcheck.sim.rare import simulate_tilted, stage_seed
 
@@ -51,13 +51,15 @@ class Coverage:
 def coverage(model: Model, rid: str, exact: float, pool: cf.Executor, seed: int = 11) -> Coverage:
     """The coverage of ``rid``'s intervals: the tilt of one cross-entropy run (500 pilot runs
     per stage), then :data:`REPLICATES` replicates of :data:`RUNS` biased runs (runs
-    ``RUNS r .. RUNS r + RUNS - 1`` of the final stage: disjoint Philox counters)."""
+    ``RUNS r .. RUNS r + RUNS - 1`` of the final stage: disjoint Philox counters), drawn from
+    the defensive mixture as ``run --rare`` draws them (:data:`DEFENSIVE`)."""
     found = cross_entropy(model, rid, seed, pilot=500, executor=pool)
     assert found is not None
     tilt, stages = found
-    wb = simulate_tilted(model, REPLICATES * RUNS, stage_seed(seed, FINAL_STAGE), tilt, executor=pool)
+    final = stage_seed(seed, FINAL_STAGE)
+    wb = simulate_tilted(model, REPLICATES * RUNS, final, tilt, executor=pool, alpha=DEFENSIVE)
     violated = evaluate_model(model, wb.batch)[rid].violated
-    y = np.where(violated, np.exp(wb.log_weight), 0.0).reshape(REPLICATES, RUNS)
+    y = np.where(violated, wb.weights(), 0.0).reshape(REPLICATES, RUNS)
     rows = [weighted_interval(row, CONFIDENCE) for row in y]
     covered = sum(lo <= exact <= hi for _, (lo, hi), _ in rows)
     relative = float(np.mean(np.abs(np.array([est for est, _, _ in rows]) - exact)) / exact)

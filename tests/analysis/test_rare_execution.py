@@ -54,10 +54,18 @@ def pool():
 def test_a_model_with_fixed_execution_times_keeps_its_numbers():
     model = load_model(BASELINE, overrides={"functions.data_acquisition.activation.periodic.frequency": "40Hz"})
     assert start_tilt(model, "ECREQ-2") is NOMINAL  # nothing of the execution times is drawn or biased
-    est = importance_estimate(model, "ECREQ-2", 9, 300, pilot=200, jobs=1)
+    est = importance_estimate(model, "ECREQ-2", 9, 300, pilot=200, jobs=1, defensive=0.0)
     assert est is not None and not est.tilt.executions
-    # the numbers of the method before execution times could be biased (commit 297901a)
+    # the tilt alone: the numbers of the method before execution times could be biased (commit 297901a)
     assert est.estimate == 1.5366860505043883e-05 and est.hits == 198 and est.ess == 118.76300097383135
+    # the defensive mixture (the default since h-dmx) draws the same tilt's runs but for the ~10 %
+    # drawn nominally, which at 1.4e-5 practically never violate (so fewer hits): numbers re-derived
+    # from this run, not the old ones; its interval [1.37e-5, 1.83e-5] still contains the exact
+    # 1.443e-5 (the analytic value, test_rare.py)
+    mixed = importance_estimate(model, "ECREQ-2", 9, 300, pilot=200, jobs=1)
+    assert mixed is not None and mixed.tilt == est.tilt and mixed.defensive == 0.1
+    assert mixed.estimate == 1.5968506465526507e-05 and mixed.hits == 186 and mixed.ess == 114.9524727663015
+    assert mixed.interval[0] <= 1.4431325153185057e-05 <= mixed.interval[1]
 
 
 def test_the_plain_monte_carlo_sees_the_closed_form_at_a_larger_rate(pool):
