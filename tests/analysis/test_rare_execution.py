@@ -91,6 +91,8 @@ def test_the_bias_names_the_execution_time_and_its_values():
     model = model_from_document(wcet_tail(W))
     bias = bias_of(start_tilt(model, "ECREQ-3"), (), model)
     assert bias == {"execution object_detection value 10 ms": 0.99999, "execution object_detection value 40 ms": 1e-05}
+    mixed = bias_of(start_tilt(model, "ECREQ-3"), (), model, 0.1)
+    assert mixed == {"defensive mixture nominal share": 0.1, **bias}
 
 
 def test_intervals_cover_a_wcet_tail_and_the_old_method_cannot_decide(pool, capsys):

@@ -26,10 +26,12 @@ def test_rare_biases_the_execution_time_and_says_so(tmp_path, monkeypatch):
     assert line is not None, res.output
     # grouped by name on the terminal: no list of the values' probabilities
     assert "execution object_detection" in line and "value 40 ms" not in line
+    assert "bias defensive mixture nominal share 0.1, " in line  # the final runs' mixture is shown
     data = json.loads((tmp_path / "d" / "results.json").read_text(encoding="utf-8"))
     d = next(e for e in data["requirements"] if e["id"] == "ECREQ-3")["decision"]
     assert d["method"] == "importance-sampling" and d["interval"][0] <= 1e-5 <= d["interval"][1] < 1e-4
     assert d["bias"]["execution object_detection value 40 ms"] > 0.5  # the slow value made likely
+    assert d["bias"]["defensive mixture nominal share"] == 0.1
 
 
 def test_dask_gives_the_bytes_of_a_local_run(tmp_path, monkeypatch):
