@@ -33,6 +33,7 @@ import numpy as np
 from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.evaluate import evaluate_model
 from aebcheck.analysis.methods import IMPORTANCE, Method, MethodDecision
+from aebcheck.analysis.stats import clopper_pearson
 from aebcheck.analysis.verdicts import decides
 from aebcheck.model import resources as res
 from aebcheck.model.constraints import kind_of
@@ -52,6 +53,7 @@ from aebcheck.sim.rare import (
     window_of,
 )
 from aebcheck.sim.run import plan_for
+from aebcheck.sim.trace import Batch
 
 #: pilot runs per cross-entropy stage
 PILOT_RUNS = 1000
@@ -406,6 +408,41 @@ def importance_decision(
         note=note,
     )
     return decision, ""
+
+
+def contradicted(rid: str, decision: MethodDecision, violations: int, runs: int) -> str | None:
+    """Why ``decision`` must not decide ``rid``, or None: the plain Monte Carlo's own
+    ``violations`` of ``runs`` (the cross-check beside it) contradict it when their
+    Clopper-Pearson interval at the decision's confidence and the importance-sampling
+    interval are disjoint (the biased runs may miss violations the tilt hardly draws:
+    docs/statistics.md, "Defensive mixture"); the Monte Carlo decides then."""
+    confidence = decision.confidence or 0.95
+    lo, hi = clopper_pearson(violations, runs, confidence)
+    if decision.interval[1] >= lo and decision.interval[0] <= hi:
+        return None
+    return (
+        f"{rid}: importance sampling not used: its interval [{decision.interval[0]:.3g}, {decision.interval[1]:.3g}] "
+        f"and the plain Monte Carlo's ({violations} of {runs} runs, [{lo:.3g}, {hi:.3g}] @{confidence * 100:g} %) "
+        "do not overlap: the biased runs may miss violations the bias hardly draws; the Monte Carlo decides"
+    )
+
+
+def crosschecked(
+    model: Model, batch: Batch, decisions: dict[str, MethodDecision]
+) -> tuple[dict[str, MethodDecision], list[str]]:
+    """``(kept, notes)``: the importance-sampling ``decisions`` that the plain runs
+    ``batch`` do not contradict (:func:`contradicted`), and a note for each one dropped."""
+    if not decisions:
+        return decisions, []
+    evaluations = evaluate_model(model, batch)
+    kept, notes = {}, []
+    for rid, d in decisions.items():
+        note = contradicted(rid, d, evaluations[rid].violations, evaluations[rid].runs)
+        if note is None:
+            kept[rid] = d
+        else:
+            notes.append(note)
+    return kept, notes
 
 
 def candidates(model: Model, analytic: AnalyticReport | None, method: Method) -> list[str]:

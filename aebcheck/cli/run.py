@@ -141,7 +141,7 @@ def _judge(
         analytic = _analytic(model, err)
     decisions = None
     if rare:
-        from aebcheck.analysis.rare import candidates, importance_decision
+        from aebcheck.analysis.rare import candidates, crosschecked, importance_decision
 
         decisions = {}
         with interrupted_exit("during the importance sampling"):
@@ -153,6 +153,9 @@ def _judge(
                     decisions[rid] = decision
                 else:
                     err.print(f"note: {note}", markup=False)
+            decisions, notes = crosschecked(model, batch, decisions)  # the plain runs must not contradict it
+            for note in notes:
+                err.print(f"note: {note}", markup=False)
     with interrupted_exit("while judging the runs"):
         return judge(model, batch, analytic=analytic, method=method, rare=decisions, **opts)
 

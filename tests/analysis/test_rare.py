@@ -159,3 +159,22 @@ def test_without_jobs_the_biased_runs_use_the_available_cores(monkeypatch):
     monkeypatch.setattr(rare.cf, "ProcessPoolExecutor", Spy)
     wb = simulate_tilted(at("10Hz"), 300, 2, NOMINAL)
     assert made == [3] and wb.batch.runs == 300  # as simulate() does, not inline
+
+
+def test_an_estimate_the_plain_runs_contradict_does_not_decide():
+    from aebcheck.analysis.methods import IMPORTANCE, MethodDecision
+    from aebcheck.analysis.rare import contradicted, crosschecked
+
+    d = MethodDecision(IMPORTANCE, 0.056, (0.055, 0.057), "inconclusive", confidence=0.95, runs=4000, hits=3000)
+    assert contradicted("ECREQ-2", d, 610, 10000) is None  # 6.1 %: [5.6 %, 6.6 %] overlaps it
+    note = contradicted("ECREQ-2", d, 700, 10000)  # 7 %: [6.5 %, 7.5 %] does not
+    assert note is not None and note.startswith("ECREQ-2: importance sampling not used: its interval [0.055, 0.057]")
+    assert "(700 of 10000 runs, [0.0651, 0.0752] @95 %) do not overlap" in note and "the Monte Carlo decides" in note
+    assert contradicted("ECREQ-2", d, 0, 10000) is not None  # no violation in 10 000 runs: below 0.055
+    model = at("10Hz")  # 6.2 %
+    batch = simulate(model, 400, 3, jobs=1)
+    rare = MethodDecision(IMPORTANCE, 1e-6, (9e-7, 1.1e-6), "inconclusive", confidence=0.95)
+    kept, notes = crosschecked(model, batch, {"ECREQ-2": rare})
+    assert kept == {} and len(notes) == 1 and notes[0].startswith("ECREQ-2: importance sampling not used")
+    fine = MethodDecision(IMPORTANCE, 0.062, (0.06, 0.064), "inconclusive", confidence=0.95)
+    assert crosschecked(model, batch, {"ECREQ-2": fine}) == ({"ECREQ-2": fine}, [])

@@ -9,7 +9,7 @@ import yaml
 from typer.testing import CliRunner
 
 from aebcheck.cli import app
-from tests.sim.execution_models import wcet_tail
+from tests.sim.execution_models import BASELINE, wcet_tail
 
 EPOCH = {"SOURCE_DATE_EPOCH": "1759276800", "COLUMNS": "200"}
 
@@ -51,3 +51,35 @@ def test_dask_gives_the_bytes_of_a_local_run(tmp_path, monkeypatch):
     text = (tmp_path / "local.json").read_text(encoding="utf-8")
     assert '"execution object_detection value 40 ms"' in text  # the execution time was biased
     assert text.encode() == (tmp_path / "dask.json").read_bytes()
+
+
+def test_an_estimate_the_plain_monte_carlo_contradicts_is_not_used(tmp_path, monkeypatch):
+    import aebcheck.analysis.rare as rare
+    from aebcheck.analysis.methods import IMPORTANCE, MethodDecision
+
+    # a wrong estimate (a bias that misses the violations): 1e-6 where the plain runs see about 6 %
+    wrong = MethodDecision(IMPORTANCE, 1e-6, (9e-7, 1.1e-6), "inconclusive", confidence=0.95, runs=300, hits=30)
+    monkeypatch.setattr(rare, "importance_decision", lambda *a, **k: (wrong, ""))
+    model = tmp_path / "m.yaml"
+    doc = yaml.safe_load(BASELINE.read_text(encoding="utf-8"))
+    doc["requirements"]["ECREQ-2"]["acceptance"]["max_violation_rate"] = 1e-5
+    model.write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
+    args = [
+        "run",
+        str(model),
+        "--runs",
+        "300",
+        "--jobs",
+        "1",
+        "--method",
+        "mc",
+        "--rare",
+        "--json",
+        str(tmp_path / "r.json"),
+    ]
+    res = CliRunner().invoke(app, args, env=EPOCH)
+    assert "note: ECREQ-2: importance sampling not used: its interval [9e-07, 1.1e-06]" in res.output
+    assert "do not overlap" in res.output and res.exit_code == 1  # the Monte Carlo decides: it fails
+    data = json.loads((tmp_path / "r.json").read_text(encoding="utf-8"))
+    r = next(e for e in data["requirements"] if e["id"] == "ECREQ-2")
+    assert r.get("decision") is None and r["verdict"] == "fail"
