@@ -29,7 +29,7 @@ and weighs ``W = 1 / (alpha + (1 - alpha) e^-L) <= 1/alpha`` (:meth:`WeightedBat
 
 The biased runs use the seed ``seed + stage * 2^64`` (stage >= 1), whose Philox key
 (``SeedSequence``) differs from that of every model seed (< 2^63): they are independent of
-the plain Monte Carlo's runs, and, run ``i`` depending only on ``(seed, stage, i, tilt)``,
+the plain Monte Carlo's runs, and, run ``i`` depending only on ``(seed, stage, i, tilt, alpha)``,
 bit-identical for any executor, worker count or chunking.
 """
 
