@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 from aebcheck.analysis.analytic.report import AnalyticReport
 from aebcheck.analysis.counterexample import Counterexample, Lane
 from aebcheck.analysis.evaluate import MeasuredQuantity
-from aebcheck.analysis.methods import DEFAULT_METHOD, MethodDecision
+from aebcheck.analysis.methods import DEFAULT_METHOD, MethodDecision, overruled
 from aebcheck.analysis.resources import BusRow, CoreRow, FrameRow, Gantt, ResourceReport, Simulated, TaskRow
 from aebcheck.analysis.resultscheck import FORMAT as FORMAT  # re-exported: the format to_json writes
 from aebcheck.analysis.resultscheck import ResultsError as ResultsError  # re-exported: what from_json raises
@@ -293,6 +293,23 @@ class Results:
         """The methods other than the plain Monte Carlo that decided a verdict
         (``MethodDecision.method``, sorted; empty: the Monte Carlo decided every one)."""
         return tuple(sorted({e.decision.method for e in self.requirements + self.budgets if e.decision is not None}))
+
+    def overruled(self) -> tuple[tuple[RequirementResult, CrossCheck, Verdict], ...]:
+        """The conclusive Monte Carlo verdicts that ``--method auto`` kept although their
+        exact value, which agrees with them, gives the other verdict (``--method exact``
+        decides by it; docs/statistics.md, Methods): ``(entry, its cross-check, the exact
+        verdict)`` in table order."""
+        if self.method != "auto":
+            return ()
+        checks = {c.requirement: c for c in self.crosscheck if c.agrees}
+        out = []
+        for e in (*self.requirements, *self.budgets):
+            c = checks.get(e.id)
+            if e.decision is None and c is not None:
+                other = overruled(e.verdict, c.exact, c.error_bound, e.max_violation_rate)
+                if other is not None:
+                    out.append((e, c, other))
+        return tuple(out)
 
     def methods_stated(self) -> bool:
         """Must the outputs state the method (``--method``, ``--rare``)? When it is not

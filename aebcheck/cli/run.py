@@ -425,21 +425,14 @@ def method_lines(results: Results) -> list[str]:
     deciding evidence and what the Monte Carlo alone says (its cross-check); and a note
     per conclusive Monte Carlo verdict that ``auto`` kept although its exact value (which
     agrees with it) gives the other one (:func:`aebcheck.analysis.methods.overruled`)."""
-    from aebcheck.analysis.methods import overruled
-
-    checks = {c.requirement: c for c in results.crosscheck if c.agrees}
-    lines = []
+    lines = [
+        f"note: {r.id}: {r.verdict} by the Monte Carlo ({r.violations} of {r.runs} runs, limit "
+        f"{r.max_violation_rate:g}); its exact probability {c.exact:.4g} +- {c.error_bound:.1e} gives "
+        f"{other}, which --method exact decides by"
+        for r, c, other in results.overruled()
+    ]
     for r in (*results.requirements, *results.budgets):
         d = r.decision
-        c = checks.get(r.id)
-        if d is None and c is not None and results.method == "auto":
-            other = overruled(r.verdict, c.exact, c.error_bound, r.max_violation_rate)
-            if other is not None:
-                lines.append(
-                    f"note: {r.id}: {r.verdict} by the Monte Carlo ({r.violations} of {r.runs} runs, limit "
-                    f"{r.max_violation_rate:g}); its exact probability {c.exact:.4g} +- {c.error_bound:.1e} gives "
-                    f"{other}, which --method exact decides by"
-                )
         if d is None:
             continue
         mc = f"the Monte Carlo alone: {d.monte_carlo}, {r.violations} of {r.runs} runs"

@@ -16,7 +16,6 @@ from typing import Any
 
 from aebcheck.analysis.analytic.derived import DerivedQuantity
 from aebcheck.analysis.analytic.report import AnalyticReport, ConstraintAnalysis
-from aebcheck.analysis.methods import overruled
 from aebcheck.analysis.results import CrossCheck, RequirementResult, Results
 from aebcheck.report.figures import fmt_value
 from aebcheck.report.ids import anchor
@@ -183,21 +182,6 @@ def analytic_section(results: Results) -> dict[str, Any]:
         "bounds": bounds,
         "outside": outside,
         "quantities": [{**asdict(q), "shown": quantity_value(q)} for q in an.quantities],
-        "overruled": _overruled(results, checks),
+        "overruled": [{"id": e.id, "entry": e, "check": c, "exact_verdict": v} for e, c, v in results.overruled()],
         "decided": bool(results.deciding_methods()),
     }
-
-
-def _overruled(results: Results, checks: Mapping[str, CrossCheck]) -> list[dict[str, Any]]:
-    """The conclusive Monte Carlo verdicts that ``--method auto`` kept although their exact
-    value (which agrees with them) gives the other verdict (docs/statistics.md, Methods)."""
-    if results.method != "auto":
-        return []
-    out = []
-    for e in (*results.requirements, *results.budgets):
-        c = checks.get(e.id)
-        if e.decision is None and c is not None and c.agrees:
-            other = overruled(e.verdict, c.exact, c.error_bound, e.max_violation_rate)
-            if other is not None:
-                out.append({"id": e.id, "entry": e, "check": c, "exact_verdict": other})
-    return out
